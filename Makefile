@@ -7,7 +7,7 @@ VPY    := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 OUT    ?= out
 
-.PHONY: demo test venv python-build rust-lint rust-test nostd python-test bench clean
+.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench clean
 
 demo: python-build
 	cargo run --release -q -p braitenberg-fuzzy --example thesis_systems
@@ -41,7 +41,12 @@ rust-test:
 nostd:
 	cargo build --release --manifest-path ci/nostd-check/Cargo.toml
 
-python-test: python-build
+# The viewer's browser tests drive Debian's chromium through chromedriver (Selenium).
+browser:
+	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
+		(apt-get update -q && apt-get install -y -q chromium chromium-driver)
+
+python-test: python-build browser
 	$(VPY) -m pytest python/tests -q
 
 bench:
