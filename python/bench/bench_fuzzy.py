@@ -1,11 +1,26 @@
-"""Per-call and per-row cost of the thesis obstacle-avoidance system: braitenberg vs
-pyfuzzylite vs scikit-fuzzy, side by side.
+"""Per-call and per-row cost of the thesis fuzzy systems: braitenberg vs pyfuzzylite vs
+scikit-fuzzy, side by side, with the ratios.
 
-Run after ``make python-build``:  ``.venv/bin/python python/bench/bench_fuzzy.py``.
-Every figure is the median over repeats of ``timeit`` batches. The peers are built from
-``system.to_dict()`` (see ``python/tests/_peers.py``), at their usual resolutions:
-pyfuzzylite ``Centroid(resolution=1000)`` (its default), scikit-fuzzy universes of 1001 points.
-braitenberg computes the centroid exactly (no sampling).
+Run after ``make python-build`` (a release build of the extension)::
+
+    .venv/bin/python python/bench/bench_fuzzy.py [--rows N] [--repeat R] [--quick] [--systems a,b]
+
+Every figure is the median over ``--repeat`` batches of ``timeit``. The peers are built from
+``system.to_dict()`` (see ``python/tests/_peers.py``) at their usual resolutions: pyfuzzylite
+``Centroid(resolution=1000)`` (its default), scikit-fuzzy universes of 1001 points.
+braitenberg computes the centroid exactly (no sampling), so the engines agree to the peers'
+sampling error, which is printed with the figures.
+
+- per call: one row evaluated from Python (braitenberg ``evaluate_values(tuple)``,
+  pyfuzzylite ``engine.process()`` on a one-row matrix, scikit-fuzzy ``compute()``);
+- per row: a batch divided by its rows (braitenberg ``evaluate_array`` on ``--rows`` rows with
+  the GIL released, pyfuzzylite's vectorised ``engine.input_values = matrix;
+  engine.process()`` on 2 000 rows; scikit-fuzzy has no batch, its per-row figure is its
+  per-call one).
+
+The issue's targets are checked at the end: per row at least 200x faster than pyfuzzylite's
+vectorised engine, and a Python call overhead under 1 us (the per-call time of a minimal
+one-rule system, whose engine work is a few tens of nanoseconds).
 """
 
 from __future__ import annotations
@@ -14,6 +29,7 @@ import argparse
 import statistics
 import sys
 import timeit
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +39,19 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from _peers import SkfuzzySystem, fuzzylite_engine, fuzzylite_evaluate  # noqa: E402
 
 from braitenberg.fuzzy import FuzzySystem, Ramp, Singleton, Variable, thesis  # noqa: E402
+
+#: The thesis systems benchmarked, in the order printed.
+SYSTEMS = (
+    "obstacle_avoidance",
+    "move_to_goal",
+    "move_to_goal_clear_ahead",
+    "wall_following",
+    "two_sensor_example",
+)
+
+#: The issue's targets.
+ROW_RATIO_TARGET = 200.0
+CALL_OVERHEAD_TARGET_S = 1e-6
 
 
 def minimal_system() -> FuzzySystem:
@@ -36,89 +65,160 @@ def minimal_system() -> FuzzySystem:
     )
 
 
-def median_seconds(fn, number: int, repeat: int) -> float:
-    """Median time of one call of ``fn``."""
-    return statistics.median(timeit.repeat(fn, number=number, repeat=repeat)) / number
+def median_seconds(fn: Callable[[], object], number: int, repeat: int) -> float:
+    """Median time of one call of ``fn`` over ``repeat`` batches of ``number`` calls."""
+    return statistics.median(timeit.repeat(fn, number=max(1, number), repeat=repeat)) / max(1, number)
 
 
 def fmt(seconds: float) -> str:
+    """A duration with a unit that keeps three or four significant digits."""
     if seconds < 1e-6:
-        return f"{seconds * 1e9:8.1f} ns"
+        return f"{seconds * 1e9:7.1f} ns"
     if seconds < 1e-3:
-        return f"{seconds * 1e6:8.2f} us"
-    return f"{seconds * 1e3:8.2f} ms"
+        return f"{seconds * 1e6:7.2f} us"
+    return f"{seconds * 1e3:7.2f} ms"
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rows", type=int, default=100_000, help="rows in the batch")
-    parser.add_argument("--repeat", type=int, default=7, help="timeit repeats (median)")
-    parser.add_argument("--quick", action="store_true", help="fewer calls (smoke test)")
-    args = parser.parse_args(argv)
-    scale = 10 if args.quick else 1
+def random_inputs(system: FuzzySystem, rows: int, seed: int) -> np.ndarray:
+    """``rows`` input rows drawn uniformly from each input's universe."""
+    rng = np.random.default_rng(seed)
+    lo = np.array([u[0] for u in system.inputs.values()])
+    hi = np.array([u[1] for u in system.inputs.values()])
+    return lo + (hi - lo) * rng.random((rows, len(lo)))
 
+
+def bench_system(name: str, rows: int, repeat: int, scale: int) -> dict[str, float]:
+    """The figures of one thesis system (seconds), and the peers' largest deviation."""
+    system: FuzzySystem = getattr(thesis, name)()
+    batch = random_inputs(system, rows, seed=1)
+    row = batch[0].copy()
+    values = tuple(float(v) for v in row)
+    n_call = 200_000 // scale
+
+    ours_call = median_seconds(lambda: system.evaluate_values(values), n_call, repeat)
+    ours_row = median_seconds(lambda: system.evaluate_array(batch), 1, repeat) / rows
+
+    desc = system.to_dict()
+    engine = fuzzylite_engine(desc, resolution=1000)
+    fl_rows = max(1, 2_000 // scale)
+    fl_batch = batch[:fl_rows]
+    fl_row = median_seconds(lambda: fuzzylite_evaluate(engine, fl_batch), 1, repeat) / fl_rows
+    one = batch[:1]
+    fl_call = median_seconds(lambda: fuzzylite_evaluate(engine, one), 200 // scale, repeat)
+
+    sk = SkfuzzySystem(desc, points=1001)
+    sk_call = median_seconds(lambda: sk.evaluate(row), 20 // scale, max(3, repeat // 2))
+
+    # How far the sampled peers are from the exact centroid, on the first rows.
+    check = batch[:50]
+    ours = system.evaluate_array(check)
+    fl_out = fuzzylite_evaluate(engine, check)
+    sk_out = np.array([sk.evaluate(r) for r in check])
+    fired = ~np.isnan(ours)
+
+    def deviation(peer: np.ndarray) -> float:
+        both = fired & ~np.isnan(peer)
+        if np.any(np.isnan(peer) != np.isnan(ours)):
+            return float("inf")  # the engines disagree on whether a rule fired
+        return float(np.max(np.abs(peer[both] - ours[both]))) if both.any() else 0.0
+
+    return {
+        "inputs": len(system.inputs),
+        "rules": len(system.rules),
+        "ours_call": ours_call,
+        "ours_row": ours_row,
+        "fl_call": fl_call,
+        "fl_row": fl_row,
+        "sk_call": sk_call,
+        "fl_dev": deviation(fl_out),
+        "sk_dev": deviation(sk_out),
+    }
+
+
+def binding_overhead(rows: int, repeat: int, scale: int) -> dict[str, float]:
+    """The cost of one call of each entry point on the obstacle-avoidance system, the floor
+    of any pyo3 call, and the minimal system's per call and per row."""
     system = thesis.obstacle_avoidance()
-    rng = np.random.default_rng(1)
-    batch = rng.uniform(0.0, 10.0, (args.rows, 6))
+    batch = random_inputs(system, rows, seed=1)
     row = batch[0].copy()
     values = tuple(float(v) for v in row)
     as_list = list(values)
     kwargs = dict(zip(system.inputs, values))
     n = 200_000 // scale
-
-    ours = {
-        "evaluate_values(tuple)": median_seconds(lambda: system.evaluate_values(values), n, args.repeat),
-        "evaluate_values(list)": median_seconds(lambda: system.evaluate_values(as_list), n, args.repeat),
-        "evaluate_values(1-D array)": median_seconds(lambda: system.evaluate_values(row), n, args.repeat),
-        "evaluate_array(1-D array)": median_seconds(lambda: system.evaluate_array(row), n, args.repeat),
-        "evaluate(**kwargs) -> dict": median_seconds(lambda: system.evaluate(**kwargs), n // 2, args.repeat),
+    out = {
+        "evaluate_values(tuple)": median_seconds(lambda: system.evaluate_values(values), n, repeat),
+        "evaluate_values(list)": median_seconds(lambda: system.evaluate_values(as_list), n, repeat),
+        "evaluate_values(1-D array)": median_seconds(lambda: system.evaluate_values(row), n, repeat),
+        "evaluate_array(1-D array)": median_seconds(lambda: system.evaluate_array(row), n, repeat),
+        "evaluate(**kwargs) -> dict": median_seconds(lambda: system.evaluate(**kwargs), n // 2, repeat),
+        # A property read on the same object: the floor of any call into the extension.
+        "(attribute get, call floor)": median_seconds(lambda: system.name, n, repeat),
     }
-    rows = args.rows // scale
-    ours_row = median_seconds(lambda: system.evaluate_array(batch[:rows]), 1, args.repeat) / rows
-    # A no-op pyo3 method call on the same object, for the floor of any call.
-    floor = median_seconds(lambda: system.name, n, args.repeat)
     tiny = minimal_system()
     tiny_args = (0.5,)
     tiny_batch = np.full((rows, 1), 0.5)
-    tiny_call = median_seconds(lambda: tiny.evaluate_values(tiny_args), n, args.repeat)
-    tiny_row = median_seconds(lambda: tiny.evaluate_array(tiny_batch), 1, args.repeat) / rows
+    out["minimal: per call"] = median_seconds(lambda: tiny.evaluate_values(tiny_args), n, repeat)
+    out["minimal: per row"] = median_seconds(lambda: tiny.evaluate_array(tiny_batch), 1, repeat) / rows
+    return out
 
-    desc = system.to_dict()
-    engine = fuzzylite_engine(desc, resolution=1000)
-    fl_rows = 2_000 // scale
-    fl_row = median_seconds(lambda: fuzzylite_evaluate(engine, batch[:fl_rows]), 1, args.repeat) / fl_rows
-    fl_call = median_seconds(lambda: fuzzylite_evaluate(engine, batch[:1]), 200 // scale, args.repeat)
 
-    sk = SkfuzzySystem(desc, points=1001)
-    sk_call = median_seconds(lambda: sk.evaluate(row), 20 // scale or 1, max(3, args.repeat // 2))
+def main(argv: list[str] | None = None) -> int:
+    """Runs the benchmark and prints the tables; returns 0 (the targets are reported, not
+    enforced: timings on a shared machine are not a test)."""
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("--rows", type=int, default=100_000, help="rows in braitenberg's batch")
+    parser.add_argument("--repeat", type=int, default=7, help="timeit repeats (median)")
+    parser.add_argument("--quick", action="store_true", help="10x fewer calls (smoke test)")
+    parser.add_argument("--systems", default=",".join(SYSTEMS), help="comma-separated subset")
+    args = parser.parse_args(argv)
+    if args.rows < 1 or args.repeat < 1:
+        parser.error("--rows and --repeat must be >= 1")
+    names = [s.strip() for s in args.systems.split(",") if s.strip()]
+    unknown = [s for s in names if s not in SYSTEMS]
+    if unknown:
+        parser.error(f"unknown system(s) {unknown}; choose from {', '.join(SYSTEMS)}")
+    scale = 10 if args.quick else 1
+    rows = max(1, args.rows // scale)
 
-    # The three engines agree on this row (braitenberg exact; peers sampled).
-    y = system.evaluate_values(values)[0]
-    print(f"obstacle_avoidance, inputs {np.round(row, 3).tolist()}: braitenberg {y:+.5f} rad, "
-          f"pyfuzzylite {fuzzylite_evaluate(engine, batch[:1])[0, 0]:+.5f}, "
-          f"scikit-fuzzy {sk.evaluate(row)[0]:+.5f}")
+    import fuzzylite
+    import skfuzzy
+
+    results = {name: bench_system(name, rows, args.repeat, scale) for name in names}
+    over = binding_overhead(rows, args.repeat, scale)
+
+    print(f"braitenberg exact centroid; pyfuzzylite {fuzzylite.__version__} Centroid(1000); "
+          f"scikit-fuzzy {skfuzzy.__version__} at 1001 points. Medians of {args.repeat} repeats.")
     print()
-    print("braitenberg, one evaluation from Python (median per call):")
-    for name, t in ours.items():
-        print(f"  {name:30s} {fmt(t)}")
-    print(f"  {'(attribute get, call floor)':30s} {fmt(floor)}")
-    print(f"  {'evaluate_array, per row':30s} {fmt(ours_row)}   ({rows} rows, GIL released)")
-    fast = ours["evaluate_values(tuple)"]
-    print(f"  per call minus per row:        {fmt(fast - ours_row)}")
-    print(f"  minimal system (1 input, 1 rule, singleton output): per call {fmt(tiny_call)}, "
-          f"per row {fmt(tiny_row)},")
-    print(f"    so the binding overhead of one evaluate_values call is about "
-          f"{fmt(tiny_call - tiny_row).strip()}")
+    print("per call (one row from Python):")
+    print(f"  {'system':26s} {'in':>2s} {'rules':>5s} {'braitenberg':>11s} {'pyfuzzylite':>11s} "
+          f"{'ratio':>7s} {'scikit-fuzzy':>12s} {'ratio':>7s}")
+    for name, r in results.items():
+        print(f"  {name:26s} {r['inputs']:2d} {r['rules']:5d} {fmt(r['ours_call']):>11s} "
+              f"{fmt(r['fl_call']):>11s} {r['fl_call'] / r['ours_call']:6.0f}x "
+              f"{fmt(r['sk_call']):>12s} {r['sk_call'] / r['ours_call']:6.0f}x")
     print()
-    print("side by side (median):")
-    print(f"  {'':28s} {'per call':>12s} {'per row (batch)':>16s}")
-    print(f"  {'braitenberg':28s} {fmt(fast):>12s} {fmt(ours_row):>16s}")
-    print(f"  {'pyfuzzylite 8 (res 1000)':28s} {fmt(fl_call):>12s} {fmt(fl_row):>16s}")
-    print(f"  {'scikit-fuzzy 0.5 (1001 pts)':28s} {fmt(sk_call):>12s} {'(no batch)':>16s}")
+    print(f"per row (batch; braitenberg {rows} rows, GIL released; pyfuzzylite "
+          f"{max(1, 2_000 // scale)} rows vectorised; scikit-fuzzy per call):")
+    print(f"  {'system':26s} {'braitenberg':>11s} {'pyfuzzylite':>11s} {'ratio':>7s} "
+          f"{'scikit-fuzzy':>12s} {'ratio':>7s}   max |peer - exact| (fl, sk)")
+    for name, r in results.items():
+        print(f"  {name:26s} {fmt(r['ours_row']):>11s} {fmt(r['fl_row']):>11s} "
+              f"{r['fl_row'] / r['ours_row']:6.0f}x {fmt(r['sk_call']):>12s} "
+              f"{r['sk_call'] / r['ours_row']:6.0f}x   {r['fl_dev']:.1e}, {r['sk_dev']:.1e}")
     print()
-    print("ratios (peer time / braitenberg time):")
-    print(f"  pyfuzzylite  per call {fl_call / fast:10.0f}x   per row {fl_row / ours_row:10.0f}x")
-    print(f"  scikit-fuzzy per call {sk_call / fast:10.0f}x   per row {sk_call / ours_row:10.0f}x")
+    print("braitenberg call overhead (obstacle_avoidance unless noted, per call):")
+    for key, t in over.items():
+        print(f"  {key:30s} {fmt(t)}")
+    overhead = over["minimal: per call"] - over["minimal: per row"]
+    print(f"  => Python call overhead of evaluate_values (minimal per call - per row): {fmt(overhead).strip()}")
+    print()
+    worst_name, worst = min(results.items(), key=lambda kv: kv[1]["fl_row"] / kv[1]["ours_row"])
+    worst_ratio = worst["fl_row"] / worst["ours_row"]
+    ok_row = worst_ratio >= ROW_RATIO_TARGET
+    ok_call = overhead < CALL_OVERHEAD_TARGET_S
+    print(f"targets: per row >= {ROW_RATIO_TARGET:.0f}x pyfuzzylite vectorised: lowest "
+          f"{worst_ratio:.0f}x ({worst_name}) {'met' if ok_row else 'NOT met'}; "
+          f"call overhead < 1 us: {fmt(overhead).strip()} {'met' if ok_call else 'NOT met'}")
     return 0
 
 
