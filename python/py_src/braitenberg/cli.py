@@ -1,0 +1,559 @@
+"""The ``braitenberg`` command line (also ``python -m braitenberg``).
+
+Subcommands::
+
+    braitenberg run SCENARIO [--set PATH=VALUE ...] [--plot DIR] [--export FILE]
+    braitenberg sweep SCENARIO --grid PATH=V1,V2,... [--grid ...] [--set ...] [--threads N] [--out DIR]
+    braitenberg fuzzy eval FILE [--input NAME=VALUE ...] [--csv FILE] [--out FILE]
+    braitenberg fuzzy convert IN OUT
+    braitenberg thesis --out DIR [--quiet]
+    braitenberg view [SCENARIO] [--replay FILE.npz] [--host H] [--port P] [--allow-remote] [--no-browser]
+
+``SCENARIO`` is a scenario file (``.toml``, ``.json``, ``.yaml``; see ``scenarios/``). A fuzzy
+``FILE`` is ``.fis`` (MATLAB), ``.fll`` (fuzzylite), ``.fcl`` (IEC 61131-7) or ``.json`` (the
+engine's own description), or ``thesis:NAME`` for a built-in system of the thesis
+(``thesis:two_sensor_example``, ``thesis:obstacle_avoidance``, ``thesis:move_to_goal``,
+``thesis:move_to_goal_clear_ahead``, ``thesis:wall_following``).
+
+Errors (a missing file, a bad value, a scenario field the simulator refuses) are printed as
+one line on stderr and end the command with exit status 2, as do usage errors.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import itertools
+import json
+import math
+import sys
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, NoReturn
+
+__all__ = [
+    "EXIT_ERROR",
+    "flatten_summary",
+    "load_system",
+    "main",
+    "parse_assignment",
+    "parse_value",
+    "save_system",
+]
+
+EXIT_ERROR = 2
+_FUZZY_FORMATS = (".fis", ".fll", ".fcl", ".json")
+_THESIS_SYSTEMS = (
+    "two_sensor_example",
+    "obstacle_avoidance",
+    "move_to_goal",
+    "move_to_goal_clear_ahead",
+    "wall_following",
+)
+
+
+class CliError(ValueError):
+    """A user error found by the command line itself (printed as one line, exit status 2)."""
+
+
+# --- values and assignments -------------------------------------------------------------------
+
+
+def parse_value(text: str) -> Any:
+    """A command-line value: JSON when it parses (``2``, ``0.5``, ``true``, ``"x"``,
+    ``[1, 2]``), ``nan``/``inf`` refused, anything else the plain string (``clear_ahead``)."""
+    s = text.strip()
+    low = s.lower()
+    if low in ("nan", "+nan", "-nan", "inf", "+inf", "-inf", "infinity", "-infinity"):
+        raise CliError(f"value {text!r} is not a finite number")
+    try:
+        value = json.loads(s, parse_constant=_refuse_constant)
+    except (json.JSONDecodeError, CliError):
+        return s
+    return value
+
+
+def _refuse_constant(name: str) -> NoReturn:
+    raise CliError(f"value {name!r} is not a finite number")
+
+
+def parse_assignment(text: str, option: str) -> tuple[str, str]:
+    """``"path=value"`` -> ``("path", "value")``, with an error naming ``option`` otherwise."""
+    path, sep, value = text.partition("=")
+    if not sep or not path.strip():
+        raise CliError(f"{option} {text!r}: expected PATH=VALUE, e.g. {option} gains.avoid_obstacle=2")
+    return path.strip(), value
+
+
+def _assignments(items: Sequence[str] | None, option: str) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for item in items or []:
+        path, value = parse_assignment(item, option)
+        out[path] = parse_value(value)
+    return out
+
+
+def _existing_file(path: str, what: str) -> Path:
+    p = Path(path)
+    if not p.exists():
+        raise FileNotFoundError(f"{what} {path!r} does not exist")
+    if not p.is_file():
+        raise IsADirectoryError(f"{what} {path!r} is not a file")
+    return p
+
+
+# --- fuzzy files ------------------------------------------------------------------------------
+
+
+def load_system(spec: str) -> Any:
+    """A fuzzy system from ``thesis:NAME`` or a file, by extension (.fis/.fll/.fcl/.json)."""
+    from braitenberg.fuzzy import FuzzySystem, thesis
+
+    if spec.startswith("thesis:"):
+        name = spec.split(":", 1)[1]
+        if name not in _THESIS_SYSTEMS:
+            raise CliError(f"unknown thesis system {name!r}; choose one of "
+                           f"{', '.join('thesis:' + n for n in _THESIS_SYSTEMS)}")
+        return getattr(thesis, name)()
+    path = _existing_file(spec, "fuzzy system file")
+    ext = path.suffix.lower()
+    if ext not in _FUZZY_FORMATS:
+        raise CliError(f"{spec}: unknown fuzzy file format {ext or '(no extension)'!r}; use "
+                       f"{', '.join(_FUZZY_FORMATS)}")
+    if ext == ".json":
+        return FuzzySystem.from_json(path.read_text(encoding="utf-8"))
+    loader = getattr(FuzzySystem, "load", None)
+    if loader is None:
+        raise CliError(f"{spec}: this build of braitenberg cannot read {ext} files "
+                       "(FuzzySystem.load is missing); rebuild it with `make python-build`")
+    return loader(str(path))
+
+
+def save_system(system: Any, spec: str) -> None:
+    """Writes ``system`` to ``spec`` in the format its extension names."""
+    path = Path(spec)
+    ext = path.suffix.lower()
+    if ext not in _FUZZY_FORMATS:
+        raise CliError(f"{spec}: unknown fuzzy file format {ext or '(no extension)'!r}; use "
+                       f"{', '.join(_FUZZY_FORMATS)}")
+    if not path.parent.is_dir():
+        raise FileNotFoundError(f"{spec}: folder {str(path.parent)!r} does not exist")
+    if ext == ".json":
+        path.write_text(system.to_json(indent=2) + "\n", encoding="utf-8")
+        return
+    saver = getattr(system, "save", None)
+    if saver is None:
+        raise CliError(f"{spec}: this build of braitenberg cannot write {ext} files "
+                       "(FuzzySystem.save is missing); rebuild it with `make python-build`")
+    saver(str(path))
+
+
+def _fmt(x: float) -> str:
+    return repr(float(x))
+
+
+def _fuzzy_eval(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    system = load_system(args.file)
+    names = list(system.inputs)
+    outs = list(system.outputs)
+    if args.csv is None:
+        given = {}
+        for item in args.input or []:
+            name, value = parse_assignment(item, "--input")
+            if name not in system.inputs:
+                raise CliError(f"--input {item!r}: system {system.name!r} has no input {name!r}; "
+                               f"its inputs are {', '.join(names)}")
+            try:
+                given[name] = float(value)
+            except ValueError:
+                raise CliError(f"--input {item!r}: {value!r} is not a number") from None
+        missing = [n for n in names if n not in given]
+        if missing:
+            raise CliError(f"missing --input for {', '.join(missing)} (system {system.name!r} "
+                           f"has inputs {', '.join(names)}); or pass --csv FILE")
+        result = system.evaluate(**given)
+        for name in outs:
+            print(f"{name} = {_fmt(result[name])}")
+        return 0
+    if args.input:
+        raise CliError("give either --input NAME=VALUE or --csv FILE, not both")
+    src = sys.stdin if args.csv == "-" else None
+    text = src.read() if src is not None else _existing_file(args.csv, "CSV file").read_text(
+        encoding="utf-8")
+    reader = csv.reader(io.StringIO(text))
+    try:
+        header = [h.strip() for h in next(reader)]
+    except StopIteration:
+        raise CliError(f"CSV file {args.csv!r} is empty; it needs a header row naming the "
+                       f"inputs ({', '.join(names)})") from None
+    missing = [n for n in names if n not in header]
+    if missing:
+        raise CliError(f"CSV file {args.csv!r}: no column for input(s) {', '.join(missing)}; "
+                       f"the header has {', '.join(header) or '(nothing)'}")
+    cols = [header.index(n) for n in names]
+    rows: list[list[str]] = []
+    values: list[list[float]] = []
+    for line_no, row in enumerate(reader, start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) != len(header):
+            raise CliError(f"CSV file {args.csv!r}, line {line_no}: {len(row)} fields, the header "
+                           f"has {len(header)}")
+        try:
+            values.append([float(row[c]) for c in cols])
+        except ValueError:
+            bad = next(row[c] for c in cols if not _is_float(row[c]))
+            raise CliError(f"CSV file {args.csv!r}, line {line_no}: {bad!r} is not a number") \
+                from None
+        rows.append(row)
+    array = np.asarray(values, dtype=np.float64).reshape(len(values), len(names))
+    try:
+        result = system.evaluate_array(array) if len(values) else np.empty((0, len(outs)))
+    except ValueError:
+        for i, vals in enumerate(values):  # find the row the engine refuses
+            try:
+                system.evaluate_values(vals)
+            except ValueError as e:
+                raise CliError(f"CSV file {args.csv!r}, data row {i + 1}: {e}") from None
+        raise
+    result = np.asarray(result).reshape(len(values), len(outs))
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header + outs)
+    for row, out in zip(rows, result):
+        writer.writerow(row + [_fmt(v) for v in out])
+    if args.out:
+        out_path = Path(args.out)
+        if not out_path.parent.is_dir():
+            raise FileNotFoundError(f"--out {args.out!r}: folder {str(out_path.parent)!r} "
+                                    "does not exist")
+        out_path.write_text(buf.getvalue(), encoding="utf-8")
+        print(f"{len(rows)} rows -> {args.out}", file=sys.stderr)
+    else:
+        sys.stdout.write(buf.getvalue())
+    return 0
+
+
+def _is_float(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def _fuzzy_convert(args: argparse.Namespace) -> int:
+    system = load_system(args.input)
+    save_system(system, args.output)
+    print(f"{args.input} -> {args.output} ({system.name}: {len(system.inputs)} inputs, "
+          f"{len(system.outputs)} outputs, {len(system.rules)} rules)")
+    return 0
+
+
+# --- runs -------------------------------------------------------------------------------------
+
+
+def flatten_summary(summary: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """A run summary as flat columns (``emotion_activations.hunger``, ``final_posture.x_m``)."""
+    out: dict[str, Any] = {}
+    for key, value in summary.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, Mapping):
+            out.update(flatten_summary(value, name + "."))
+        elif isinstance(value, (list, tuple)):
+            for i, v in enumerate(value):
+                out[f"{name}.{i}"] = v
+        else:
+            out[name] = value
+    return out
+
+
+def _num(v: Any, digits: int = 3) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        if math.isinf(v):
+            return "inf" if v > 0 else "-inf"
+        return f"{v:.{digits}f}"
+    return str(v)
+
+
+def _print_summary(name: str, rec: Any, wall_s: float) -> None:
+    s = rec.summary
+    lines = [
+        ("scenario", name),
+        ("end", s.get("end")),
+        ("simulated", f"{_num(s.get('duration_s'), 2)} s in {_num(s.get('ticks'))} ticks "
+                      f"({wall_s:.2f} s wall time)"),
+        ("collisions", f"{s.get('collisions')} (first at {_num(s.get('first_collision_s'), 2)} s)"),
+        ("goals reached", f"{s.get('goals_reached')} (first at {_num(s.get('first_goal_s'), 2)} s)"),
+        ("min clearance", f"{_num(s.get('min_clearance_m'))} m (obstacles "
+                          f"{_num(s.get('min_obstacle_clearance_m'))} m)"),
+        ("mean wall clearance", f"{_num(s.get('mean_wall_clearance_m'))} m"),
+        ("distance", f"{_num(s.get('distance_m'), 2)} m"),
+        ("energy", f"{_num(s.get('energy_j'), 2)} J"),
+    ]
+    emotions = s.get("emotion_activations") or {}
+    if emotions:
+        lines.append(("emotion activations", ", ".join(f"{k}={v}" for k, v in emotions.items())))
+    width = max(len(k) for k, _ in lines)
+    for k, v in lines:
+        print(f"{k:<{width}}  {v}")
+
+
+def _load_scenario(path: str, sets: Mapping[str, Any]) -> Any:
+    file = _existing_file(path, "scenario file")
+    from braitenberg import sim
+
+    scn = sim.Scenario.load(str(file))
+    if sets:
+        scn = scn.with_overrides(dict(sets))
+    return scn
+
+
+def _check_export(path: str) -> Path:
+    p = Path(path)
+    if p.suffix.lower() not in (".csv", ".parquet", ".npz"):
+        raise CliError(f"--export {path!r}: unknown format {p.suffix or '(no extension)'!r}; use "
+                       ".csv, .parquet or .npz")
+    if not p.parent.is_dir():
+        raise FileNotFoundError(f"--export {path!r}: folder {str(p.parent)!r} does not exist")
+    return p
+
+
+def plot_run(rec: Any, out: Path, stem: str) -> list[Path]:
+    """The standard pictures of one run into ``out``: world, sensors, emotions, kinematics."""
+    from braitenberg import plot
+
+    out.mkdir(parents=True, exist_ok=True)
+    written = [out / f"{stem}_world.png"]
+    plot.world(rec, save=written[-1])
+    if rec.obstacle_sonar_names and rec.behavior_names:
+        written.append(out / f"{stem}_sensors.png")
+        plot.sensor_outputs(rec, save=written[-1])
+    if rec.wall_sonar_names and "wall_following" in rec.behavior_names:
+        written.append(out / f"{stem}_wall_sensors.png")
+        plot.sensor_outputs(rec, [f"wall_sonar.{n}_m" for n in rec.wall_sonar_names],
+                            "wall_following", save=written[-1])
+    if rec.emotion_names:
+        written.append(out / f"{stem}_emotions.png")
+        plot.emotions(rec, gains=True, save=written[-1])
+    written.append(out / f"{stem}_kinematics.png")
+    plot.kinematics(rec, save=written[-1])
+    return written
+
+
+def _run(args: argparse.Namespace) -> int:
+    from braitenberg import sim
+
+    sets = _assignments(args.set, "--set")
+    export = _check_export(args.export) if args.export else None
+    scn = _load_scenario(args.scenario, sets)
+    started = time.perf_counter()
+    rec = sim.run(scn)
+    wall = time.perf_counter() - started
+    _print_summary(scn.name, rec, wall)
+    if export is not None:
+        rec.save(str(export))
+        print(f"recording -> {export}")
+    if args.plot:
+        for p in plot_run(rec, Path(args.plot), _safe(scn.name)):
+            print(f"plot -> {p}")
+    return 0
+
+
+def _safe(name: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "run"
+
+
+def _grid(items: Sequence[str]) -> dict[str, list[Any]]:
+    grid: dict[str, list[Any]] = {}
+    for item in items:
+        path, values = parse_assignment(item, "--grid")
+        parts = [v for v in values.split(",") if v.strip()]
+        if not parts:
+            raise CliError(f"--grid {item!r}: no values; expected PATH=V1,V2,...")
+        if path in grid:
+            raise CliError(f"--grid {path!r} given twice")
+        grid[path] = [parse_value(v) for v in parts]
+    return grid
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from braitenberg import plot, sim
+
+    sets = _assignments(args.set, "--set")
+    grid = _grid(args.grid)
+    if args.threads is not None and args.threads < 1:
+        raise CliError(f"--threads {args.threads}: must be at least 1")
+    base = _load_scenario(args.scenario, sets)
+    keys = list(grid)
+    params = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
+    scenarios = [base.with_overrides(p) for p in params]
+    started = time.perf_counter()
+    recs = sim.run_batch(scenarios, threads=args.threads)
+    wall = time.perf_counter() - started
+    rows = [{**p, **flatten_summary(r.summary)} for p, r in zip(params, recs)]
+    columns: list[str] = []
+    for row in rows:
+        columns.extend(c for c in row if c not in columns)
+    shown = keys + [c for c in ("end", "duration_s", "collisions", "goals_reached",
+                                "min_obstacle_clearance_m", "mean_wall_clearance_m",
+                                "distance_m") if c in columns]
+    table = [[_num(row.get(c)) if not isinstance(row.get(c), str) else row[c] for c in shown]
+             for row in rows]
+    widths = [max(len(c), *(len(r[i]) for r in table)) for i, c in enumerate(shown)]
+    print("  ".join(c.rjust(w) for c, w in zip(shown, widths)))
+    for r in table:
+        print("  ".join(v.rjust(w) for v, w in zip(r, widths)))
+    print(f"{len(recs)} runs in {wall:.2f} s wall time")
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        stem = _safe(base.name)
+        with open(out / f"{stem}_sweep.csv", "w", newline="", encoding="utf-8") as f:
+            w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
+            w.writeheader()
+            for row in rows:
+                w.writerow({k: row.get(k, "") for k in columns})
+        labels = [", ".join(f"{k}={v}" for k, v in p.items()) for p in params]
+        plot.overlay(recs, labels=labels, save=out / f"{stem}_sweep.png",
+                     title=f"{base.name}: sweep of {', '.join(keys)}")
+        print(f"table -> {out / (stem + '_sweep.csv')}")
+        print(f"plot -> {out / (stem + '_sweep.png')}")
+    return 0
+
+
+def _thesis(args: argparse.Namespace) -> int:
+    from braitenberg import thesis
+
+    report = thesis.run_thesis(Path(args.out), quiet=args.quiet)
+    print(f"report -> {report.markdown}")
+    print(f"report -> {report.html}")
+    print(f"{report.reproduced} of {report.total} results reproduced, {report.partly} in part "
+          f"({report.wall_s:.1f} s)")
+    return 0
+
+
+def _view(args: argparse.Namespace) -> int:
+    if args.scenario is not None:
+        _existing_file(args.scenario, "scenario file")
+    if args.replay is not None:
+        _existing_file(args.replay, "replay file")
+    try:
+        from braitenberg import viewer
+    except ImportError as e:
+        if getattr(e, "name", None) not in ("braitenberg.viewer", None):
+            raise
+        raise CliError("the viewer is not part of this build of braitenberg "
+                       "(braitenberg.viewer is missing)") from None
+    viewer.serve(
+        scenario=args.scenario,
+        replay=args.replay,
+        host=args.host,
+        port=args.port,
+        allow_remote=args.allow_remote,
+        open_browser=not args.no_browser,
+    )
+    return 0
+
+
+# --- the parser -------------------------------------------------------------------------------
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with exit status 2 and one-line messages (argparse's own behaviour, kept)."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``braitenberg`` command."""
+    from braitenberg import __version__
+
+    p = _Parser(prog="braitenberg",
+                description="Behaviour-based fuzzy control of a mobile robot (Şirin 2005): "
+                            "runs, sweeps, fuzzy systems and the thesis report.")
+    p.add_argument("--version", action="version", version=f"braitenberg {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    r = sub.add_parser("run", help="run one scenario and print its summary")
+    r.add_argument("scenario", metavar="SCENARIO", help="scenario file (.toml/.json/.yaml)")
+    r.add_argument("--set", action="append", metavar="PATH=VALUE",
+                   help="override a scenario value (gains.avoid_obstacle=2, seed=3, "
+                        "behaviors[1].variant=clear_ahead); repeatable")
+    r.add_argument("--plot", metavar="DIR", help="write the run's pictures (PNG) into DIR")
+    r.add_argument("--export", metavar="FILE",
+                   help="write the recording to FILE (.csv, .parquet or .npz)")
+    r.set_defaults(func=_run)
+
+    s = sub.add_parser("sweep", help="run a scenario over a grid of values")
+    s.add_argument("scenario", metavar="SCENARIO")
+    s.add_argument("--grid", action="append", required=True, metavar="PATH=V1,V2,...",
+                   help="values of one scenario path; several --grid make a Cartesian grid")
+    s.add_argument("--set", action="append", metavar="PATH=VALUE",
+                   help="override a scenario value for every run")
+    s.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    s.add_argument("--out", metavar="DIR", help="write the table (CSV) and an overlay plot")
+    s.set_defaults(func=_sweep)
+
+    f = sub.add_parser("fuzzy", help="evaluate or convert fuzzy systems")
+    fsub = f.add_subparsers(dest="fuzzy_command", metavar="ACTION")
+    fsub.required = True
+    fe = fsub.add_parser("eval", help="evaluate a fuzzy system")
+    fe.add_argument("file", metavar="FILE", help=".fis/.fll/.fcl/.json file or thesis:NAME")
+    fe.add_argument("--input", action="append", metavar="NAME=VALUE",
+                    help="one input value; repeat for every input")
+    fe.add_argument("--csv", metavar="FILE",
+                    help="CSV with a header naming the inputs ('-' for stdin); prints the rows "
+                         "with the outputs appended")
+    fe.add_argument("--out", metavar="FILE", help="write the CSV result to FILE, not stdout")
+    fe.set_defaults(func=_fuzzy_eval)
+    fc = fsub.add_parser("convert", help="convert between .fis, .fll, .fcl and .json")
+    fc.add_argument("input", metavar="IN")
+    fc.add_argument("output", metavar="OUT")
+    fc.set_defaults(func=_fuzzy_convert)
+
+    t = sub.add_parser("thesis", help="run every thesis experiment and write the report")
+    t.add_argument("--out", required=True, metavar="DIR", help="folder for the report")
+    t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.set_defaults(func=_thesis)
+
+    v = sub.add_parser("view", help="open the browser viewer")
+    v.add_argument("scenario", nargs="?", metavar="SCENARIO")
+    v.add_argument("--replay", metavar="FILE.npz", help="replay a saved recording")
+    v.add_argument("--host", default="127.0.0.1")
+    v.add_argument("--port", type=int, default=0, help="0 picks a free port")
+    v.add_argument("--allow-remote", action="store_true",
+                   help="allow a host other than loopback")
+    v.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    v.set_defaults(func=_view)
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line on ``argv`` (default ``sys.argv[1:]``) and returns the exit
+    status: 0 on success, 2 for a usage error or a refused input (message on stderr)."""
+    from braitenberg import BraitenbergError
+
+    parser = build_parser()
+    args = parser.parse_args(None if argv is None else list(argv))
+    try:
+        return int(args.func(args))
+    except (BraitenbergError, ValueError, OSError, ImportError, RuntimeError) as e:
+        print(f"braitenberg: error: {_message(e)}", file=sys.stderr)
+        return EXIT_ERROR
+    except KeyboardInterrupt:
+        print("braitenberg: interrupted", file=sys.stderr)
+        return 130
+
+
+def _message(e: BaseException) -> str:
+    if isinstance(e, OSError) and e.filename is not None and e.strerror:
+        text = f"{e.filename}: {e.strerror}"
+    else:
+        text = str(e) or type(e).__name__
+    return " ".join(text.split())
