@@ -6,7 +6,7 @@ Subcommands::
     braitenberg sweep SCENARIO --grid PATH=V1,V2,... [--grid ...] [--set ...] [--threads N] [--out DIR]
     braitenberg fuzzy eval FILE [--input NAME=VALUE ...] [--csv FILE] [--out FILE]
     braitenberg fuzzy convert IN OUT
-    braitenberg thesis --out DIR [--quiet]
+    braitenberg thesis --out DIR [--quiet] [--scenarios DIR] [--threads N]
     braitenberg view [SCENARIO] [--replay FILE.npz] [--host H] [--port P] [--allow-remote] [--no-browser]
 
 ``SCENARIO`` is a scenario file (``.toml``, ``.json``, ``.yaml``; see ``scenarios/``). A fuzzy
@@ -431,7 +431,8 @@ def _sweep(args: argparse.Namespace) -> int:
 def _thesis(args: argparse.Namespace) -> int:
     from braitenberg import thesis
 
-    report = thesis.run_thesis(Path(args.out), quiet=args.quiet)
+    report = thesis.run_thesis(Path(args.out), quiet=args.quiet, scenarios=args.scenarios,
+                                threads=args.threads)
     print(f"report -> {report.markdown}")
     print(f"report -> {report.html}")
     print(f"{report.reproduced} of {report.total} results reproduced, {report.partly} in part "
@@ -520,6 +521,10 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("thesis", help="run every thesis experiment and write the report")
     t.add_argument("--out", required=True, metavar="DIR", help="folder for the report")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
+    t.add_argument("--scenarios", metavar="DIR",
+                   help="folder of the thesis scenario files (default: ./scenarios, or the "
+                        "repository's)")
+    t.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
     t.set_defaults(func=_thesis)
 
     v = sub.add_parser("view", help="open the browser viewer")
