@@ -1,0 +1,511 @@
+"""The viewer's HTTP server (standard library only).
+
+Routes (all answers carry ``Cache-Control: no-store``; errors are JSON
+``{"ok": false, "error": "..."}``):
+
+=========================  ==================================================================
+``GET /``                  the page (``static/index.html``)
+``GET /static/NAME``       the page's script and style sheet
+``GET /api/info``          scenario, robot drawing, sensor layout, world, behaviour names
+``GET /api/world``         the current world geometry (after obstacles or goals were moved)
+``GET /api/state``         the latest frame (live) or the replay's status
+``GET /api/recording``     replay mode: the recorded signals, column by column
+``GET /events``            live mode: Server-Sent Events, ``state`` (a frame, at most ~30/s)
+                           and ``trail`` (new trail points) events
+``POST /api/command``      one command (:mod:`braitenberg.viewer.protocol`), JSON in and out
+=========================  ==================================================================
+
+Only loopback addresses are served unless ``allow_remote=True``; then the ``Host`` header
+check is off too. Requests with a foreign ``Host`` (DNS rebinding) or ``Origin`` are refused;
+commands must be ``application/json`` (so a plain cross-site form cannot post one).
+"""
+
+from __future__ import annotations
+
+import http.server
+import ipaddress
+import os
+import socket
+import sys
+import threading
+import webbrowser
+from importlib import resources
+from typing import Any, Union
+from urllib.parse import urlsplit
+
+from braitenberg.viewer.protocol import MAX_BODY_BYTES, ProtocolError, parse_command
+from braitenberg.viewer.session import (
+    ConflictError,
+    CoreRejected,
+    LiveSession,
+    ReplaySession,
+    to_json,
+)
+
+#: Files of the page, by URL name, with their content types.
+STATIC_FILES = {
+    "index.html": "text/html; charset=utf-8",
+    "viewer.js": "text/javascript; charset=utf-8",
+    "viewer.css": "text/css; charset=utf-8",
+}
+
+#: Seconds between keep-alive comments on an idle event stream.
+KEEPALIVE_S = 10.0
+
+#: The scenario shown when none is given: thesis figure 3-13, fuzzy avoid obstacle and fuzzy
+#: move to goal round a point obstacle almost on the straight line to the goal.
+DEFAULT_SCENARIO_TOML = """\
+name = "goal_around_obstacle"
+dt_s = 0.01
+duration_s = 60.0
+stop_on_collision = true
+after_goal = "stop"
+
+[world]
+arena = { width_m = 20.0, height_m = 20.0 }
+obstacles = [{ kind = "point", at_m = [10.0, 10.1] }]
+goals = [{ at_m = [17.0, 10.0], reach_radius_m = 0.5 }]
+
+[robot]
+start = { x_m = 3.0, y_m = 10.0, heading_deg = 0.0 }
+
+[[behaviors]]
+type = "avoid_obstacle"
+
+[[behaviors]]
+type = "move_to_goal"
+
+[coordinator]
+type = "adder"
+"""
+
+_PathLike = Union[str, "os.PathLike[str]"]
+
+_SECURITY_HEADERS = {
+    "Cache-Control": "no-store",
+    "X-Content-Type-Options": "nosniff",
+    "X-Frame-Options": "DENY",
+    "Referrer-Policy": "no-referrer",
+    "Content-Security-Policy": (
+        "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+        "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+    ),
+}
+
+
+def is_loopback(host: str) -> bool:
+    """Whether ``host`` (a name or an address) is the local machine's loopback."""
+    if host.lower() == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host.strip("[]")).is_loopback
+    except ValueError:
+        return False
+
+
+def _load_static(name: str) -> bytes:
+    return resources.files("braitenberg.viewer").joinpath("static", name).read_bytes()
+
+
+class _HTTPServer(http.server.ThreadingHTTPServer):
+    daemon_threads = True
+    allow_reuse_address = True
+    viewer: ViewerServer
+
+
+class _HTTPServer6(_HTTPServer):
+    address_family = socket.AF_INET6
+
+
+class _Handler(http.server.BaseHTTPRequestHandler):
+    server: _HTTPServer
+    server_version = "braitenberg-viewer"
+    sys_version = ""
+    protocol_version = "HTTP/1.1"
+    timeout = 60  # a client that stops reading (or sending) releases its thread
+
+    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002 -- base signature
+        if self.server.viewer.verbose:
+            super().log_message(format, *args)
+
+    # ------------------------------------------------------------------ helpers
+
+    def _send(self, status: int, body: bytes, content_type: str) -> None:
+        self.send_response(status)
+        self.send_header("Content-Type", content_type)
+        self.send_header("Content-Length", str(len(body)))
+        for k, v in _SECURITY_HEADERS.items():
+            self.send_header(k, v)
+        self.end_headers()
+        if self.command != "HEAD":
+            self.wfile.write(body)
+
+    def _json(self, status: int, payload: Any) -> None:
+        self._send(status, to_json(payload).encode(), "application/json")
+
+    def _error(self, status: int, message: str) -> None:
+        self._json(status, {"ok": False, "error": message})
+
+    def _host_ok(self) -> bool:
+        viewer = self.server.viewer
+        if viewer.allow_remote:
+            return True
+        host = self.headers.get("Host", "")
+        if host not in viewer.allowed_hosts:
+            self._error(
+                421,
+                f"Host {host!r} is not this viewer's address; open {viewer.url} instead",
+            )
+            return False
+        origin = self.headers.get("Origin")
+        if origin is not None and origin != "null":
+            parts = urlsplit(origin)
+            if parts.netloc not in viewer.allowed_hosts:
+                self._error(403, f"requests from {origin!r} are not accepted")
+                return False
+        return True
+
+    # ------------------------------------------------------------------ verbs
+
+    def do_GET(self) -> None:  # noqa: N802 -- http.server's naming
+        """Serves the page, its files, the JSON API and the event stream."""
+        try:
+            if not self._host_ok():
+                return
+            path = urlsplit(self.path).path
+            viewer = self.server.viewer
+            session = viewer.session
+            if path in ("/", "/index.html"):
+                self._send(200, _load_static("index.html"), STATIC_FILES["index.html"])
+            elif path.startswith("/static/") and path[len("/static/") :] in STATIC_FILES:
+                name = path[len("/static/") :]
+                self._send(200, _load_static(name), STATIC_FILES[name])
+            elif path == "/api/info":
+                self._json(200, session.info())
+            elif path == "/api/world":
+                self._json(200, session.info()["world"])
+            elif path == "/api/state":
+                self._json(200, session.status())
+            elif path == "/api/recording":
+                if isinstance(session, ReplaySession):
+                    self._send(200, session.data_json().encode(), "application/json")
+                else:
+                    self._error(404, "no recording: this viewer runs a live simulation")
+            elif path == "/events":
+                self._events()
+            elif path == "/favicon.ico":
+                self._send(204, b"", "image/x-icon")
+            else:
+                self._error(404, f"no such page {path!r}; the viewer is at /")
+        except (BrokenPipeError, ConnectionResetError, TimeoutError, socket.timeout):
+            self.close_connection = True
+        except Exception as e:  # noqa: BLE001 -- one bad request must not stop the server
+            self._internal(e)
+
+    do_HEAD = do_GET
+
+    def do_POST(self) -> None:  # noqa: N802 -- http.server's naming
+        """Accepts one JSON command at ``/api/command``."""
+        try:
+            if not self._host_ok():
+                return
+            path = urlsplit(self.path).path
+            if path != "/api/command":
+                self._error(404, f"no such endpoint {path!r}; commands go to /api/command")
+                return
+            ctype = self.headers.get("Content-Type", "")
+            if ctype.split(";")[0].strip().lower() != "application/json":
+                self._error(415, "send commands as Content-Type: application/json")
+                return
+            length_text = self.headers.get("Content-Length")
+            if length_text is None or not length_text.isdigit():
+                self.close_connection = True
+                self._error(411, "a command needs a Content-Length header")
+                return
+            length = int(length_text)
+            if length > MAX_BODY_BYTES:
+                self.close_connection = True
+                self._error(
+                    413, f"message too large ({length} bytes; at most {MAX_BODY_BYTES})"
+                )
+                return
+            body = self.rfile.read(length)
+            if len(body) != length:
+                self.close_connection = True
+                self._error(400, f"the body ended after {len(body)} of {length} bytes")
+                return
+            try:
+                command = parse_command(body)
+                reply = self.server.viewer.session.submit(command)
+            except ProtocolError as e:
+                self._error(400, str(e))
+            except ConflictError as e:
+                self._error(409, str(e))
+            except CoreRejected as e:
+                self._error(422, str(e))
+            except TimeoutError:
+                self._error(503, "the simulation did not answer in time; try again")
+            else:
+                self._json(200, reply)
+        except (BrokenPipeError, ConnectionResetError, socket.timeout):
+            self.close_connection = True
+        except Exception as e:  # noqa: BLE001 -- one bad request must not stop the server
+            self._internal(e)
+
+    def _method_not_allowed(self) -> None:
+        self.close_connection = True
+        self._error(405, f"method {self.command} is not supported; use GET or POST")
+
+    do_PUT = do_DELETE = do_PATCH = do_OPTIONS = _method_not_allowed
+
+    def _internal(self, e: Exception) -> None:
+        import traceback
+
+        traceback.print_exc(file=sys.stderr)
+        self.close_connection = True
+        try:
+            self._error(500, f"internal error: {type(e).__name__}: {e}")
+        except OSError:
+            pass
+
+    # ------------------------------------------------------------------ event stream
+
+    def _events(self) -> None:
+        session = self.server.viewer.session
+        if not isinstance(session, LiveSession):
+            self._error(404, "no event stream: this viewer replays a recording")
+            return
+        self.close_connection = True
+        self.send_response(200)
+        self.send_header("Content-Type", "text/event-stream")
+        for k, v in _SECURITY_HEADERS.items():
+            self.send_header(k, v)
+        self.send_header("Connection", "close")
+        self.end_headers()
+        broadcaster = session.broadcaster
+        trail = session.trail
+        epoch, seen = -1, 0
+        seq, _, text = broadcaster.latest()
+        self.wfile.write(b"retry: 1000\n\n")
+        while not broadcaster.closed and not self.server.viewer.stopping:
+            epoch, end, reset, points = trail.since(epoch, seen)
+            out = []
+            if reset or points:
+                delta = {"epoch": epoch, "reset": reset, "points": points}
+                out.append(f"event: trail\ndata: {to_json(delta)}\n\n")
+                seen = end
+            out.append(f"event: state\ndata: {text}\n\n")
+            self.wfile.write("".join(out).encode())
+            self.wfile.flush()
+            while True:
+                got = broadcaster.wait(seq, KEEPALIVE_S)
+                if got is not None:
+                    seq, text = got
+                    break
+                if broadcaster.closed or self.server.viewer.stopping:
+                    return
+                self.wfile.write(b": keep-alive\n\n")
+                self.wfile.flush()
+
+
+class ViewerServer:
+    """The viewer as an object: build it, :meth:`start` it (non-blocking), read :attr:`url`,
+    :meth:`stop` it; also a context manager.
+
+    Args:
+        scenario: a :class:`braitenberg.sim.Scenario`, or a path to a scenario file
+            (``.toml``/``.json``/``.yaml``); ``None`` with no ``replay`` shows thesis figure
+            3-13 (avoid obstacle and move to goal).
+        replay: a :class:`braitenberg.sim.Recording` or a path to one saved as ``.npz``;
+            the page then plays it back with a time slider (``scenario`` may supply the world
+            if the recording has none).
+        host: address to bind; loopback only unless ``allow_remote``.
+        port: TCP port; 0 picks a free one.
+        allow_remote: bind a non-loopback address (anyone who can reach it can drive the
+            viewer; a warning is printed to stderr).
+        verbose: log every request to stderr.
+
+    Raises:
+        ValueError: a non-loopback ``host`` without ``allow_remote``, or a recording without
+            a scenario.
+        braitenberg.ScenarioError, OSError: the scenario or recording cannot be loaded, or the
+            port cannot be bound.
+    """
+
+    def __init__(
+        self,
+        scenario: Any = None,
+        replay: Any = None,
+        host: str = "127.0.0.1",
+        port: int = 0,
+        allow_remote: bool = False,
+        verbose: bool = False,
+    ) -> None:
+        if not isinstance(host, str) or not host:
+            raise ValueError(f"host must be a non-empty string (got {host!r})")
+        if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= 65535:
+            raise ValueError(f"port must be an integer in 0 .. 65535 (got {port!r})")
+        if not allow_remote and not is_loopback(host):
+            raise ValueError(
+                f"refusing to serve the viewer on {host!r}: it is not a loopback address, and "
+                "anyone who can reach it could drive the simulation; use 127.0.0.1, or pass "
+                "allow_remote=True (command line: --allow-remote) if you mean it"
+            )
+        self.allow_remote = allow_remote
+        self.verbose = verbose
+        self.stopping = False
+        self.session: LiveSession | ReplaySession = _make_session(scenario, replay)
+        family_v6 = ":" in host
+        cls = _HTTPServer6 if family_v6 else _HTTPServer
+        try:
+            self._httpd = cls((host, port), _Handler)
+        except OSError:
+            self.session.close()
+            raise
+        self._httpd.viewer = self
+        self.host = host
+        self.port = int(self._httpd.server_address[1])
+        shown = f"[{host}]" if family_v6 else host
+        self.url = f"http://{shown}:{self.port}/"
+        self.allowed_hosts = {f"{shown}:{self.port}", f"localhost:{self.port}"}
+        if is_loopback(host):
+            self.allowed_hosts |= {f"127.0.0.1:{self.port}", f"[::1]:{self.port}"}
+        if allow_remote and not is_loopback(host):
+            print(
+                f"warning: the braitenberg viewer listens on {host}:{self.port}; anyone who "
+                "can reach this address can see and drive the simulation",
+                file=sys.stderr,
+                flush=True,
+            )
+        self._thread: threading.Thread | None = None
+        self._serving = False
+        self._closed = False
+
+    @property
+    def mode(self) -> str:
+        """``"live"`` or ``"replay"``."""
+        return self.session.mode
+
+    def start(self) -> ViewerServer:
+        """Starts serving in background threads and returns ``self``."""
+        if self._thread is None and not self._closed:
+            self.session.start()
+            self._serving = True
+            self._thread = threading.Thread(
+                target=self._httpd.serve_forever,
+                kwargs={"poll_interval": 0.1},
+                name="braitenberg-viewer-http",
+                daemon=True,
+            )
+            self._thread.start()
+        return self
+
+    def serve_forever(self) -> None:
+        """Serves in the calling thread until :meth:`stop` (from another thread) or Ctrl-C."""
+        self.session.start()
+        self._serving = True
+        try:
+            self._httpd.serve_forever(poll_interval=0.1)
+        finally:
+            self._serving = False
+            self._close()
+
+    def stop(self) -> None:
+        """Stops serving, ends the event streams and the simulation thread. Idempotent."""
+        self.stopping = True
+        self.session.close()
+        if self._serving:
+            self._serving = False
+            self._httpd.shutdown()
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+            self._thread = None
+        self._close()
+
+    def _close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self.stopping = True
+            self.session.close()
+            self._httpd.server_close()
+
+    def inspect(self, fn: Any) -> Any:
+        """Live mode: runs ``fn(simulation)`` in the simulation thread and returns its result
+        (for tests and scripts; the page sees what ``fn`` changes at the next frame)."""
+        if not isinstance(self.session, LiveSession):
+            raise ValueError("inspect needs a live simulation; this viewer replays a recording")
+        return self.session.inspect(fn)
+
+    def __enter__(self) -> ViewerServer:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop()
+
+
+def _load_scenario(scenario: Any) -> Any:
+    from braitenberg import sim
+
+    if scenario is None:
+        return sim.Scenario.from_str(DEFAULT_SCENARIO_TOML, format="toml")
+    if isinstance(scenario, (str, os.PathLike)):
+        return sim.Scenario.load(os.fspath(scenario))
+    if isinstance(scenario, sim.Scenario):
+        return scenario
+    raise TypeError(
+        f"scenario must be a braitenberg.sim.Scenario or a path to a scenario file "
+        f"(got {type(scenario).__name__})"
+    )
+
+
+def _make_session(scenario: Any, replay: Any) -> LiveSession | ReplaySession:
+    from braitenberg import sim
+
+    if replay is None:
+        return LiveSession(_load_scenario(scenario))
+    if isinstance(replay, (str, os.PathLike)):
+        path = os.fspath(replay)
+        if not str(path).endswith(".npz"):
+            raise ValueError(
+                f"replay {path!r}: only .npz recordings carry everything a replay needs "
+                "(save one with Recording.save('run.npz'))"
+            )
+        rec = sim.Recording.load(path)
+    elif isinstance(replay, sim.Recording):
+        rec = replay
+    else:
+        raise TypeError(
+            f"replay must be a braitenberg.sim.Recording or a path to a .npz recording "
+            f"(got {type(replay).__name__})"
+        )
+    scn = _load_scenario(scenario) if scenario is not None else None
+    return ReplaySession(rec, scn)
+
+
+def serve(
+    scenario: Any = None,
+    replay: Any = None,
+    host: str = "127.0.0.1",
+    port: int = 0,
+    allow_remote: bool = False,
+    open_browser: bool = False,
+) -> None:
+    """Runs the viewer until Ctrl-C (the command line's ``braitenberg view``).
+
+    Prints the page's address (``http://127.0.0.1:PORT/``) as the first line on stdout and
+    flushes it; with ``open_browser`` also opens it in the default browser. Arguments as
+    :class:`ViewerServer`.
+    """
+    server = ViewerServer(
+        scenario=scenario, replay=replay, host=host, port=port, allow_remote=allow_remote
+    )
+    print(server.url, flush=True)
+    if open_browser:
+        webbrowser.open(server.url)
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server._close()
+
