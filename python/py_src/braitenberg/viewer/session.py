@@ -263,6 +263,7 @@ class LiveSession:
     def close(self) -> None:
         """Stops the simulation thread and wakes every stream reader."""
         self._quit.set()
+        self._queue.put((lambda: None, Future()))  # wake the thread if it waits for commands
         if self._thread.is_alive():
             self._thread.join(timeout=5.0)
         self.broadcaster.close()
