@@ -51,6 +51,8 @@ STATIC_FILES = {
 
 #: Seconds between keep-alive comments on an idle event stream.
 KEEPALIVE_S = 10.0
+#: Most event streams served at once (each holds a thread); more get HTTP 503.
+MAX_STREAMS = 16
 
 #: The scenario shown when none is given: thesis figure 3-13, fuzzy avoid obstacle and fuzzy
 #: move to goal round a point obstacle almost on the straight line to the goal.
@@ -275,6 +277,19 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         if not isinstance(session, LiveSession):
             self._error(404, "no event stream: this viewer replays a recording")
             return
+        viewer = self.server.viewer
+        with viewer.streams_lock:
+            if viewer.streams >= MAX_STREAMS:
+                self._error(503, f"too many open viewer tabs (at most {MAX_STREAMS}); close some")
+                return
+            viewer.streams += 1
+        try:
+            self._stream(session)
+        finally:
+            with viewer.streams_lock:
+                viewer.streams -= 1
+
+    def _stream(self, session: LiveSession) -> None:
         self.close_connection = True
         self.send_response(200)
         self.send_header("Content-Type", "text/event-stream")
@@ -282,6 +297,8 @@ class _Handler(http.server.BaseHTTPRequestHandler):
             self.send_header(k, v)
         self.send_header("Connection", "close")
         self.end_headers()
+        if self.command == "HEAD":
+            return
         broadcaster = session.broadcaster
         trail = session.trail
         epoch, seen = -1, 0
@@ -354,6 +371,8 @@ class ViewerServer:
         self.allow_remote = allow_remote
         self.verbose = verbose
         self.stopping = False
+        self.streams = 0
+        self.streams_lock = threading.Lock()
         self.session: LiveSession | ReplaySession = _make_session(scenario, replay)
         family_v6 = ":" in host
         cls = _HTTPServer6 if family_v6 else _HTTPServer

@@ -64,6 +64,20 @@ def to_json(value: Any) -> str:
     return json.dumps(finite_or_none(value), separators=(",", ":"), allow_nan=False)
 
 
+def xyh(posture: Any) -> tuple[float, float, float]:
+    """``(x, y, heading)`` of a posture given as a sequence, a mapping or an object."""
+    if isinstance(posture, dict):
+        return (
+            float(posture["x_m"]),
+            float(posture["y_m"]),
+            float(posture.get("heading_rad", 0.0)),
+        )
+    if hasattr(posture, "x_m"):
+        return float(posture.x_m), float(posture.y_m), float(posture.heading_rad)
+    x, y, h = posture
+    return float(x), float(y), float(h)
+
+
 def wrap_angle(a: float) -> float:
     """``a`` wrapped to (-pi, pi]."""
     w = math.fmod(a + math.pi, 2.0 * math.pi)
@@ -240,7 +254,7 @@ class LiveSession:
         self.events: deque[dict[str, Any]] = deque(maxlen=EVENT_HISTORY)
         self.event_count = 0
         self.trail = Trail()
-        x, y, _ = self._sim.posture
+        x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
         self.broadcaster = Broadcaster()
         self._queue: queue.Queue[tuple[Callable[[], Any], Future[Any]]] = queue.Queue()
@@ -394,7 +408,7 @@ class LiveSession:
 
     def _tick(self) -> None:
         outcome = self._sim.step(1)
-        x, y, _ = self._sim.posture
+        x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
         self._dirty = True
         if outcome != "running" or self._sim.ended is not None:
@@ -413,7 +427,7 @@ class LiveSession:
         for key, names in self._sonar_names.items():
             by_name = {s["name"]: s.get("range_m") for s in st.get(f"{key}_sonars", [])}
             sonar[key] = [by_name.get(n) for n in names]
-        x, y, h = st.get("posture", self._sim.posture)
+        x, y, h = xyh(st.get("posture", self._sim.posture))
         frame = {
             "mode": self.mode,
             "run": self.run,
@@ -448,7 +462,7 @@ class LiveSession:
         self.end = None
         self.error = None
         self.trail.cut()
-        x, y, _ = self._sim.posture
+        x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
 
     def _cmd_start(self) -> str:
@@ -516,7 +530,7 @@ class LiveSession:
             raise CoreRejected(f"set_posture: {e}") from None
         self.run = "stopped"
         self._restart()
-        return [float(v) for v in self._sim.posture]
+        return list(xyh(self._sim.posture))
 
     def _move(self, what: str, key: str, index: int, x_m: float, y_m: float) -> list[float]:
         count = len(self.world.get(key, []))
@@ -556,7 +570,7 @@ class LiveSession:
 
     def _cmd_clear_trail(self) -> str:
         self.trail.clear()
-        x, y, _ = self._sim.posture
+        x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
         return "cleared"
 
