@@ -81,7 +81,8 @@ use alloc::vec::Vec;
 use alloc::{format, vec};
 
 use super::{
-    Expr, FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, tree, validate, words,
+    Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, parse_num, tree, validate,
+    with_char_columns, words,
 };
 use crate::Hedge;
 use crate::defuzz::Defuzzifier;
@@ -94,6 +95,12 @@ use crate::system::{DEFAULT_RESOLUTION, Definition, Operators};
 use crate::variable::{InputVariable, NoRuleFired, OutOfRange, OutputVariable, Term, Universe};
 
 const F: &str = "fis";
+
+/// While parsing, columns are 1-based *byte* columns (offsets within a line add up without
+/// recounting characters); [`read_as`] turns them into character columns once, at the end.
+fn col(_line: &str, at: usize) -> usize {
+    at + 1
+}
 const EXT: &str = "braitenberg-fuzzy:";
 
 fn syn(line: usize, column: usize, construct: &str, expected: &str, found: &str) -> FormatError {
@@ -350,6 +357,10 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// As [`read`].
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     check_text(F, text)?;
+    parse(text).map_err(|e| with_char_columns(e, text))
+}
+
+fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let (secs, rule_lines) = sections(text)?;
     let sys = secs
         .iter()

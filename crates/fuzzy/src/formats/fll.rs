@@ -120,7 +120,13 @@ fn lines(text: &str) -> Result<Vec<Kv<'_>>, FormatError> {
         }
         let Some(colon) = content.find(':') else {
             let lead = content.len() - content.trim_start().len();
-            return Err(syn(ln, lead + 1, "line", "`key: value`", content.trim()));
+            return Err(syn(
+                ln,
+                col(line, lead),
+                "line",
+                "`key: value`",
+                content.trim(),
+            ));
         };
         let key = content[..colon].trim();
         let after = &content[colon + 1..];

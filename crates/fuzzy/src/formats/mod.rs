@@ -446,6 +446,16 @@ pub(crate) fn col(line: &str, at: usize) -> usize {
     line[..end].chars().count() + 1
 }
 
+/// An error whose column counts bytes of its line (1-based) with the column in characters.
+pub(crate) fn with_char_columns(mut e: FormatError, text: &str) -> FormatError {
+    if e.line > 0 && e.column > 0 {
+        if let Some(line) = text.split('\n').nth(e.line - 1) {
+            e.column = col(line, e.column - 1);
+        }
+    }
+    e
+}
+
 /// A short, printable excerpt of found text.
 pub(crate) fn excerpt(s: &str) -> String {
     let t: String = s.chars().take(40).collect();
