@@ -216,7 +216,9 @@ def _scenario_info(scenario: Any) -> dict[str, Any]:
 def _gained(behaviors: dict[str, Any]) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {}
     for name, resp in behaviors.items():
-        g = resp.get("gained", resp) if isinstance(resp, dict) else {}
+        g = resp.get("gained") if isinstance(resp, dict) else None
+        if not isinstance(g, dict):
+            g = {}  # before the first tick
         out[name] = {k: g.get(k) for k in ("speed_mps", "steer_rad", "yaw_rate_radps")}
     return out
 
@@ -457,8 +459,14 @@ class LiveSession:
 
     # ------------------------------------------------------------------ commands
 
-    def _restart(self) -> None:
-        self._sim.reset()
+    def _restart(self, what: str) -> None:
+        try:
+            self._sim.reset()
+        except Exception as e:  # the initial posture now overlaps a moved obstacle
+            raise CoreRejected(
+                f"{what}: cannot go back to the initial posture ({e}); move the obstacle away, "
+                "or pause and drag the robot to a free place"
+            ) from None
         self.end = None
         self.error = None
         self.trail.cut()
@@ -469,14 +477,16 @@ class LiveSession:
         if self.run == "running":
             return "already running"
         if self.run in ("ended", "error"):
-            self._restart()
+            self._restart("start")
         self.run = "running"
         self._reanchor()
         return "running"
 
     def _cmd_stop(self) -> str:
+        if self.run == "running":
+            self.run = "paused"  # stays so if the reset is refused
+        self._restart("stop")
         self.run = "stopped"
-        self._restart()
         return "stopped at the initial posture"
 
     def _cmd_pause(self) -> str:
@@ -528,8 +538,8 @@ class LiveSession:
             self._sim.set_posture(x_m, y_m, h)
         except Exception as e:  # the core's refusal (in collision, ...), with its message
             raise CoreRejected(f"set_posture: {e}") from None
+        self._restart("set_posture")
         self.run = "stopped"
-        self._restart()
         return list(xyh(self._sim.posture))
 
     def _move(self, what: str, key: str, index: int, x_m: float, y_m: float) -> list[float]:

@@ -8,7 +8,7 @@
   const COLORS = ["#2f6fdf", "#d9480f", "#2b8a3e", "#ae3ec9", "#e67700", "#0c8599", "#c2255c", "#5c940d"];
   const HISTORY_S = 30;          // live plots show the last 30 s of simulated time
   const HISTORY_MAX = 3000;      // samples kept per series
-  const HANDLE_GAP_M = 0.35;     // heading handle distance beyond the footprint
+  const HANDLE_GAP_PX = 22;      // heading handle distance beyond the footprint
 
   const S = {
     info: null,        // /api/info
@@ -29,6 +29,7 @@
     playing: false,
     drag: null,        // {kind: "robot"|"rotate"|"goal"|"obstacle", index, preview}
     commandsSent: 0,
+    zoom: { factor: 1, pan: [0, 0] },
   };
   window.viewerState = S;
 
@@ -51,13 +52,23 @@
     const margin = 0.5;
     const bw = b[2] - b[0] + 2 * margin;
     const bh = b[3] - b[1] + 2 * margin;
-    const scale = Math.min(w / bw, h / bh);
+    const base = Math.min(w / bw, h / bh);
+    const z = S.zoom.factor, pan = S.zoom.pan;
     view = {
-      scale,
-      ox: (w - scale * (b[2] - b[0])) / 2 - scale * b[0],
-      oy: (h + scale * (b[3] - b[1])) / 2 + scale * b[1],
+      scale: z * base,
+      ox: pan[0] + z * ((w - base * (b[2] - b[0])) / 2 - base * b[0]),
+      oy: pan[1] + z * ((h + base * (b[3] - b[1])) / 2 + base * b[1]),
       w, h, dpr,
     };
+  }
+
+  // Mouse wheel zooms about the pointer; dragging empty space pans; double-click resets.
+  function zoomAt(cx, cy, f) {
+    const z = Math.min(40, Math.max(0.5, S.zoom.factor * f));
+    const g = z / S.zoom.factor;
+    S.zoom.pan = [cx - (cx - S.zoom.pan[0]) * g, cy - (cy - S.zoom.pan[1]) * g];
+    S.zoom.factor = z;
+    requestDraw();
   }
 
   function bounds() {
@@ -82,7 +93,7 @@
   }
 
   function robotRadius() { return S.info ? S.info.robot.radius_m : 0.35; }
-  function handlePoint(p) { return body(p, robotRadius() + HANDLE_GAP_M, 0); }
+  function handlePoint(p) { return body(p, robotRadius() + HANDLE_GAP_PX / view.scale, 0); }
   function editable() { return S.mode === "live" && S.frame && S.frame.run !== "running"; }
 
   function draw() {
@@ -681,10 +692,19 @@
   }
 
   canvas.addEventListener("pointerdown", (ev) => {
-    if (S.mode !== "live" || !S.frame || ev.button !== 0) return;
+    if (!S.frame || ev.button !== 0) return;
+    if (S.mode !== "live") {
+      S.drag = { kind: "pan", start: [ev.clientX, ev.clientY], pan: S.zoom.pan.slice(), moved: false };
+      canvas.setPointerCapture(ev.pointerId);
+      return;
+    }
     const w = eventWorld(ev);
     const hit = hitTest(w);
-    if (!hit) return;
+    if (!hit) {
+      S.drag = { kind: "pan", start: [ev.clientX, ev.clientY], pan: S.zoom.pan.slice(), moved: false };
+      canvas.setPointerCapture(ev.pointerId);
+      return;
+    }
     if ((hit.kind === "robot" || hit.kind === "rotate") && !editable()) {
       showMessage("stop (or pause) the simulation to move the robot to a new initial posture");
       return;
@@ -705,6 +725,11 @@
   canvas.addEventListener("pointermove", (ev) => {
     const d = S.drag;
     if (!d) return;
+    if (d.kind === "pan") {
+      S.zoom.pan = [d.pan[0] + ev.clientX - d.start[0], d.pan[1] + ev.clientY - d.start[1]];
+      requestDraw();
+      return;
+    }
     const w = eventWorld(ev);
     const dx = w[0] - d.grab[0], dy = w[1] - d.grab[1];
     if (Math.hypot(dx, dy) * view.scale >= 2) d.moved = true;
@@ -723,6 +748,11 @@
     const d = S.drag;
     if (!d) return;
     try { canvas.releasePointerCapture(ev.pointerId); } catch (e) { /* already released */ }
+    if (d.kind === "pan") {
+      S.drag = null;
+      requestDraw();
+      return;
+    }
     if (!cancelled && d.moved) {
       const q = d.preview;
       if (d.kind === "robot" || d.kind === "rotate") {
@@ -737,6 +767,12 @@
     S.drag = null;
     requestDraw();
   }
+  canvas.addEventListener("wheel", (ev) => {
+    const r = canvas.getBoundingClientRect();
+    zoomAt(ev.clientX - r.left, ev.clientY - r.top, Math.exp(-ev.deltaY * 0.0015));
+    ev.preventDefault();
+  }, { passive: false });
+  canvas.addEventListener("dblclick", () => { S.zoom = { factor: 1, pan: [0, 0] }; requestDraw(); });
   canvas.addEventListener("pointerup", (ev) => endDrag(ev, false));
   canvas.addEventListener("pointercancel", (ev) => endDrag(ev, true));
 
