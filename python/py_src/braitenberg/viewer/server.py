@@ -185,7 +185,7 @@ class _Handler(http.server.BaseHTTPRequestHandler):
             elif path == "/api/info":
                 self._json(200, session.info())
             elif path == "/api/world":
-                self._json(200, session.info()["world"])
+                self._json(200, session.world_geometry())
             elif path == "/api/state":
                 self._json(200, session.status())
             elif path == "/api/recording":

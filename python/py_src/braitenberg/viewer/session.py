@@ -56,7 +56,11 @@ def finite_or_none(value: Any) -> Any:
         return [finite_or_none(v) for v in value]
     if hasattr(value, "tolist"):  # numpy scalars and arrays
         return finite_or_none(value.tolist())
-    return value
+    if value is None or isinstance(value, (bool, int, str)):
+        return value
+    if hasattr(value, "x_m") and hasattr(value, "y_m"):  # a Posture
+        return finite_or_none(list(xyh(value)))
+    return str(value)
 
 
 def to_json(value: Any) -> str:
@@ -253,6 +257,7 @@ class LiveSession:
             "obstacle": [s["name"] for s in scenario.sensor_layout().get("obstacle", [])],
             "wall": [s["name"] for s in scenario.sensor_layout().get("wall", [])],
         }
+        self._info = _scenario_info(scenario)
         self.events: deque[dict[str, Any]] = deque(maxlen=EVENT_HISTORY)
         self.event_count = 0
         self.trail = Trail()
@@ -286,7 +291,7 @@ class LiveSession:
 
     def info(self) -> dict[str, Any]:
         """What the page needs once: scenario, robot drawing, sensors, world, names, limits."""
-        info = _scenario_info(self.scenario)
+        info = dict(self._info)
         info.update(
             mode=self.mode,
             behaviors=self.behaviors,
@@ -296,6 +301,10 @@ class LiveSession:
             world_version=self.world_version,
         )
         return info
+
+    def world_geometry(self) -> dict[str, Any]:
+        """The current world (obstacles and goals where they were dragged)."""
+        return self.world
 
     def submit(self, command: Command) -> dict[str, Any]:
         """Runs ``command`` in the simulation thread and returns the reply body.
@@ -444,6 +453,7 @@ class LiveSession:
             "wheel_speeds_radps": list(st.get("wheel_speeds_radps", [0.0] * 4)),
             "sonar": sonar,
             "goal_index": st.get("goal_index"),
+            "goal": st.get("goal"),
             "gains": dict(st.get("gains", {})),
             "emotions": dict(st.get("emotions", {})),
             "behaviors": _gained(st.get("behaviors", {})),
@@ -614,6 +624,8 @@ class ReplaySession:
         self.scenario = scn
         self.broadcaster = Broadcaster()
         self._data: str | None = None
+        self._world = scn.world_geometry()
+        self._info = _scenario_info(scn)
 
     def start(self) -> None:
         """Nothing to start: a replay runs in the page."""
@@ -625,19 +637,23 @@ class ReplaySession:
     def info(self) -> dict[str, Any]:
         """What the page needs once: scenario, robot drawing, sensors, world, names."""
         rec = self.recording
-        info = _scenario_info(self.scenario)
+        info = dict(self._info)
         info.update(
             mode=self.mode,
             behaviors=list(rec.behavior_names),
             emotions=list(rec.emotion_names),
             speeds=[],
-            world=self.scenario.world_geometry(),
+            world=self._world,
             world_version=0,
             rows=len(rec),
             end=rec.end,
             summary=finite_or_none(rec.summary),
         )
         return info
+
+    def world_geometry(self) -> dict[str, Any]:
+        """The world of the recorded scenario."""
+        return self._world
 
     def data_json(self) -> str:
         """The recorded signals the page draws, column by column, as JSON (built once)."""

@@ -109,6 +109,7 @@
     const px = 1 / view.scale;   // one CSS pixel in metres
     drawGrid(px);
     drawWorld(px);
+    drawCurrentGoal(px);
     if (S.showTrails) drawTrail(px);
     const p = shownPosture();
     if (p && S.frame) {
@@ -193,6 +194,17 @@
       ctx.moveTo(c[0], c[1] - 6 * px); ctx.lineTo(c[0], c[1] + 6 * px);
       ctx.stroke();
     });
+  }
+
+  function drawCurrentGoal(px) {   // where the robot is heading (a moving target too)
+    const g = S.frame && S.frame.goal;
+    if (!g || !Number.isFinite(g[0]) || !Number.isFinite(g[1])) return;
+    const r = 5 * px;
+    ctx.fillStyle = "#2b8a3e";
+    ctx.beginPath();
+    ctx.moveTo(g[0], g[1] + r); ctx.lineTo(g[0] + r, g[1]); ctx.lineTo(g[0], g[1] - r); ctx.lineTo(g[0] - r, g[1]);
+    ctx.closePath();
+    ctx.fill();
   }
 
   function drawTrail(px) {
