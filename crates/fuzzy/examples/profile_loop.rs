@@ -1,4 +1,10 @@
-//! Evaluates a system many times, for profilers: `profile_loop [N] [dense]`.
+//! Evaluates a system many times, for profilers: `profile_loop [N] [SYSTEM]`.
+//!
+//! `SYSTEM` is one of the benchmark's cases (`benches/fuzzy_engine.rs`, same inputs): `avoid`
+//! (the default; obstacle avoidance with its third sonar swept over [1, 2) m), `avoid_bench`
+//! (the bench's fixed input), `far` (all sonars clear), `goal`, `clear`, `wall`, `two`, `dense`
+//! (4 inputs, 7 terms, 2401 rules; third input swept). Instructions per evaluation: run with
+//! `N` and with `0` under callgrind and divide the difference by `N`.
 #![allow(clippy::print_stdout, clippy::unwrap_used)]
 use braitenberg_fuzzy::{FuzzySystem, MembershipFunction as Mf, Scratch, SystemBuilder, thesis};
 
@@ -46,24 +52,40 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
-    let is_dense = std::env::args().nth(2).is_some_and(|s| s == "dense");
-    let far = std::env::args().nth(2).is_some_and(|s| s == "far");
-    let system = if is_dense {
-        dense()
-    } else {
-        thesis::obstacle_avoidance::<f64>().unwrap()
+    let which = std::env::args().nth(2).unwrap_or_else(|| "avoid".into());
+    let system = match which.as_str() {
+        "dense" => dense(),
+        "goal" => thesis::move_to_goal::<f64>().unwrap(),
+        "clear" => thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
+        "wall" => thesis::wall_following::<f64>().unwrap(),
+        "two" => thesis::two_sensor_example::<f64>().unwrap(),
+        "avoid" | "avoid_bench" | "far" => thesis::obstacle_avoidance::<f64>().unwrap(),
+        other => panic!("unknown system {other:?}"),
     };
     let mut scratch = Scratch::new(&system);
-    let mut out = [0.0];
+    let mut out = vec![0.0; system.outputs().len()];
     let mut acc = 0.0;
     for i in 0..n {
         let x = 1.0 + (i % 100) as f64 * 0.01;
-        let inputs: &[f64] = if is_dense {
-            &[0.1, -0.45, x - 1.7, 0.8]
-        } else if far {
-            &[10.0, 10.0, 9.0 + x * 0.1, 10.0, 10.0, 10.0]
-        } else {
-            &[6.0, 2.0, x, 4.5, 9.0, 10.0]
+        let swept: [f64; 6];
+        let inputs: &[f64] = match which.as_str() {
+            "dense" => {
+                swept = [0.1, -0.45, x - 1.7, 0.8, 0.0, 0.0];
+                &swept[..4]
+            }
+            "far" => {
+                swept = [10.0, 10.0, 9.0 + x * 0.1, 10.0, 10.0, 10.0];
+                &swept
+            }
+            "avoid" => {
+                swept = [6.0, 2.0, x, 4.5, 9.0, 10.0];
+                &swept
+            }
+            "avoid_bench" => &[6.0, 2.0, 1.6, 4.5, 9.0, 10.0],
+            "goal" => &[3.0, 0.2],
+            "clear" => &[3.0, 0.7],
+            "wall" => &[2.4, 1.3, 2.6],
+            _ => &[8.0, 20.0],
         };
         system
             .evaluate(core::hint::black_box(inputs), &mut scratch, &mut out)

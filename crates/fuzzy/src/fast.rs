@@ -3,9 +3,16 @@
 //! bisector. Same mathematics as the general sweep in `defuzz.rs` (cut at every vertex and
 //! clipping point, upper envelope of straight pieces per cut, closed-form area and moment), but
 //! monomorphised end to end with the accumulation inlined.
+//!
+//! Two forms: [`Tables`], built with the system, cut each output universe at every term vertex
+//! once, so an evaluation only splits the cuts where a term meets its level (no sorting); the
+//! event sweep [`try_exact`] sorts the implied vertices per evaluation and serves what the
+//! tables do not (hedged consequents, more vertices than they hold).
 
 use crate::Real;
-use crate::defuzz::{Aggregate, Defuzzifier, line_area, line_moment_x6, split_line_at_area};
+use crate::defuzz::{
+    Aggregate, Defuzzifier, Implied, line_area, line_moment_x6, split_line_at_area,
+};
 use crate::membership::{MembershipFunction, Polyline};
 use crate::operators::{Hedge, SNorm, TNorm};
 
@@ -355,5 +362,677 @@ pub(crate) fn envelope<T: Real, V: FnMut(T, T, T, T) -> bool>(
             }
             None => return true,
         }
+    }
+}
+
+// ---- precomputed cuts ---------------------------------------------------------------------
+
+/// The most cuts (stretches between neighbouring term vertices) of all tabled outputs.
+const TABLE_CUTS: usize = 32;
+
+/// The most (cut, term) pairs of all tabled outputs.
+const TABLE_ENTRIES: usize = 64;
+
+/// The most outputs tabled.
+const TABLE_OUTPUTS: usize = 4;
+
+/// The most terms on one cut.
+const CUT_TERMS: usize = 6;
+
+/// One output universe cut at every vertex of every term, built once with the system.
+///
+/// On each cut every term is one straight piece; the table keeps, per cut, the pieces of the
+/// terms that are not zero there. At evaluation the implied sets (each term clipped or scaled
+/// by its level) are then straight pieces too once a cut is split at the clipping points, so
+/// the upper envelope needs no sorting and no vertex list.
+#[derive(Clone, PartialEq)]
+pub(crate) struct Tables<T> {
+    /// Per output: the cuts `start..end` (`start == end`: not tabled).
+    outputs: [(u8, u8); TABLE_OUTPUTS],
+    /// Per cut: its ends.
+    cuts: [(T, T); TABLE_CUTS],
+    /// Per cut: its entries are `first[c]..first[c + 1]`.
+    first: [u8; TABLE_CUTS + 1],
+    /// Per entry: the term's values at the cut's ends and its slope.
+    lines: [(T, T, T); TABLE_ENTRIES],
+    /// Per entry: the term.
+    terms: [u8; TABLE_ENTRIES],
+}
+
+/// [`Tables`] on the heap where there is one (they take a few KiB), inline otherwise.
+#[cfg(feature = "alloc")]
+pub(crate) type Boxed<T> = alloc::boxed::Box<Tables<T>>;
+
+/// [`Tables`] on the heap where there is one (they take a few KiB), inline otherwise.
+#[cfg(not(feature = "alloc"))]
+pub(crate) type Boxed<T> = Tables<T>;
+
+impl<T> core::fmt::Debug for Tables<T> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Tables")
+            .field("outputs", &self.outputs)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The values at `xa` (from the right) and `xb` (from the left) of the piece of `pl` over the
+/// open interval `(xa, xb)`, which holds no vertex; exact at vertices.
+fn piece_ends<T: Real>(pl: &Polyline<'_, T>, xa: T, xb: T) -> (T, T) {
+    let pts = pl.points();
+    match (pts.first(), pts.last()) {
+        (Some(&(x0, _)), _) if xb <= x0 => return (pl.left, pl.left),
+        (_, Some(&(x1, _))) if xa >= x1 => return (pl.right, pl.right),
+        (None, _) | (_, None) => return (pl.left, pl.left),
+        _ => {}
+    }
+    for w in pts.windows(2) {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        if x0 <= xa && xb <= x1 && x0 < x1 {
+            let at = |x: T| {
+                if x == x0 {
+                    y0
+                } else if x == x1 {
+                    y1
+                } else {
+                    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+                }
+            };
+            return (at(xa), at(xb));
+        }
+    }
+    (T::ZERO, T::ZERO)
+}
+
+impl<T: Real> Tables<T> {
+    /// [`Tables::new`], boxed where there is a heap.
+    pub(crate) fn boxed(def: &crate::system::Definition<'_, T>, per_term: bool) -> Boxed<T> {
+        #[cfg(feature = "alloc")]
+        return alloc::boxed::Box::new(Self::new(def, per_term));
+        #[cfg(not(feature = "alloc"))]
+        return Self::new(def, per_term);
+    }
+
+    /// Tables for every output they serve: centroid or bisector, every term piecewise linear
+    /// and not a singleton, and (from `per_term`) maximum aggregation and no consequent hedges.
+    pub(crate) fn new(def: &crate::system::Definition<'_, T>, per_term: bool) -> Self {
+        let mut t = Self {
+            outputs: [(0, 0); TABLE_OUTPUTS],
+            cuts: [(T::ZERO, T::ZERO); TABLE_CUTS],
+            first: [0; TABLE_CUTS + 1],
+            lines: [(T::ZERO, T::ZERO, T::ZERO); TABLE_ENTRIES],
+            terms: [0; TABLE_ENTRIES],
+        };
+        if !per_term
+            || !matches!(
+                def.operators.implication,
+                TNorm::Minimum | TNorm::AlgebraicProduct
+            )
+        {
+            return t;
+        }
+        let (mut nc, mut ne) = (0usize, 0usize);
+        for (o, var) in def.outputs.iter().enumerate().take(TABLE_OUTPUTS) {
+            if !matches!(
+                var.defuzzifier,
+                Defuzzifier::Centroid | Defuzzifier::Bisector
+            ) || var.terms.iter().any(|term| {
+                matches!(term.membership, MembershipFunction::Singleton { .. })
+                    || term.membership.polyline().is_none()
+            }) {
+                continue;
+            }
+            let (lo, hi) = (var.universe.min, var.universe.max);
+            // Every vertex inside the universe, and its ends, sorted and without repeats.
+            let mut xs = [T::ZERO; TABLE_CUTS + 1];
+            xs[0] = lo;
+            xs[1] = hi;
+            let mut n = 2usize;
+            let mut fits = true;
+            for term in var.terms.iter() {
+                let Some(pl) = term.membership.polyline() else {
+                    continue;
+                };
+                for &(x, _) in pl.points() {
+                    if x > lo && x < hi && !xs[..n].contains(&x) {
+                        if n == xs.len() {
+                            fits = false;
+                            break;
+                        }
+                        xs[n] = x;
+                        n += 1;
+                    }
+                }
+            }
+            if !fits || nc + n - 1 > TABLE_CUTS {
+                continue;
+            }
+            let xs = &mut xs[..n];
+            for i in 1..n {
+                let mut j = i;
+                while j > 0 && xs[j - 1] > xs[j] {
+                    xs.swap(j - 1, j);
+                    j -= 1;
+                }
+            }
+            let (c0, e0) = (nc, ne);
+            for w in xs.windows(2) {
+                let (xa, xb) = (w[0], w[1]);
+                let start = ne;
+                for (ti, term) in var.terms.iter().enumerate() {
+                    let Some(pl) = term.membership.polyline() else {
+                        continue;
+                    };
+                    let (ya, yb) = piece_ends(&pl, xa, xb);
+                    if ya <= T::ZERO && yb <= T::ZERO {
+                        continue;
+                    }
+                    if ne == TABLE_ENTRIES || ne - start == CUT_TERMS {
+                        fits = false;
+                        break;
+                    }
+                    t.lines[ne] = (ya, yb, (yb - ya) / (xb - xa));
+                    t.terms[ne] = ti as u8;
+                    ne += 1;
+                }
+                if !fits {
+                    break;
+                }
+                t.cuts[nc] = (xa, xb);
+                t.first[nc] = start as u8;
+                nc += 1;
+                t.first[nc] = ne as u8;
+            }
+            if fits {
+                t.outputs[o] = (c0 as u8, nc as u8);
+            } else {
+                nc = c0;
+                ne = e0;
+                t.first[nc] = ne as u8;
+            }
+        }
+        t
+    }
+
+    /// The centroid or bisector of output `o` from the levels of its terms (`slots[t]` holds
+    /// term `t`'s), `None` if `o` is not tabled; the inner `None` is an empty set.
+    #[allow(clippy::option_option)]
+    #[inline]
+    pub(crate) fn defuzzify(
+        &self,
+        o: usize,
+        slots: &[Implied<T>],
+        method: Defuzzifier,
+        product: bool,
+        lo: T,
+        hi: T,
+    ) -> Option<Option<T>> {
+        let &(start, end) = self.outputs.get(o)?;
+        if start == end {
+            return None;
+        }
+        let range = start as usize..end as usize;
+        let mut area = T::ZERO;
+        let mut moment = T::ZERO;
+        self.walk(range.clone(), slots, product, &mut |x0, y0, x1, y1| {
+            area += line_area(x0, y0, x1, y1);
+            moment += line_moment_x6(x0, y0, x1, y1);
+            true
+        });
+        if area <= T::ZERO {
+            return Some(None);
+        }
+        if method == Defuzzifier::Centroid {
+            let c = moment / (T::from_f64(6.0) * area);
+            return Some(Some(c.clamp_to(lo, hi)));
+        }
+        let half = area * T::HALF;
+        let mut cum = T::ZERO;
+        let mut at = hi;
+        self.walk(range, slots, product, &mut |x0, y0, x1, y1| {
+            let pa = line_area(x0, y0, x1, y1);
+            if pa > T::ZERO && cum + pa >= half {
+                at = split_line_at_area(x0, y0, x1, y1, half - cum);
+                return false;
+            }
+            cum += pa;
+            true
+        });
+        Some(Some(at))
+    }
+
+    /// Visits the straight pieces of the aggregated set over the cuts `range`, left to right,
+    /// until `visit` returns `false`.
+    #[inline]
+    fn walk<V: FnMut(T, T, T, T) -> bool>(
+        &self,
+        range: core::ops::Range<usize>,
+        slots: &[Implied<T>],
+        product: bool,
+        visit: &mut V,
+    ) {
+        let (Some(cuts), Some(firsts)) = (
+            self.cuts.get(range.clone()),
+            self.first.get(range.start..=range.end),
+        ) else {
+            return;
+        };
+        let zero = (T::ZERO, T::ZERO, T::ZERO, T::ZERO);
+        for (&(xa, xb), w) in cuts.iter().zip(firsts.windows(2)) {
+            let entries = w[0] as usize..w[1] as usize;
+            let (Some(lines), Some(terms)) =
+                (self.lines.get(entries.clone()), self.terms.get(entries))
+            else {
+                return;
+            };
+            // The first two terms that are on here: (value at xa, at xb, slope, level).
+            let (mut a, mut b) = (zero, zero);
+            let mut m = 0usize;
+            for (&(ya, yb, k), &term) in lines.iter().zip(terms) {
+                let h = slots.get(term as usize).map_or(T::ZERO, |s| s.level);
+                if h > T::ZERO {
+                    if m == 0 {
+                        a = (ya, yb, k, h);
+                    } else {
+                        b = (ya, yb, k, h);
+                    }
+                    m += 1;
+                }
+            }
+            let go = match (m, product) {
+                (0, _) => true,
+                (1, true) => visit(xa, a.3 * a.0, xb, a.3 * a.1),
+                (2, true) => envelope(
+                    xa,
+                    xb,
+                    &[(a.3 * a.0, a.3 * a.1), (b.3 * b.0, b.3 * b.1)],
+                    visit,
+                ),
+                (1, false) => one_clipped(xa, xb, a, visit),
+                (2, false) => two_clipped(xa, xb, a, b, visit),
+                _ => many(xa, xb, lines, terms, slots, product, visit),
+            };
+            if !go {
+                return;
+            }
+        }
+    }
+}
+
+/// Where the piece `(ya, yb, k)` over `[xa, xb]` meets its level `h` strictly inside.
+#[inline]
+fn kink<T: Real>(xa: T, xb: T, (ya, yb, k, h): (T, T, T, T)) -> Option<T> {
+    if (ya < h && yb > h) || (ya > h && yb < h) {
+        Some((xa + (h - ya) / k).clamp_to(xa, xb))
+    } else {
+        None
+    }
+}
+
+/// The clipped piece `min(h, ya + k (x - xa))` at `x` inside the cut.
+#[inline]
+fn clipped_at<T: Real>(xa: T, (ya, _, k, h): (T, T, T, T), x: T) -> T {
+    (ya + k * (x - xa)).min(h)
+}
+
+/// One piece clipped at its level: at most one kink.
+#[inline]
+fn one_clipped<T: Real, V: FnMut(T, T, T, T) -> bool>(
+    xa: T,
+    xb: T,
+    (ya, yb, k, h): (T, T, T, T),
+    visit: &mut V,
+) -> bool {
+    match kink(xa, xb, (ya, yb, k, h)) {
+        None => visit(xa, ya.min(h), xb, yb.min(h)),
+        Some(xc) if ya < h => visit(xa, ya, xc, h) && visit(xc, h, xb, h),
+        Some(xc) => visit(xa, h, xc, h) && visit(xc, h, xb, yb),
+    }
+}
+
+/// Two pieces clipped at their levels (neighbouring terms overlap: the common case): split
+/// at the kinks, then the larger of two straight pieces on each part.
+#[inline]
+fn two_clipped<T: Real, V: FnMut(T, T, T, T) -> bool>(
+    xa: T,
+    xb: T,
+    a: (T, T, T, T),
+    b: (T, T, T, T),
+    visit: &mut V,
+) -> bool {
+    let (a0, a1) = (a.0.min(a.3), a.1.min(a.3));
+    let (b0, b1) = (b.0.min(b.3), b.1.min(b.3));
+    match (kink(xa, xb, a), kink(xa, xb, b)) {
+        (None, None) => envelope(xa, xb, &[(a0, a1), (b0, b1)], visit),
+        (Some(x), None) => {
+            let bx = clipped_at(xa, b, x);
+            envelope(xa, x, &[(a0, a.3), (b0, bx)], visit)
+                && envelope(x, xb, &[(a.3, a1), (bx, b1)], visit)
+        }
+        (None, Some(x)) => {
+            let ax = clipped_at(xa, a, x);
+            envelope(xa, x, &[(a0, ax), (b0, b.3)], visit)
+                && envelope(x, xb, &[(ax, a1), (b.3, b1)], visit)
+        }
+        (Some(x), Some(y)) => {
+            let (ay, bx) = (clipped_at(xa, a, y), clipped_at(xa, b, x));
+            if x <= y {
+                envelope(xa, x, &[(a0, a.3), (b0, bx)], visit)
+                    && envelope(x, y, &[(a.3, ay), (bx, b.3)], visit)
+                    && envelope(y, xb, &[(ay, a1), (b.3, b1)], visit)
+            } else {
+                envelope(xa, y, &[(a0, ay), (b0, b.3)], visit)
+                    && envelope(y, x, &[(ay, a.3), (b.3, bx)], visit)
+                    && envelope(x, xb, &[(a.3, a1), (bx, b1)], visit)
+            }
+        }
+    }
+}
+
+/// Any number of clipped or scaled pieces on one cut.
+#[inline(never)]
+fn many<T: Real, V: FnMut(T, T, T, T) -> bool>(
+    xa: T,
+    xb: T,
+    lines: &[(T, T, T)],
+    terms: &[u8],
+    slots: &[Implied<T>],
+    product: bool,
+    visit: &mut V,
+) -> bool {
+    let mut on = [(T::ZERO, T::ZERO, T::ZERO, T::ZERO); CUT_TERMS];
+    let mut m = 0usize;
+    for (&(ya, yb, k), &term) in lines.iter().zip(terms) {
+        let h = slots.get(term as usize).map_or(T::ZERO, |s| s.level);
+        if h > T::ZERO && m < CUT_TERMS {
+            on[m] = (ya, yb, k, h);
+            m += 1;
+        }
+    }
+    let on = &on[..m];
+    let mut ls = [(T::ZERO, T::ZERO); CUT_TERMS];
+    if product {
+        for (l, &(ya, yb, _, h)) in ls.iter_mut().zip(on) {
+            *l = (h * ya, h * yb);
+        }
+        return envelope(xa, xb, &ls[..m], visit);
+    }
+    // Split the cut where a piece meets its level; between splits every clipped piece is
+    // straight.
+    let mut ps = [xb; CUT_TERMS + 2];
+    ps[0] = xa;
+    let mut np = 1usize;
+    for &e in on {
+        if let Some(xc) = kink(xa, xb, e) {
+            let mut j = np;
+            while j > 1 && ps[j - 1] > xc {
+                ps[j] = ps[j - 1];
+                j -= 1;
+            }
+            ps[j] = xc;
+            np += 1;
+        }
+    }
+    ps[np] = xb;
+    for (l, e) in ls.iter_mut().zip(on) {
+        l.1 = e.0.min(e.3);
+    }
+    for j in 0..np {
+        let (p, q) = (ps[j], ps[j + 1]);
+        for (l, &e) in ls.iter_mut().zip(on) {
+            let y = if j + 1 == np {
+                e.1.min(e.3)
+            } else {
+                clipped_at(xa, e, q)
+            };
+            *l = (l.1, y);
+        }
+        if q > p && !envelope(p, q, &ls[..m], visit) {
+            return false;
+        }
+    }
+    true
+}
+
+#[cfg(all(test, feature = "alloc"))]
+mod tests {
+    use super::{Tables, try_exact};
+    use crate::defuzz::{Aggregate, Defuzzifier, Implied};
+    use crate::membership::MembershipFunction as Mf;
+    use crate::operators::{SNorm, TNorm};
+    use crate::seq::{Seq, Text};
+    use crate::system::{Definition, Operators};
+    use crate::variable::{NoRuleFired, OutputVariable, Term, Universe};
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    /// xorshift64*: reproducible without a dependency.
+    struct Rng(u64);
+    impl Rng {
+        fn unit(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.unit() * n as f64) as usize % n
+        }
+    }
+
+    fn shape(r: &mut Rng) -> Mf<'static, f64> {
+        let a = r.range(-3.0, 11.0);
+        let (w1, w2, w3) = (r.range(0.0, 4.0), r.range(0.0, 4.0), r.range(0.1, 4.0));
+        match r.below(7) {
+            0 => Mf::Triangle {
+                left: a,
+                peak: a + w1,
+                right: a + w1 + w3,
+            },
+            1 => Mf::Trapezoid {
+                a,
+                b: a + w1,
+                c: a + w1 + w2,
+                d: a + w1 + w2 + w3,
+            },
+            2 => Mf::Trapezoid {
+                a: f64::NEG_INFINITY,
+                b: f64::NEG_INFINITY,
+                c: a,
+                d: a + w3,
+            },
+            3 => Mf::Trapezoid {
+                a,
+                b: a + w3,
+                c: f64::INFINITY,
+                d: f64::INFINITY,
+            },
+            4 => {
+                if r.unit() < 0.5 {
+                    Mf::Ramp {
+                        start: a,
+                        end: a + w3,
+                    }
+                } else {
+                    Mf::Ramp {
+                        start: a + w3,
+                        end: a,
+                    }
+                }
+            }
+            5 => Mf::Rectangle {
+                start: a,
+                end: a + w3,
+            },
+            _ => {
+                let mut x = a;
+                let pts: Vec<(f64, f64)> = (0..2 + r.below(4))
+                    .map(|_| {
+                        x += r.range(0.0, 2.0);
+                        (x, if r.unit() < 0.2 { 1.0 } else { r.unit() })
+                    })
+                    .collect();
+                Mf::PiecewiseLinear {
+                    points: Seq::Owned(pts),
+                }
+            }
+        }
+    }
+
+    /// The precomputed cuts give what the event sweep gives, for random shapes and levels:
+    /// both are exact, so they agree to rounding.
+    #[test]
+    fn tables_agree_with_the_event_sweep() {
+        let mut r = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut checked = 0;
+        for case in 0..3000 {
+            let n = 1 + r.below(6);
+            let terms: Vec<Term<'static, f64>> = (0..n)
+                .map(|i| Term {
+                    name: Text::Owned(alloc::format!("t{i}")),
+                    membership: shape(&mut r),
+                })
+                .collect();
+            let product = case % 3 == 0;
+            let method = if case % 2 == 0 {
+                Defuzzifier::Centroid
+            } else {
+                Defuzzifier::Bisector
+            };
+            let def = Definition {
+                name: Text::Borrowed("t"),
+                inputs: Seq::Borrowed(&[]),
+                outputs: Seq::Owned(vec![OutputVariable {
+                    name: Text::Borrowed("u"),
+                    universe: Universe::new(0.0, 10.0),
+                    terms: Seq::Owned(terms),
+                    defuzzifier: method,
+                    no_rule_fired: NoRuleFired::Error,
+                    clamp_to_universe: false,
+                }]),
+                rules: Seq::Borrowed(&[]),
+                operators: Operators {
+                    implication: if product {
+                        TNorm::AlgebraicProduct
+                    } else {
+                        TNorm::Minimum
+                    },
+                    ..Operators::MAMDANI
+                },
+                resolution: 1000,
+            };
+            let tables = Tables::new(&def, true);
+            let slots: Vec<Implied<f64>> = (0..n)
+                .map(|t| Implied {
+                    level: match r.below(4) {
+                        0 => 0.0,
+                        1 => 1.0,
+                        _ => r.range(0.0, 1.0),
+                    },
+                    term: t as u8,
+                    consequent: 0,
+                    rule: u32::MAX,
+                })
+                .collect();
+            let agg = Aggregate {
+                output: &def.outputs[0],
+                rules: &[],
+                implied: &slots,
+                implication: def.operators.implication,
+                aggregation: SNorm::Maximum,
+            };
+            let mut verts = vec![(0.0, 0.0); 256];
+            let fast = tables.defuzzify(0, &slots, method, product, 0.0, 10.0);
+            let sweep = try_exact(&agg, method, &mut verts);
+            // Past their capacities either path declines.
+            let (Some(fast), Some(sweep)) = (fast, sweep) else {
+                continue;
+            };
+            match (fast, sweep) {
+                (Some(a), Some(b)) => {
+                    // A bisector where the set is ~0 is not unique.
+                    if method == Defuzzifier::Bisector && agg.degree(b) < 1e-6 {
+                        continue;
+                    }
+                    assert!(
+                        (a - b).abs() <= 1e-11,
+                        "case {case}: tables {a} vs sweep {b}, {slots:?} {:?}",
+                        def.outputs[0].terms
+                    );
+                    checked += 1;
+                }
+                (None, None) => {}
+                (a, b) => panic!("case {case}: tables {a:?} vs sweep {b:?}"),
+            }
+        }
+        assert!(checked > 2000, "only {checked} cases compared");
+    }
+
+    /// Outputs the tables cannot serve are left to the sweeps.
+    #[test]
+    fn tables_refuse_singletons_and_other_defuzzifiers() {
+        let tri = Mf::Triangle {
+            left: 0.0,
+            peak: 1.0,
+            right: 2.0,
+        };
+        let output = |m: Mf<'static, f64>, d: Defuzzifier| OutputVariable {
+            name: Text::Borrowed("u"),
+            universe: Universe::new(0.0, 2.0),
+            terms: Seq::Owned(vec![Term {
+                name: Text::Borrowed("a"),
+                membership: m,
+            }]),
+            defuzzifier: d,
+            no_rule_fired: NoRuleFired::Error,
+            clamp_to_universe: false,
+        };
+        let def = |m, d| Definition {
+            name: Text::Borrowed("t"),
+            inputs: Seq::Borrowed(&[]),
+            outputs: Seq::Owned(vec![output(m, d)]),
+            rules: Seq::Borrowed(&[]),
+            operators: Operators::MAMDANI,
+            resolution: 1000,
+        };
+        let slots = [Implied {
+            level: 0.5,
+            term: 0,
+            consequent: 0,
+            rule: u32::MAX,
+        }];
+        let served = |m, d, per_term| {
+            Tables::new(&def(m, d), per_term)
+                .defuzzify(0, &slots, d, false, 0.0, 2.0)
+                .is_some()
+        };
+        assert!(served(tri.clone(), Defuzzifier::Centroid, true));
+        assert!(!served(tri.clone(), Defuzzifier::Centroid, false));
+        assert!(!served(tri.clone(), Defuzzifier::MeanOfMaximum, true));
+        assert!(!served(
+            Mf::Singleton { value: 1.0 },
+            Defuzzifier::Centroid,
+            true
+        ));
+        assert!(!served(
+            Mf::Gaussian {
+                mean: 1.0,
+                sigma: 0.5
+            },
+            Defuzzifier::Centroid,
+            true
+        ));
+        // Triangle clipped at 0.5 over [0, 2]: centroid 1 by symmetry.
+        let c = Tables::new(&def(tri, Defuzzifier::Centroid), true).defuzzify(
+            0,
+            &slots,
+            Defuzzifier::Centroid,
+            false,
+            0.0,
+            2.0,
+        );
+        assert_eq!(c, Some(Some(1.0)));
     }
 }

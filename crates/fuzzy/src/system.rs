@@ -112,6 +112,8 @@ pub struct FuzzySystem<'a, T> {
     /// Maximum aggregation and no hedged consequent: implication reduces to one activation per
     /// output term, taken while the rules fire.
     per_term: bool,
+    /// Precomputed cuts of the outputs the table path serves.
+    tables: crate::fast::Boxed<T>,
 }
 
 #[cfg(feature = "serde")]
@@ -152,11 +154,13 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 .rules
                 .iter()
                 .all(|r| r.consequents.iter().all(|c| c.hedges.is_empty()));
+        let tables = crate::fast::Tables::boxed(&definition, per_term);
         Ok(Self {
             def: definition,
             req,
             conjunctive,
             per_term,
+            tables,
         })
     }
 
@@ -372,17 +376,34 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 } else {
                     self.imply(o, var, firing, slots)
                 };
-                let agg = Aggregate {
-                    output: var,
-                    rules: &self.def.rules,
-                    implied: &slots[..used],
-                    implication: ops.implication,
-                    aggregation: ops.aggregation,
+                let tabled = if self.per_term {
+                    self.tables.defuzzify(
+                        o,
+                        &slots[..used],
+                        var.defuzzifier,
+                        ops.implication == TNorm::AlgebraicProduct,
+                        var.universe.min,
+                        var.universe.max,
+                    )
+                } else {
+                    None
                 };
-                (
-                    agg.defuzzify(var.defuzzifier, self.def.resolution, breakpoints, b.pairs),
-                    used,
-                )
+                let value = tabled.unwrap_or_else(|| {
+                    Aggregate {
+                        output: var,
+                        rules: &self.def.rules,
+                        implied: &slots[..used],
+                        implication: ops.implication,
+                        aggregation: ops.aggregation,
+                    }
+                    .defuzzify(
+                        var.defuzzifier,
+                        self.def.resolution,
+                        breakpoints,
+                        b.pairs,
+                    )
+                });
+                (value, used)
             };
             state.implied = used as u32;
             state.fired = value.is_some();
