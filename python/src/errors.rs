@@ -15,6 +15,12 @@
 //!                                         coincident wheels), NaN/infinite or out-of-range
 //!                                         input, bad time step, or an argument the bindings
 //!                                         cannot convert (shape, type, unknown name)
+//!     └── ScenarioError(ValueError)       a scenario (or a value given to a simulation) the
+//!     │                                   simulator refuses: bad file, format, unknown field,
+//!     │                                   NaN, bad value, robot inside an object, bad index
+//!     │                                   or gain name (`field` names the value)
+//!     └── SimulationError                 a run that cannot go on (the drive refuses a
+//!                                         command, an internal buffer error)
 //! ```
 //!
 //! Every exception carries `kind` (the core error variant in `snake_case`, or
@@ -23,6 +29,7 @@
 
 use braitenberg_fuzzy::FuzzyError as CoreError;
 use braitenberg_robot::RobotError as RobotCore;
+use braitenberg_sim::SimError;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
@@ -61,6 +68,14 @@ create_exception!(
      `row` for array functions)."
 );
 
+create_exception!(
+    braitenberg,
+    SimulationError,
+    BraitenbergError,
+    "A simulation that cannot go on: the drive refused a command (`kind == \"drive\"`, \
+     `robot_kind` names the robot error) or an internal error; `kind` names the variant."
+);
+
 /// The exception classes with two bases (`FuzzyError` and `ValueError`), made once per
 /// interpreter with `type(name, bases, namespace)`: `create_exception!` takes a single base.
 struct ValueErrors {
@@ -85,6 +100,27 @@ fn robot_value_error(py: Python<'_>) -> PyResult<&Py<PyType>> {
             "A value the robot model refuses: a bad chassis or drive configuration (wheel, \
              parameter, coincident wheels), a NaN/infinite or out-of-range input, a bad time \
              step, or an argument the bindings cannot convert (wrong shape, type or name).",
+        )
+    })
+}
+
+/// `ScenarioError(BraitenbergError, ValueError)`, made once per interpreter.
+static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn scenario_error(py: Python<'_>) -> PyResult<&Py<PyType>> {
+    SCENARIO_ERROR.get_or_try_init(py, || {
+        let base = py.get_type::<BraitenbergError>();
+        let value = py.get_type::<PyValueError>();
+        new_class(
+            py,
+            "ScenarioError",
+            &PyTuple::new(py, [&base, &value])?,
+            "A scenario, or a value given to a simulation, that the simulator refuses. `kind` \
+             names the variant (`invalid_field`, `parse`, `serialize`, `io`, \
+             `unknown_format`, `no_such_object`, `start_in_collision`, `invalid_argument`) and \
+             `field` names the value (`robot.start.x_m`, `gains.avoid`, \
+             `world.obstacles[3]`; None when the problem has no field), with more attributes \
+             per kind (`reason`, `format`, `path`, `index`, `count`, `object`, ...).",
         )
     })
 }
@@ -150,6 +186,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", v.input.bind(py))?;
     m.add("RobotError", py.get_type::<RobotError>())?;
     m.add("RobotValueError", robot_value_error(py)?.bind(py))?;
+    m.add("ScenarioError", scenario_error(py)?.bind(py))?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
     Ok(())
 }
 
@@ -163,6 +201,8 @@ enum Class {
     NoRuleFired,
     Robot,
     RobotValue,
+    Scenario,
+    Simulation,
 }
 
 /// An attribute value of an exception.
@@ -170,6 +210,7 @@ enum Attr {
     Str(String),
     Int(usize),
     Float(f64),
+    None,
 }
 
 impl Attr {
@@ -178,6 +219,7 @@ impl Attr {
             Self::Str(s) => PyString::new(py, &s).into_any(),
             Self::Int(i) => i.into_pyobject(py)?.into_any(),
             Self::Float(f) => f.into_pyobject(py)?.into_any(),
+            Self::None => py.None().into_bound(py),
         })
     }
 }
@@ -496,6 +538,139 @@ impl Raise {
         }
     }
 
+    /// A bad argument of a simulator function (an unknown format name, a path that is not
+    /// text): `ScenarioError` (kind `"invalid_argument"`, `field` the argument).
+    pub(crate) fn sim_argument(field: Option<&str>, message: impl Into<String>) -> Self {
+        Self {
+            class: Class::Scenario,
+            kind: "invalid_argument",
+            message: message.into(),
+            attrs: vec![("field", field.map_or(Attr::None, s))],
+        }
+    }
+
+    /// A scenario dict that does not deserialize: `ScenarioError` (kind `"parse"`, `field` the
+    /// path of the offending value).
+    pub(crate) fn scenario_parse(field: Option<&str>, message: impl Into<String>) -> Self {
+        Self {
+            class: Class::Scenario,
+            kind: "parse",
+            message: message.into(),
+            attrs: vec![("field", field.map_or(Attr::None, s)), ("format", s("dict"))],
+        }
+    }
+
+    /// The mapping of every simulator error variant to its class and attributes.
+    pub(crate) fn sim(error: &SimError) -> Self {
+        use SimError as E;
+        let object = |o: &braitenberg_sim::ObjectId| match *o {
+            braitenberg_sim::ObjectId::Wall { index, .. } => format!("world.walls[{index}]"),
+            braitenberg_sim::ObjectId::Obstacle { index } => format!("world.obstacles[{index}]"),
+        };
+        let (class, kind, attrs) = match error {
+            E::InvalidField { field, reason } => (
+                Class::Scenario,
+                "invalid_field",
+                vec![("field", s(field)), ("reason", s(reason))],
+            ),
+            E::Parse { format, message } => (
+                Class::Scenario,
+                "parse",
+                vec![
+                    ("field", Attr::None),
+                    ("format", s(format)),
+                    ("reason", s(message)),
+                ],
+            ),
+            E::Serialize { format, message } => (
+                Class::Scenario,
+                "serialize",
+                vec![
+                    ("field", Attr::None),
+                    ("format", s(format)),
+                    ("reason", s(message)),
+                ],
+            ),
+            E::Io { path, source } => (
+                Class::Scenario,
+                "io",
+                vec![
+                    ("field", Attr::None),
+                    ("path", s(path.display())),
+                    ("reason", s(source)),
+                ],
+            ),
+            E::UnknownFormat { path } => (
+                Class::Scenario,
+                "unknown_format",
+                vec![("field", Attr::None), ("path", s(path.display()))],
+            ),
+            E::NoSuchObject { kind, index, count } => (
+                Class::Scenario,
+                "no_such_object",
+                vec![
+                    ("field", s(format_args!("world.{kind}s[{index}]"))),
+                    ("what", s(kind)),
+                    ("index", Attr::Int(*index)),
+                    ("count", Attr::Int(*count)),
+                ],
+            ),
+            E::StartInCollision {
+                x_m,
+                y_m,
+                object: o,
+                contact_x_m,
+                contact_y_m,
+            } => (
+                Class::Scenario,
+                "start_in_collision",
+                vec![
+                    ("field", s("robot.start")),
+                    ("x_m", Attr::Float(*x_m)),
+                    ("y_m", Attr::Float(*y_m)),
+                    ("object", s(object(o))),
+                    ("contact_x_m", Attr::Float(*contact_x_m)),
+                    ("contact_y_m", Attr::Float(*contact_y_m)),
+                ],
+            ),
+            E::BufferTooSmall { needed, got } => (
+                Class::Simulation,
+                "buffer_too_small",
+                vec![("needed", Attr::Int(*needed)), ("got", Attr::Int(*got))],
+            ),
+            E::Robot(r) => (
+                Class::Simulation,
+                "drive",
+                vec![("robot_kind", s(Raise::robot(r).kind))],
+            ),
+            // `SimError` is `#[non_exhaustive]`: a variant added later is a SimulationError.
+            _ => (Class::Simulation, "other", Vec::new()),
+        };
+        Self {
+            class,
+            kind,
+            message: error.to_string(),
+            attrs,
+        }
+    }
+
+    /// Adds an attribute (replacing one of the same name).
+    pub(crate) fn with_attr_int(mut self, name: &'static str, value: usize) -> Self {
+        self.attrs.retain(|(k, _)| *k != name);
+        self.attrs.push((name, Attr::Int(value)));
+        self
+    }
+
+    /// Replaces the `field` attribute (and the field at the start of the message).
+    pub(crate) fn with_field(mut self, old: &str, new: &str) -> Self {
+        if let Some(rest) = self.message.strip_prefix(old) {
+            self.message = format!("{new}{rest}");
+        }
+        self.attrs.retain(|(k, _)| *k != "field");
+        self.attrs.push(("field", s(new)));
+        self
+    }
+
     /// Adds the 0-based row of a batch evaluation (attribute `row`, message prefix).
     pub(crate) fn at_row(mut self, row: usize) -> Self {
         self.message = format!("row {row}: {}", self.message);
@@ -527,6 +702,8 @@ impl Raise {
             Class::Input => value_errors(py)?.input.bind(py).clone(),
             Class::Robot => py.get_type::<RobotError>(),
             Class::RobotValue => robot_value_error(py)?.bind(py).clone(),
+            Class::Scenario => scenario_error(py)?.bind(py).clone(),
+            Class::Simulation => py.get_type::<SimulationError>(),
         };
         let exc = class.call1((self.message,))?;
         exc.setattr("kind", self.kind)?;
@@ -560,6 +737,20 @@ pub(crate) fn description_err(py: Python<'_>, message: impl Into<String>) -> PyE
 /// `RobotError` -> `RobotError` or `RobotValueError`, by variant.
 pub(crate) fn robot_err(py: Python<'_>, error: &RobotCore) -> PyErr {
     Raise::robot(error).into_pyerr(py)
+}
+
+/// `SimError` -> `ScenarioError` or `SimulationError`, by variant.
+pub(crate) fn sim_err(py: Python<'_>, error: &SimError) -> PyErr {
+    Raise::sim(error).into_pyerr(py)
+}
+
+/// A bad argument of a simulator function -> `ScenarioError` (kind `"invalid_argument"`).
+pub(crate) fn sim_argument_err(
+    py: Python<'_>,
+    field: Option<&str>,
+    message: impl Into<String>,
+) -> PyErr {
+    Raise::sim_argument(field, message).into_pyerr(py)
 }
 
 /// A bad argument of a robot function -> `RobotValueError` (kind `"invalid_argument"`).

@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 mod errors;
 mod fuzzy;
 mod robot;
+mod sim;
 
 /// The native extension module `braitenberg._native`.
 #[pymodule]
@@ -18,5 +19,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     fuzzy::register(m)?;
     robot::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

@@ -14,7 +14,7 @@ Python conveniences, plots and the command line.
   :class:`~braitenberg.robot.DifferentialDrive`, :class:`~braitenberg.robot.CarLike`).
 """
 
-from braitenberg import fuzzy, robot
+from braitenberg import fuzzy, robot, sim
 from braitenberg._native import (
     BraitenbergError,
     DefinitionError,
@@ -24,6 +24,8 @@ from braitenberg._native import (
     ParseError,
     RobotError,
     RobotValueError,
+    ScenarioError,
+    SimulationError,
     __version__,
 )
 
@@ -36,7 +38,10 @@ __all__ = [
     "ParseError",
     "RobotError",
     "RobotValueError",
+    "ScenarioError",
+    "SimulationError",
     "__version__",
     "fuzzy",
     "robot",
+    "sim",
 ]

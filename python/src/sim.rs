@@ -1,0 +1,954 @@
+//! Bindings of `braitenberg-sim`: scenarios, runs (one, a batch on rayon's threads), and the
+//! stepwise simulation of the viewer and the gym environment.
+//!
+//! The pure-Python module `braitenberg.sim` wraps these classes: it turns the raw dicts that
+//! runs return into `Recording` objects and adds sweeps, files and pandas. Everything here is
+//! conversion (numbers, names, dicts) and error mapping; the simulator decides.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, PoisonError};
+
+use braitenberg_sim::batch;
+use braitenberg_sim::collision::FootprintSpec;
+use braitenberg_sim::recording::{EndReason, Event, Recording};
+use braitenberg_sim::robot::Posture;
+use braitenberg_sim::scenario::{RingChoice, Scenario};
+use braitenberg_sim::simulation::{Simulation, StepOutcome};
+use braitenberg_sim::sonar::{SonarReading, SonarRingSpec};
+use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
+use braitenberg_sim::SimError;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
+use pythonize::{Depythonizer, pythonize};
+
+use crate::errors::{Raise, sim_argument_err, sim_err};
+
+/// Ticks run between two checks for Ctrl-C (each check takes the GIL back briefly).
+const SIGNAL_CHECK_TICKS: u64 = 4096;
+
+fn format_arg(py: Python<'_>, format: &str) -> PyResult<WorldFormat> {
+    match format.to_ascii_lowercase().as_str() {
+        "toml" => Ok(WorldFormat::Toml),
+        "json" => Ok(WorldFormat::Json),
+        "yaml" | "yml" => Ok(WorldFormat::Yaml),
+        other => Err(sim_argument_err(
+            py,
+            Some("format"),
+            format!("unknown scenario format {other:?} (expected \"toml\", \"json\" or \"yaml\")"),
+        )),
+    }
+}
+
+fn pythonize_err(py: Python<'_>, what: &str, e: &pythonize::PythonizeError) -> PyErr {
+    sim_argument_err(py, None, format!("cannot convert {what}: {e}"))
+}
+
+fn to_py<'py, T: serde::Serialize + ?Sized>(
+    py: Python<'py>,
+    what: &str,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    pythonize(py, value).map_err(|e| pythonize_err(py, what, &e))
+}
+
+/// The path (`robot.start.x_m`, `behaviors[1].gain`) of the first NaN or infinite float in a
+/// Python object made of dicts, lists and tuples, and the value.
+fn find_non_finite(obj: &Bound<'_, PyAny>, path: &str) -> Option<(String, f64)> {
+    if let Ok(f) = obj.cast::<PyFloat>() {
+        let v = f.value();
+        return (!v.is_finite()).then(|| (path.to_string(), v));
+    }
+    if let Ok(d) = obj.cast::<PyDict>() {
+        return d.iter().find_map(|(k, v)| {
+            let key = k
+                .cast::<PyString>()
+                .map_or_else(|_| k.to_string(), ToString::to_string);
+            let p = if path.is_empty() {
+                key
+            } else {
+                format!("{path}.{key}")
+            };
+            find_non_finite(&v, &p)
+        });
+    }
+    let items: Option<Vec<Bound<'_, PyAny>>> = if let Ok(l) = obj.cast::<PyList>() {
+        Some(l.iter().collect())
+    } else if let Ok(t) = obj.cast::<PyTuple>() {
+        Some(t.iter().collect())
+    } else {
+        None
+    };
+    items?
+        .iter()
+        .enumerate()
+        .find_map(|(i, v)| find_non_finite(v, &format!("{path}[{i}]")))
+}
+
+fn refuse_non_finite(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyResult<()> {
+    match find_non_finite(obj, path) {
+        Some((p, v)) => Err(sim_err(
+            py,
+            &SimError::InvalidField {
+                field: p,
+                reason: format!("must be finite (got {v})"),
+            },
+        )),
+        None => Ok(()),
+    }
+}
+
+/// `behaviors[0].variant` -> `behaviors.0.variant` (the form of [`batch::with_param`]).
+fn dotted(path: &str) -> String {
+    path.replace('[', ".").replace(']', "")
+}
+
+fn end_name(end: EndReason) -> &'static str {
+    match end {
+        EndReason::TimeLimit => "time_limit",
+        EndReason::Collision => "collision",
+        EndReason::GoalsReached => "goals_reached",
+        EndReason::Running => "running",
+    }
+}
+
+fn ring_names(ring: &RingChoice, field: &str) -> Vec<String> {
+    ring.to_spec(field)
+        .map(|s| s.sonars.into_iter().map(|s| s.name).collect())
+        .unwrap_or_default()
+}
+
+/// A recording as the raw dict `braitenberg.sim.Recording` is made from: `names`, `columns`
+/// (float64 arrays, one per name), `events`, `summary`, `end` and the name lists.
+fn recording_dict<'py>(
+    py: Python<'py>,
+    rec: &Recording,
+    scenario: &Scenario,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("names", rec.names())?;
+    let columns = PyList::empty(py);
+    for c in rec.columns() {
+        columns.append(PyArray1::from_slice(py, c))?;
+    }
+    d.set_item("columns", columns)?;
+    summary_into(py, &d, rec)?;
+    d.set_item("behavior_names", rec.behavior_names())?;
+    d.set_item("emotion_names", rec.emotion_names())?;
+    d.set_item(
+        "obstacle_sonar_names",
+        ring_names(&scenario.sensors.obstacle, "sensors.obstacle"),
+    )?;
+    d.set_item(
+        "wall_sonar_names",
+        ring_names(&scenario.sensors.wall, "sensors.wall"),
+    )?;
+    d.set_item("dt_s", scenario.dt_s)?;
+    Ok(d)
+}
+
+fn summary_into(py: Python<'_>, d: &Bound<'_, PyDict>, rec: &Recording) -> PyResult<()> {
+    d.set_item("events", events_list(py, rec.events())?)?;
+    d.set_item("summary", to_py(py, "the run summary", &rec.summary())?)?;
+    d.set_item("end", end_name(rec.end()))?;
+    Ok(())
+}
+
+fn events_list<'py>(py: Python<'py>, events: &[Event]) -> PyResult<Bound<'py, PyAny>> {
+    to_py(py, "the events", events)
+}
+
+fn point(p: [f64; 2]) -> Vec<f64> {
+    p.to_vec()
+}
+
+/// Running bounds of a world.
+struct Bounds([f64; 4]);
+
+impl Bounds {
+    fn new() -> Self {
+        Self([
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ])
+    }
+    fn add(&mut self, p: [f64; 2], r: f64) {
+        let b = &mut self.0;
+        b[0] = b[0].min(p[0] - r);
+        b[1] = b[1].min(p[1] - r);
+        b[2] = b[2].max(p[0] + r);
+        b[3] = b[3].max(p[1] + r);
+    }
+}
+
+/// The drawing form of a world (see `Scenario.world_geometry`): walls as segments, obstacles,
+/// goals, targets at `t_s`, and bounds that also hold `robot_m` (with `robot_radius_m`).
+fn geometry<'py>(
+    py: Python<'py>,
+    spec: &WorldSpec,
+    t_s: f64,
+    robot_m: [f64; 2],
+    robot_radius_m: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut bounds = Bounds::new();
+    let mut walls: Vec<[[f64; 2]; 2]> = Vec::new();
+    for w in &spec.walls {
+        for (a, b) in w.segments() {
+            let (a, b) = ([a.x, a.y], [b.x, b.y]);
+            bounds.add(a, 0.0);
+            bounds.add(b, 0.0);
+            walls.push([a, b]);
+        }
+    }
+    let obstacles = PyList::empty(py);
+    for o in &spec.obstacles {
+        let d = PyDict::new(py);
+        let center = o.reference_point_m();
+        let (kind, radius, points): (&str, f64, Vec<[f64; 2]>) = match o {
+            Obstacle::Point {
+                collision_radius_m, ..
+            } => ("point", *collision_radius_m, Vec::new()),
+            Obstacle::Circle { radius_m, .. } => ("circle", *radius_m, Vec::new()),
+            Obstacle::Polygon { points_m } => {
+                let r = points_m
+                    .iter()
+                    .map(|p| (p[0] - center[0]).hypot(p[1] - center[1]))
+                    .fold(0.0, f64::max);
+                ("polygon", r, points_m.clone())
+            }
+        };
+        bounds.add(center, radius);
+        d.set_item("kind", kind)?;
+        d.set_item("center", point(center))?;
+        d.set_item("radius", radius)?;
+        d.set_item("points", points)?;
+        obstacles.append(d)?;
+    }
+    let goals = PyList::empty(py);
+    for g in &spec.goals {
+        bounds.add(g.at_m, g.reach_radius_m);
+        let d = PyDict::new(py);
+        d.set_item("at", point(g.at_m))?;
+        d.set_item("radius", g.reach_radius_m)?;
+        goals.append(d)?;
+    }
+    let targets = PyList::empty(py);
+    for t in &spec.targets {
+        let d = to_py(py, "a target", t)?;
+        let at = t.position_at(t_s);
+        bounds.add(at, 0.0);
+        d.set_item("position", point(at))?;
+        targets.append(d)?;
+    }
+    bounds.add(robot_m, robot_radius_m.max(1.0));
+    let out = PyDict::new(py);
+    out.set_item("walls", walls)?;
+    out.set_item("obstacles", obstacles)?;
+    out.set_item("goals", goals)?;
+    out.set_item("targets", targets)?;
+    out.set_item("bounds", bounds.0.to_vec())?;
+    Ok(out)
+}
+
+fn footprint_radius(spec: &FootprintSpec) -> f64 {
+    match spec {
+        FootprintSpec::Circle { radius_m } => *radius_m,
+        FootprintSpec::Rectangle {
+            length_m,
+            width_m,
+            offset_x_m,
+        } => (offset_x_m.abs() + length_m / 2.0).hypot(width_m / 2.0),
+        FootprintSpec::Polygon { points_m } => points_m
+            .iter()
+            .map(|p| p[0].hypot(p[1]))
+            .fold(0.0, f64::max),
+    }
+}
+
+fn layout<'py>(py: Python<'py>, spec: &SonarRingSpec) -> PyResult<Bound<'py, PyList>> {
+    let list = PyList::empty(py);
+    for s in &spec.sonars {
+        let d = PyDict::new(py);
+        d.set_item("name", &s.name)?;
+        d.set_item("x_m", s.mount_in_body.x_m)?;
+        d.set_item("y_m", s.mount_in_body.y_m)?;
+        d.set_item("angle_rad", s.mount_in_body.yaw_rad)?;
+        d.set_item("beam_rad", s.beam_width_rad)?;
+        d.set_item("max_range_m", s.max_range_m)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// A validated simulation scenario (world, robot, sensors, behaviours, coordination, gains or
+/// emotions, run settings). Immutable: :meth:`with_overrides` returns a new one.
+///
+/// Use ``braitenberg.sim.Scenario``, which wraps this class.
+#[pyclass(name = "Scenario", module = "braitenberg._native", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub(crate) struct PyScenario {
+    pub(crate) inner: Scenario,
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Reads a scenario file (``.toml``, ``.json``, ``.yaml``/``.yml``).
+    ///
+    /// Raises:
+    ///     ScenarioError: unreadable file (``kind == "io"``), unknown extension
+    ///         (``"unknown_format"``), malformed text or unknown key (``"parse"``), a NaN or
+    ///         infinite number (``"invalid_field"``, ``field`` its path).
+    #[staticmethod]
+    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let inner = Scenario::load(&path).map_err(|e| sim_err(py, &e))?;
+        Ok(Self { inner })
+    }
+
+    /// Parses scenario text in ``format`` (``"toml"``, ``"json"`` or ``"yaml"``).
+    ///
+    /// Raises:
+    ///     ScenarioError: as :meth:`load`.
+    #[staticmethod]
+    #[pyo3(signature = (text, format = "toml"))]
+    fn from_str(py: Python<'_>, text: &str, format: &str) -> PyResult<Self> {
+        let f = format_arg(py, format)?;
+        let inner = Scenario::from_str(text, f).map_err(|e| sim_err(py, &e))?;
+        Ok(Self { inner })
+    }
+
+    /// A scenario from a dict of the same structure as the TOML file.
+    ///
+    /// Raises:
+    ///     ScenarioError: an unknown or missing key or a wrong type (``kind == "parse"``,
+    ///         ``field`` its path), a NaN or infinite number (``"invalid_field"``).
+    #[staticmethod]
+    fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
+        refuse_non_finite(py, d, "")?;
+        let mut de = Depythonizer::from_object(d);
+        let inner: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let path = e.path().to_string();
+            let field = (path != ".").then_some(path);
+            let message = match &field {
+                Some(f) => format!("{f}: {}", e.inner()),
+                None => e.inner().to_string(),
+            };
+            Raise::scenario_parse(field.as_deref(), message).into_pyerr(py)
+        })?;
+        Ok(Self { inner })
+    }
+
+    /// The scenario as a dict (the structure of the TOML file, defaults filled in).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, "the scenario", &self.inner)
+    }
+
+    /// The scenario as text in ``format`` (``"toml"``, ``"json"`` or ``"yaml"``).
+    ///
+    /// Raises:
+    ///     ScenarioError: an unknown format, or a value the format cannot write.
+    #[pyo3(signature = (format = "toml"))]
+    fn to_string(&self, py: Python<'_>, format: &str) -> PyResult<String> {
+        let f = format_arg(py, format)?;
+        self.inner.to_string(f).map_err(|e| sim_err(py, &e))
+    }
+
+    /// A new, validated scenario with values replaced: keys are dotted and indexed paths into
+    /// :meth:`to_dict` (``"gains.avoid_obstacle"``, ``"seed"``, ``"behaviors[1].variant"``,
+    /// ``"world.obstacles[0].at_m[1]"``); missing table keys are created.
+    ///
+    /// Raises:
+    ///     ScenarioError: a path that runs through a non-table or past the end of a list, a
+    ///         value of the wrong type, or a scenario that no longer validates; ``field``
+    ///         names the path.
+    fn with_overrides(&self, py: Python<'_>, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let mut s = self.inner.clone();
+        for (k, v) in overrides.iter() {
+            let path: String = k.extract().map_err(|_| {
+                sim_argument_err(
+                    py,
+                    None,
+                    format!("override keys must be str paths (got {k})"),
+                )
+            })?;
+            refuse_non_finite(py, &v, &path)?;
+            let value: serde_json::Value = pythonize::depythonize(&v).map_err(|e| {
+                sim_argument_err(
+                    py,
+                    Some(&path),
+                    format!("{path}: cannot convert the value {v}: {e}"),
+                )
+            })?;
+            let key = dotted(&path);
+            let whole = value
+                .as_f64()
+                .filter(|x| value.is_f64() && x.fract() == 0.0 && x.abs() < 9.0e15);
+            s = match (batch::with_param(&s, &key, value), whole) {
+                (Ok(next), _) => next,
+                // An integer field (`seed`) given as a whole float (numpy sweeps).
+                (Err(e), Some(x)) => {
+                    #[allow(clippy::cast_possible_truncation)]
+                    let as_int = serde_json::Value::from(x as i64);
+                    batch::with_param(&s, &key, as_int).map_err(|_| {
+                        Raise::sim(&e).with_field(&key, &path).into_pyerr(py)
+                    })?
+                }
+                (Err(e), None) => return Err(Raise::sim(&e).with_field(&key, &path).into_pyerr(py)),
+            };
+        }
+        s.validate().map_err(|e| sim_err(py, &e))?;
+        Ok(Self { inner: s })
+    }
+
+    /// Checks everything by building the simulation (and dropping it).
+    ///
+    /// Raises:
+    ///     ScenarioError: the first problem, ``field`` naming it (``dt_s``,
+    ///         ``gains.wall_folowing``, ``robot.start`` for a robot inside an object, ...).
+    fn validate(&self, py: Python<'_>) -> PyResult<()> {
+        self.inner.validate().map_err(|e| sim_err(py, &e))
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// The scenario's free-text description.
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// The fixed step [s].
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        self.inner.dt_s
+    }
+
+    /// The time limit [s].
+    #[getter]
+    fn duration_s(&self) -> f64 {
+        self.inner.duration_s
+    }
+
+    /// The seed (sonar noise, wander behaviours).
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.seed
+    }
+
+    /// The radius [m] of the smallest disc around the body origin that holds the footprint.
+    #[getter]
+    fn footprint_radius_m(&self) -> f64 {
+        footprint_radius(&self.inner.robot.footprint)
+    }
+
+    /// The world for drawing: ``walls`` (every wall as ``[[x0, y0], [x1, y1]]`` segments),
+    /// ``obstacles`` (``kind``, ``center``, ``radius``, ``points``), ``goals`` (``at``,
+    /// ``radius``), ``targets`` (their description and ``position`` at t = 0) and
+    /// ``bounds`` ``[xmin, ymin, xmax, ymax]`` (the robot's start included).
+    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let s = &self.inner.robot.start;
+        geometry(
+            py,
+            &self.inner.world.to_spec(),
+            0.0,
+            [s.x_m, s.y_m],
+            footprint_radius(&self.inner.robot.footprint),
+        )
+    }
+
+    /// The sonars in the body frame: ``{"obstacle": [...], "wall": [...]}``, each
+    /// ``{"name", "x_m", "y_m", "angle_rad", "beam_rad", "max_range_m"}``.
+    ///
+    /// Raises:
+    ///     ScenarioError: a bad sonar fan (``field`` names it).
+    fn sensor_layout<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (key, ring, field) in [
+            ("obstacle", &self.inner.sensors.obstacle, "sensors.obstacle"),
+            ("wall", &self.inner.sensors.wall, "sensors.wall"),
+        ] {
+            let spec = ring.to_spec(field).map_err(|e| sim_err(py, &e))?;
+            d.set_item(key, layout(py, &spec)?)?;
+        }
+        Ok(d)
+    }
+
+    /// Runs the scenario to its end without the GIL; the raw recording dict.
+    ///
+    /// Raises:
+    ///     ScenarioError: the scenario does not validate.
+    ///     SimulationError: the drive refused a command.
+    fn run_raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = py
+            .detach(|| batch::run_scenario(&self.inner))
+            .map_err(|e| sim_err(py, &e))?;
+        recording_dict(py, &out.recording, &self.inner)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Scenario(name={:?}, dt_s={}, duration_s={}, seed={}, behaviors={})",
+            self.inner.name,
+            self.inner.dt_s,
+            self.inner.duration_s,
+            self.inner.seed,
+            self.inner.behaviors.len()
+        )
+    }
+}
+
+/// Runs every scenario on rayon's threads (``threads`` of them, default one per core) without
+/// the GIL; raw recording dicts in input order (with ``keep_recordings=False`` only
+/// ``events``, ``summary`` and ``end``).
+///
+/// Raises:
+///     ScenarioError, SimulationError: the first run that failed (``index`` names it).
+#[pyfunction]
+#[pyo3(signature = (scenarios, threads = None, keep_recordings = true))]
+fn run_batch_raw<'py>(
+    py: Python<'py>,
+    scenarios: Vec<PyRef<'py, PyScenario>>,
+    threads: Option<usize>,
+    keep_recordings: bool,
+) -> PyResult<Bound<'py, PyList>> {
+    let list: Vec<Scenario> = scenarios.iter().map(|s| s.inner.clone()).collect();
+    let results = py
+        .detach(|| match threads {
+            None => Ok(batch::run_all(&list)),
+            Some(t) => batch::run_all_on(t, &list),
+        })
+        .map_err(|e| sim_err(py, &e))?;
+    let out = PyList::empty(py);
+    for (i, (r, s)) in results.into_iter().zip(&list).enumerate() {
+        let run = r.map_err(|e| {
+            Raise::sim(&e)
+                .within(&format!("scenarios[{i}] {:?}", s.name))
+                .with_attr_int("index", i)
+                .into_pyerr(py)
+        })?;
+        if keep_recordings {
+            out.append(recording_dict(py, &run.recording, s)?)?;
+        } else {
+            let d = PyDict::new(py);
+            summary_into(py, &d, &run.recording)?;
+            out.append(d)?;
+        }
+    }
+    Ok(out)
+}
+
+fn outcome_name(o: StepOutcome) -> &'static str {
+    match o {
+        StepOutcome::Running => "running",
+        StepOutcome::Ended(_) => "ended",
+    }
+}
+
+fn reading_dicts<'py>(
+    py: Python<'py>,
+    spec: &SonarRingSpec,
+    readings: &[SonarReading],
+    posture: &Posture,
+) -> PyResult<Bound<'py, PyList>> {
+    let (sin, cos) = posture.heading_rad.sin_cos();
+    let list = PyList::empty(py);
+    for (s, r) in spec.sonars.iter().zip(readings) {
+        let m = &s.mount_in_body;
+        let d = PyDict::new(py);
+        d.set_item("name", &s.name)?;
+        d.set_item("range_m", r.range_m)?;
+        d.set_item("no_echo", r.no_echo)?;
+        d.set_item("x_m", posture.x_m + cos * m.x_m - sin * m.y_m)?;
+        d.set_item("y_m", posture.y_m + sin * m.x_m + cos * m.y_m)?;
+        d.set_item("angle_rad", posture.heading_rad + m.yaw_rad)?;
+        d.set_item("beam_rad", s.beam_width_rad)?;
+        d.set_item("max_range_m", s.max_range_m)?;
+        list.append(d)?;
+    }
+    Ok(list)
+}
+
+/// NaN (the recording's "commands nothing") -> None.
+fn opt(v: f64) -> Option<f64> {
+    (!v.is_nan()).then_some(v)
+}
+
+/// A simulation of a scenario, stepped by the caller (the viewer, the gym environment).
+///
+/// Use ``braitenberg.sim.Simulation``, which wraps this class.
+///
+/// Raises:
+///     ScenarioError: the scenario does not validate.
+#[pyclass(name = "Simulation", module = "braitenberg._native")]
+pub(crate) struct PySimulation {
+    // `Simulation` is `Send` but not `Sync`; the mutex makes the class shareable. Methods take
+    // `&mut self`, so `get_mut` reaches it without locking.
+    sim: Mutex<Simulation>,
+    scenario: Scenario,
+    start: Posture,
+    start_changed: bool,
+    events_seen: usize,
+}
+
+impl PySimulation {
+    fn sim(&mut self) -> &mut Simulation {
+        self.sim.get_mut().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    fn sim_ref(&self) -> std::sync::MutexGuard<'_, Simulation> {
+        self.sim.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Up to `ticks` steps without the GIL (Ctrl-C checked between chunks).
+    fn steps(&mut self, py: Python<'_>, ticks: u64) -> PyResult<StepOutcome> {
+        let mut left = ticks;
+        let mut outcome = match self.sim().ended() {
+            Some(e) => return Ok(StepOutcome::Ended(e)),
+            None => StepOutcome::Running,
+        };
+        while left > 0 {
+            let chunk = left.min(SIGNAL_CHECK_TICKS);
+            left -= chunk;
+            let sim = self.sim();
+            outcome = py
+                .detach(|| {
+                    let mut o = StepOutcome::Running;
+                    for _ in 0..chunk {
+                        o = sim.step()?;
+                        if matches!(o, StepOutcome::Ended(_)) {
+                            break;
+                        }
+                    }
+                    Ok::<_, SimError>(o)
+                })
+                .map_err(|e| sim_err(py, &e))?;
+            if matches!(outcome, StepOutcome::Ended(_)) {
+                break;
+            }
+            if left > 0 {
+                py.check_signals()?;
+            }
+        }
+        Ok(outcome)
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    #[new]
+    #[pyo3(signature = (scenario, record = true))]
+    fn new(py: Python<'_>, scenario: PyRef<'_, PyScenario>, record: bool) -> PyResult<Self> {
+        let s = scenario.inner.clone();
+        let mut sim = s.build().map_err(|e| sim_err(py, &e))?;
+        sim.set_record(record);
+        let start = s.robot.start.posture().map_err(|e| sim_err(py, &e))?;
+        Ok(Self {
+            sim: Mutex::new(sim),
+            scenario: s,
+            start,
+            start_changed: false,
+            events_seen: 0,
+        })
+    }
+
+    /// ``n`` ticks (fewer if the run ends), without the GIL: ``"running"`` or ``"ended"``
+    /// (why: :attr:`ended`).
+    ///
+    /// Raises:
+    ///     SimulationError: the drive refused a command.
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<&'static str> {
+        self.steps(py, n).map(outcome_name)
+    }
+
+    /// Steps for ``seconds`` (rounded to whole ticks; the scenario's time limit does not
+    /// apply) or until the run ends: ``"running"`` or ``"ended"``.
+    ///
+    /// Raises:
+    ///     ScenarioError: ``seconds`` is negative, NaN or infinite.
+    ///     SimulationError: the drive refused a command.
+    fn run_for(&mut self, py: Python<'_>, seconds: f64) -> PyResult<&'static str> {
+        if !(seconds.is_finite() && seconds >= 0.0) {
+            return Err(sim_argument_err(
+                py,
+                Some("seconds"),
+                format!("seconds: must be finite and >= 0 (got {seconds})"),
+            ));
+        }
+        let dt = self.scenario.dt_s;
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let ticks = (seconds / dt).round() as u64;
+        self.steps(py, ticks).map(outcome_name)
+    }
+
+    /// Steps to the scenario's time limit or until the run ends, without the GIL; why it
+    /// ended (``"time_limit"``, ``"collision"``, ``"goals_reached"``).
+    ///
+    /// Raises:
+    ///     SimulationError: the drive refused a command.
+    fn run(&mut self, py: Python<'_>) -> PyResult<&'static str> {
+        let sim = self.sim();
+        py.detach(|| sim.run())
+            .map(end_name)
+            .map_err(|e| sim_err(py, &e))
+    }
+
+    /// Back to t = 0 at the initial posture (the scenario's start, or the last
+    /// :meth:`set_posture`): time, goals, behaviours, emotions, sonar noise and recording.
+    /// Moved obstacles and goals stay where they are.
+    ///
+    /// Raises:
+    ///     ScenarioError: the initial posture now overlaps a moved obstacle.
+    fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
+        let (start, changed) = (self.start, self.start_changed);
+        let sim = self.sim();
+        sim.reset().map_err(|e| sim_err(py, &e))?;
+        if changed {
+            sim.set_posture(start).map_err(|e| sim_err(py, &e))?;
+        }
+        self.events_seen = 0;
+        Ok(())
+    }
+
+    /// Places the robot at ``(x_m, y_m, heading_rad)``; also the posture :meth:`reset`
+    /// returns to.
+    ///
+    /// Raises:
+    ///     ScenarioError: a NaN/infinite value, or the footprint would overlap an object
+    ///         (``kind == "start_in_collision"``).
+    fn set_posture(&mut self, py: Python<'_>, x_m: f64, y_m: f64, heading_rad: f64) -> PyResult<()> {
+        let p = Posture::new(x_m, y_m, heading_rad);
+        self.sim().set_posture(p).map_err(|e| sim_err(py, &e))?;
+        self.start = p;
+        self.start_changed = true;
+        Ok(())
+    }
+
+    /// Moves obstacle ``index`` so that its reference point (centre; vertex average of a
+    /// polygon) is at ``(x_m, y_m)``.
+    ///
+    /// Raises:
+    ///     ScenarioError: no such obstacle (``kind == "no_such_object"``) or a bad position.
+    fn move_obstacle(&mut self, py: Python<'_>, index: i64, x_m: f64, y_m: f64) -> PyResult<()> {
+        let i = index_arg(py, index, "obstacle")?;
+        self.sim()
+            .move_obstacle(i, [x_m, y_m])
+            .map_err(|e| sim_err(py, &e))
+    }
+
+    /// Moves goal ``index`` to ``(x_m, y_m)``.
+    ///
+    /// Raises:
+    ///     ScenarioError: no such goal (``kind == "no_such_object"``) or a bad position.
+    fn move_goal(&mut self, py: Python<'_>, index: i64, x_m: f64, y_m: f64) -> PyResult<()> {
+        let i = index_arg(py, index, "goal")?;
+        self.sim()
+            .move_goal(i, [x_m, y_m])
+            .map_err(|e| sim_err(py, &e))
+    }
+
+    /// Sets the gain of behaviour ``name`` from the next tick on (fixed gains only).
+    ///
+    /// Raises:
+    ///     ScenarioError: an unknown behaviour, a NaN/infinite gain, or emotions that own the
+    ///         gains.
+    fn set_gain(&mut self, py: Python<'_>, name: &str, value: f64) -> PyResult<()> {
+        self.sim().set_gain(name, value).map_err(|e| sim_err(py, &e))
+    }
+
+    /// Each behaviour's gain (of the last tick; the initial gains before the first).
+    #[getter]
+    fn gains(&self) -> Vec<(String, f64)> {
+        let sim = self.sim_ref();
+        let names = sim.recording().behavior_names();
+        names
+            .iter()
+            .cloned()
+            .zip(sim.control().gains().iter().copied())
+            .collect()
+    }
+
+    /// Simulated time [s].
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.sim_ref().time_s()
+    }
+
+    /// Ticks done.
+    #[getter]
+    fn ticks(&self) -> u64 {
+        self.sim_ref().ticks()
+    }
+
+    /// The robot's posture ``(x_m, y_m, heading_rad)``.
+    #[getter]
+    fn posture(&self) -> (f64, f64, f64) {
+        let p = self.sim_ref().posture();
+        (p.x_m, p.y_m, p.heading_rad)
+    }
+
+    /// Why the run ended (``"time_limit"``, ``"collision"``, ``"goals_reached"``), or None.
+    #[getter]
+    fn ended(&self) -> Option<&'static str> {
+        self.sim_ref().ended().map(end_name)
+    }
+
+    /// The scenario this simulation was built from.
+    #[getter]
+    fn scenario(&self) -> PyScenario {
+        PyScenario {
+            inner: self.scenario.clone(),
+        }
+    }
+
+    /// A snapshot of the last tick for drawing (see ``braitenberg.sim.Simulation.state``).
+    fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let seen = self.events_seen;
+        let sim = self.sim();
+        let d = PyDict::new(py);
+        let p = sim.posture();
+        let t_s = sim.time_s();
+        d.set_item("t_s", t_s)?;
+        d.set_item("ticks", sim.ticks())?;
+        d.set_item("posture", (p.x_m, p.y_m, p.heading_rad))?;
+        let last = sim.last_tick();
+        d.set_item("steer_angles_rad", last.steer_angles_rad.to_vec())?;
+        d.set_item("wheel_speeds_radps", last.wheel_speeds_radps.to_vec())?;
+        d.set_item("wheel_torques_nm", last.wheel_torques_nm.to_vec())?;
+        d.set_item(
+            "twist",
+            (
+                last.twist.vx_mps,
+                last.twist.vy_mps,
+                last.twist.yaw_rate_radps,
+            ),
+        )?;
+        d.set_item(
+            "obstacle_sonars",
+            reading_dicts(
+                py,
+                sim.obstacle_sonars().spec(),
+                sim.obstacle_readings(),
+                &p,
+            )?,
+        )?;
+        d.set_item(
+            "wall_sonars",
+            reading_dicts(py, sim.wall_sonars().spec(), sim.wall_readings(), &p)?,
+        )?;
+        let spec = sim.world().spec();
+        let goal = match sim.config().track_target {
+            Some(i) => spec.targets.get(i).map(|t| (i, t.position_at(t_s))),
+            None => spec
+                .goals
+                .get(sim.goal_index())
+                .map(|g| (sim.goal_index(), g.at_m)),
+        };
+        d.set_item("goal_index", goal.map(|g| g.0))?;
+        d.set_item("goal", goal.map(|g| point(g.1)))?;
+        let rec = sim.recording();
+        let control = sim.control();
+        let gains = PyDict::new(py);
+        for (n, g) in rec.behavior_names().iter().zip(control.gains()) {
+            gains.set_item(n, g)?;
+        }
+        d.set_item("gains", gains)?;
+        let emotions = PyDict::new(py);
+        for (n, e) in control
+            .motivation()
+            .emotion_names()
+            .iter()
+            .zip(control.emotions())
+        {
+            emotions.set_item(n, e)?;
+        }
+        d.set_item("emotions", emotions)?;
+        let behaviors = PyDict::new(py);
+        for b in rec.behavior_names() {
+            let stages = PyDict::new(py);
+            for stage in ["raw", "gained"] {
+                let values = PyDict::new(py);
+                let mut any = false;
+                for c in ["speed_mps", "steer_rad", "yaw_rate_radps"] {
+                    let v = rec
+                        .signal(&format!("{stage}.{b}.{c}"))
+                        .and_then(|s| s.last().copied());
+                    any |= v.is_some();
+                    values.set_item(c, v.and_then(opt))?;
+                }
+                if any {
+                    stages.set_item(stage, values)?;
+                } else {
+                    stages.set_item(stage, py.None())?;
+                }
+            }
+            behaviors.set_item(b, stages)?;
+        }
+        d.set_item("behaviors", behaviors)?;
+        let c = control.previous();
+        let cmd = PyDict::new(py);
+        cmd.set_item("speed_mps", c.speed_mps)?;
+        cmd.set_item("steer_rad", c.steer_rad)?;
+        cmd.set_item("yaw_rate_radps", c.yaw_rate_radps)?;
+        d.set_item("cmd", cmd)?;
+        let events = rec.events();
+        let from = seen.min(events.len());
+        d.set_item("events_since_last_state", events_list(py, &events[from..])?)?;
+        d.set_item("ended", sim.ended().map(end_name))?;
+        self.events_seen = events.len();
+        Ok(d)
+    }
+
+    /// The current world for drawing (moved obstacles and goals, targets at the current
+    /// time), in the form of ``Scenario.world_geometry``.
+    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let sim = self.sim_ref();
+        let p = sim.posture();
+        geometry(
+            py,
+            sim.world().spec(),
+            sim.time_s(),
+            [p.x_m, p.y_m],
+            footprint_radius(sim.footprint().spec()),
+        )
+    }
+
+    /// A copy of what was recorded so far, as the raw recording dict.
+    fn recording_raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let sim = self.sim_ref();
+        recording_dict(py, sim.recording(), &self.scenario)
+    }
+
+    fn __repr__(&self) -> String {
+        let sim = self.sim_ref();
+        format!(
+            "Simulation(scenario={:?}, t_s={}, ended={:?})",
+            self.scenario.name,
+            sim.time_s(),
+            sim.ended().map(end_name)
+        )
+    }
+}
+
+fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> {
+    usize::try_from(index).map_err(|_| {
+        sim_argument_err(
+            py,
+            Some("index"),
+            format!("{kind} index must be >= 0 (got {index})"),
+        )
+    })
+}
+
+/// Adds the simulator's classes and functions to the module.
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyScenario>()?;
+    m.add_class::<PySimulation>()?;
+    m.add_function(wrap_pyfunction!(run_batch_raw, m)?)?;
+    Ok(())
+}
