@@ -1,0 +1,244 @@
+"""The Gymnasium navigation environment (braitenberg.gym)."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+gymnasium = pytest.importorskip("gymnasium")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from braitenberg import gym as bgym  # noqa: E402
+from braitenberg import sim  # noqa: E402
+
+
+def goal_seeker(env: bgym.NavigateEnv, info: dict) -> np.ndarray:
+    """Full speed, steer at the goal's bearing (clipped to the steer limit)."""
+    return env.action_for(env.max_speed_mps, info["goal_bearing_rad"])
+
+
+def rollout(env, seed, actions):
+    """Observations, rewards and flags of an episode under a fixed action list."""
+    obs, info = env.reset(seed=seed)
+    observations, rewards, flags = [obs], [], []
+    for a in actions:
+        obs, r, term, trunc, info = env.step(a)
+        observations.append(obs)
+        rewards.append(r)
+        flags.append((term, trunc))
+        if term or trunc:
+            break
+    return np.array(observations), np.array(rewards), flags
+
+
+def test_registered_and_passes_the_checker_without_warnings():
+    env = gymnasium.make(bgym.ENV_ID)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # any checker warning fails the test
+        check_env(env.unwrapped)
+    env.close()
+    rendered = gymnasium.make(bgym.ENV_ID, render_mode="rgb_array", obstacles=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(rendered.unwrapped)
+    rendered.close()
+
+
+@pytest.mark.parametrize("normalize", [True, False])
+def test_spaces_shapes_dtypes_and_bounds(normalize):
+    env = bgym.NavigateEnv(obstacles=6, normalize_observation=normalize)
+    n = len(env.sonar_names)
+    assert env.sonar_names == ("left", "mid_left", "front_left", "front_right", "mid_right", "right")
+    assert env.observation_space.shape == (n + 2,)
+    assert env.observation_space.dtype == np.float32
+    assert env.action_space.shape == (2,)
+    assert env.action_space.dtype == np.float32
+    np.testing.assert_array_equal(env.action_space.low, [0.0, -1.0])
+    np.testing.assert_array_equal(env.action_space.high, [1.0, 1.0])
+    diagonal = math.hypot(10.0, 10.0)
+    if normalize:
+        np.testing.assert_array_equal(env.observation_space.low, [0.0] * n + [-1.0, 0.0])
+        np.testing.assert_array_equal(env.observation_space.high, [1.0] * n + [1.0, 1.0])
+    else:
+        np.testing.assert_allclose(env.observation_space.high, [10.0] * n + [math.pi, diagonal], rtol=1e-6)
+        np.testing.assert_allclose(env.observation_space.low, [0.0] * n + [-math.pi, 0.0], rtol=1e-6)
+    env.action_space.seed(0)
+    obs, info = env.reset(seed=4)
+    for _ in range(40):
+        assert obs.dtype == np.float32 and obs.shape == (n + 2,)
+        assert obs in env.observation_space
+        # The last two entries are the goal's bearing and distance, as in info.
+        scale_b, scale_d = (math.pi, diagonal) if normalize else (1.0, 1.0)
+        assert obs[-2] * scale_b == pytest.approx(info["goal_bearing_rad"], abs=1e-5)
+        assert obs[-1] * scale_d == pytest.approx(info["goal_distance_m"], abs=1e-4)
+        obs, _, term, trunc, info = env.step(env.action_space.sample())
+        if term or trunc:
+            obs, info = env.reset()
+    # A sonar facing a wall at a known distance reads it: robot at (2, 5) facing -x, the
+    # wall at x = 0 is 2 m ahead of the two central sonars (+-8 degrees, 8 rays each).
+    obs, _ = env.reset(seed=1, options={"start": (2.0, 5.0, math.pi), "goal": (8.0, 5.0)})
+    central = obs[2:4] * (10.0 if normalize else 1.0)
+    assert np.all(np.abs(central - 2.0) < 2.0 / math.cos(math.radians(16)) - 2.0 + 1e-3)
+
+
+def test_scripted_policy_reaches_the_goal_and_gets_the_bonus():
+    env = bgym.NavigateEnv(obstacles=0, goal_bonus=25.0)
+    obs, info = env.reset(seed=3, options={"start": (2.0, 2.0, math.radians(-120)), "goal": (8.0, 7.5)})
+    start_distance = info["goal_distance_m"]
+    total, rewards = 0.0, []
+    for _ in range(400):
+        obs, r, term, trunc, info = env.step(goal_seeker(env, info))
+        rewards.append(r)
+        total += r
+        if term or trunc:
+            break
+    assert term and not trunc
+    assert info["goal_reached"] and not info["collision"]
+    assert info["goal_distance_m"] <= 0.5
+    # The bonus comes on the last step; the rest is the progress (start distance minus the
+    # final distance, 1 per metre).
+    assert rewards[-1] > 25.0
+    assert total == pytest.approx(25.0 + start_distance - info["goal_distance_m"], abs=1e-6)
+    assert all(r < 1.0 for r in rewards[:-1])  # at most 1 m/s * 0.1 s of progress a step
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(env.action_space.sample())
+
+
+def test_driving_into_a_wall_terminates_with_the_penalty():
+    env = bgym.NavigateEnv(obstacles=0, collision_penalty=7.0)
+    # Facing the wall x = 10 from 1.5 m away, the goal behind: straight ahead at full speed.
+    obs, info = env.reset(seed=0, options={"start": (8.5, 5.0, 0.0), "goal": (2.0, 5.0)})
+    steps = 0
+    while True:
+        obs, r, term, trunc, info = env.step(np.array([1.0, 0.0], dtype=np.float32))
+        steps += 1
+        if term or trunc:
+            break
+    assert term and not trunc and info["collision"] and not info["goal_reached"]
+    # 1.5 m minus the 0.35 m footprint at ~1 m/s: contact after about 1.15 s (12 steps).
+    assert 10 <= steps <= 14
+    assert info["x_m"] < 10.0 - 0.35 and info["x_m"] > 9.5
+    # Moving away from the goal costs the distance driven this step (at most 0.1 m), the
+    # contact the penalty.
+    assert -7.0 - 0.11 < r < -7.0
+
+
+def test_same_seed_same_trajectory_and_different_seed_different_world():
+    env_a = bgym.NavigateEnv(obstacles=6)
+    env_b = bgym.NavigateEnv(obstacles=6)
+    rng = np.random.default_rng(0)
+    actions = rng.uniform([0.0, -1.0], [1.0, 1.0], (60, 2)).astype(np.float32)
+    oa, ra, fa = rollout(env_a, 11, actions)
+    ob, rb, fb = rollout(env_b, 11, actions)
+    np.testing.assert_array_equal(oa, ob)
+    np.testing.assert_array_equal(ra, rb)
+    assert fa == fb
+    # The same env, reset again with the seed, repeats it too.
+    oc, rc, _ = rollout(env_a, 11, actions)
+    np.testing.assert_array_equal(oa, oc)
+    od, _, _ = rollout(env_a, 12, actions)
+    assert not np.array_equal(oa[0], od[0])
+
+
+def test_random_worlds_keep_start_and_goal_clear():
+    env = bgym.NavigateEnv(obstacles=8, arena_m=(12.0, 9.0), min_goal_distance_m=5.0)
+    for seed in range(15):
+        _, info = env.reset(seed=seed)
+        g = env._geometry
+        assert len(g["obstacles"]) == 8
+        assert info["goal_distance_m"] >= 5.0
+        for o in g["obstacles"]:
+            c, r = o["center"], o["radius"]
+            assert 0.2 <= r <= 0.6
+            assert math.hypot(c[0] - info["x_m"], c[1] - info["y_m"]) >= r + 0.35 + 0.3 - 1e-9
+            assert math.hypot(c[0] - info["goal_x_m"], c[1] - info["goal_y_m"]) >= r + 0.5
+            assert r <= c[0] <= 12.0 - r and r <= c[1] <= 9.0 - r  # inside the arena
+        corners = {tuple(p) for wall in g["walls"] for p in wall}
+        assert corners == {(0.0, 0.0), (12.0, 0.0), (12.0, 9.0), (0.0, 9.0)}
+
+
+def test_fixed_scenario_file(tmp_path):
+    text = """
+name = "corridor"
+dt_s = 0.02
+duration_s = 3.0
+[world]
+arena = { width_m = 12.0, height_m = 4.0 }
+obstacles = [{ kind = "circle", center_m = [6.0, 3.2], radius_m = 0.4 }]
+goals = [{ at_m = [10.0, 2.0], reach_radius_m = 0.4 }]
+[robot]
+start = { x_m = 1.0, y_m = 2.0 }
+[sensors]
+obstacle = "wide_front"
+[[behaviors]]
+type = "move_to_goal"
+[coordinator]
+type = "adder"
+limits = { max_speed_mps = 0.5 }
+"""
+    path = tmp_path / "corridor.toml"
+    path.write_text(text)
+    env = bgym.NavigateEnv(path, frame_skip=5)
+    assert env.max_speed_mps == 0.5 and env.dt_s == 0.02 and env.max_episode_s == 3.0
+    assert env.command([1.0, 0.5]) == pytest.approx((0.5, math.pi / 4))
+    obs, info = env.reset(seed=0)
+    assert (info["x_m"], info["y_m"], info["goal_x_m"]) == (1.0, 2.0, 10.0)
+    steps, term, trunc = 0, False, False
+    while not (term or trunc):
+        obs, r, term, trunc, info = env.step(goal_seeker(env, info))
+        steps += 1
+    # 0.5 m/s for 3 s: 1.5 m of the 9 m; the time limit truncates after 3 s / 0.1 s.
+    assert trunc and not term and steps == 30
+    assert info["x_m"] == pytest.approx(2.5, abs=0.05)
+    # Same scenario object, same result.
+    env2 = bgym.NavigateEnv(sim.Scenario.load(str(path)), frame_skip=5)
+    o2, _ = env2.reset(seed=0)
+    np.testing.assert_array_equal(o2, env.reset(seed=0)[0])
+
+
+def test_render_frame():
+    env = bgym.NavigateEnv(obstacles=4, render_mode="rgb_array", render_size_px=200)
+    env.reset(seed=2)
+    a = env.render()
+    assert a.dtype == np.uint8 and a.shape == (200, 200, 3)
+    for _ in range(10):
+        env.step(np.array([1.0, 0.3], dtype=np.float32))
+    b = env.render()
+    assert b.shape == a.shape and np.count_nonzero(np.any(a != b, axis=2)) > 50
+    assert a.std() > 10  # not a blank frame
+    env.close()
+    env.close()
+    assert bgym.NavigateEnv(obstacles=0).render() is None
+
+
+def test_bad_input_is_refused_with_clear_errors():
+    with pytest.raises(ValueError, match="render_mode"):
+        bgym.NavigateEnv(render_mode="human")
+    with pytest.raises(ValueError, match="frame_skip"):
+        bgym.NavigateEnv(frame_skip=0)
+    with pytest.raises(ValueError, match="arena_m"):
+        bgym.NavigateEnv(arena_m=(10.0, -1.0))
+    with pytest.raises(ValueError, match="obstacle_radius_m"):
+        bgym.NavigateEnv(obstacle_radius_m=(0.5, 0.2))
+    env = bgym.NavigateEnv(obstacles=40, arena_m=(3.0, 3.0), obstacle_radius_m=(0.5, 0.6), min_goal_distance_m=1.0)
+    with pytest.raises(ValueError, match="cannot place 40 obstacles"):
+        env.reset(seed=0)
+    env = bgym.NavigateEnv(obstacles=0)
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step([0.5, 0.0])
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="finite"):
+        env.step([math.nan, 0.0])
+    with pytest.raises(ValueError, match="shape"):
+        env.step([0.5, 0.0, 1.0])
+    with pytest.raises(ValueError, match="unknown key"):
+        env.reset(options={"begin": (1, 1, 0)})
+    with pytest.raises(ValueError, match="start"):
+        env.reset(options={"start": (1.0, 1.0)})
+    # Out-of-range actions are clipped to the robot's limits.
+    assert env.command([3.0, -7.0]) == (1.0, -math.pi / 2)
+    np.testing.assert_allclose(env.action_for(0.25, 0.5), [0.25, 0.5 / (math.pi / 2)], rtol=1e-6)
