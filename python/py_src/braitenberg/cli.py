@@ -307,9 +307,14 @@ def _print_summary(name: str, rec: Any, wall_s: float) -> None:
 
 def _load_scenario(path: str, sets: Mapping[str, Any]) -> Any:
     file = _existing_file(path, "scenario file")
-    from braitenberg import sim
+    from braitenberg import BraitenbergError, sim
 
-    scn = sim.Scenario.load(str(file))
+    try:
+        scn = sim.Scenario.load(str(file))
+    except (BraitenbergError, ValueError) as e:
+        if str(file) in str(e) or file.name in str(e):
+            raise
+        raise CliError(f"{file}: {e}") from e
     if sets:
         scn = scn.with_overrides(dict(sets))
     return scn

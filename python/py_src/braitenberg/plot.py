@@ -324,8 +324,9 @@ def control_surface(
     if points < 2:
         raise ValueError(f"points must be at least 2, got {points}")
     base = _input_vector(system, fixed or {})
-    xs = np.linspace(*system.inputs[x], points)
-    ys = np.linspace(*system.inputs[y], points)
+    (x_lo, x_hi), (y_lo, y_hi) = system.inputs[x], system.inputs[y]
+    xs = np.linspace(float(x_lo), float(x_hi), points)
+    ys = np.linspace(float(y_lo), float(y_hi), points)
     gx, gy = np.meshgrid(xs, ys)
     rows = np.tile(base, (gx.size, 1))
     rows[:, names.index(x)] = gx.ravel()
@@ -471,7 +472,7 @@ def _draw_geometry(ax: Axes, geom: Mapping[str, Any]) -> None:
 
     walls = geom.get("walls") or []
     if walls:
-        ax.add_collection(LineCollection(np.asarray(walls, dtype=float), colors="0.15", lw=2.2,
+        ax.add_collection(LineCollection(list(np.asarray(walls, dtype=float)), colors="0.15", lw=2.2,
                                          zorder=2))
     for ob in geom.get("obstacles") or []:
         kind = ob.get("kind")
@@ -483,6 +484,8 @@ def _draw_geometry(ax: Axes, geom: Mapping[str, Any]) -> None:
             r = float(ob.get("radius") or 0.0)
             ax.add_patch(Circle((cx, cy), max(r, 0.05), fc="0.25" if kind == "point" else "0.55",
                                 ec="0.1", zorder=3))
+            if kind == "point":
+                ax.plot([cx], [cy], marker="o", ms=6, color="0.2", zorder=3)
     for i, g in enumerate(geom.get("goals") or []):
         gx, gy = g["at"]
         ax.add_patch(Circle((gx, gy), float(g.get("radius") or 0.0), fc="none", ec="C2",
@@ -490,7 +493,7 @@ def _draw_geometry(ax: Axes, geom: Mapping[str, Any]) -> None:
         ax.plot([gx], [gy], marker="*", ms=13, color="C2", zorder=4,
                 label="goal" if i == 0 else None)
     for t in geom.get("targets") or []:
-        at = t.get("at") or t.get("at_m") or t.get("center")
+        at = t.get("position") or t.get("at") or t.get("at_m")
         if at is not None:
             ax.plot([at[0]], [at[1]], marker="P", ms=10, color="C4", zorder=4)
     bounds = geom.get("bounds")
@@ -674,7 +677,7 @@ def world(
                         steer_rad=state.get("steer_angles_rad"), wheels_m=wheels, color=color)
     if title is None:
         name = getattr(scenario, "name", None)
-        title = name if recording is None else _run_title(recording, name)
+        title = (name or "world") if recording is None else _run_title(recording, name)
     ax.set_title(title, fontsize=10)
     handles, labels = ax.get_legend_handles_labels()
     if labels:

@@ -1,0 +1,231 @@
+"""``braitenberg thesis``: the report's files exist, hold the measured numbers and embed the
+images. The whole thesis runs once per test session (module fixture)."""
+
+from __future__ import annotations
+
+import base64
+import io
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("matplotlib")
+
+from braitenberg import report as rp  # noqa: E402
+from braitenberg import sim  # noqa: E402
+from braitenberg import thesis as th  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Runs ``python -m braitenberg thesis`` once, from the repository root, without a TTY."""
+    d = tmp_path_factory.mktemp("thesis") / "report"
+    p = subprocess.run([sys.executable, "-m", "braitenberg", "thesis", "--out", str(d)],
+                       capture_output=True, text=True, cwd=REPO, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert "Traceback" not in p.stderr
+    # not a terminal: one progress line per step, "[k/N] ..."
+    steps = [ln for ln in p.stderr.splitlines() if re.match(r"\[\d+/\d+\] ", ln)]
+    assert len(steps) >= 10
+    n = int(steps[-1].split("/")[1].split("]")[0])
+    assert steps[-1].startswith(f"[{n}/{n}]")
+    assert "report.md" in p.stdout and "report.html" in p.stdout
+    return d
+
+
+@pytest.fixture(scope="module")
+def md(out: Path) -> str:
+    return (out / "report.md").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def results(out: Path) -> dict:
+    return json.loads((out / "results.json").read_text(encoding="utf-8"))
+
+
+def load(out: Path, run_id: str) -> sim.Recording:
+    return sim.Recording.load(str(out / "runs" / f"{run_id}.npz"))
+
+
+def section(md: str, key: str) -> str:
+    start = md.index(f'<a id="{key}"></a>')
+    nxt = md.find('<a id="', start + 1)
+    return md[start: nxt if nxt > 0 else len(md)]
+
+
+def test_files_exist(out: Path) -> None:
+    for name in ("report.md", "report.html", "results.json"):
+        assert (out / name).stat().st_size > 1000, name
+    ids = [r.id for r in th._runs()]
+    assert len(ids) == len(set(ids)) == 45
+    for i in ids:
+        assert (out / "runs" / f"{i}.npz").is_file(), i
+    pngs = list((out / "figures").glob("*.png"))
+    assert len(pngs) == sum(th._FIGURE_COUNT.values())
+    for p in pngs:
+        data = p.read_bytes()
+        assert data[:8] == PNG_MAGIC and len(data) > 5000, p.name
+
+
+def test_every_experiment_has_a_section_a_table_and_replay(out: Path, md: str) -> None:
+    for key in th.EXPERIMENTS:
+        sec = section(md, key)
+        assert "| Quantity | Thesis says | We measured | Verdict |" in sec, key
+        assert "**Thesis:**" in sec and "**Here:**" in sec and "**Verdict:**" in sec
+        for m in re.finditer(r"braitenberg view --replay (\S+\.npz)", sec):
+            assert Path(m.group(1)).is_file(), m.group(1)
+        for m in re.finditer(r"!\[[^\]]*\]\((figures/[^)]+\.png)\)", sec):
+            assert (out / m.group(1)).is_file(), m.group(1)
+    assert "braitenberg view --replay" in section(md, "avoid_gain")
+
+
+def test_verdicts(results: dict) -> None:
+    v = results["verdicts"]
+    assert v == {
+        "fuzzy_systems": "reproduced",
+        "avoid_gain": "reproduced",
+        "goal_around_obstacle": "reproduced",
+        "goal_loop": "partly reproduced",
+        "wall_following": "reproduced",
+        "wall_gain": "reproduced",
+        "wander_gain": "reproduced",
+        "blind_spot": "reproduced",
+        "emotions": "partly reproduced",
+        "kinematics": "shown",
+    }
+
+
+def test_fuzzy_numbers(md: str, results: dict) -> None:
+    steer = results["measured"]["fuzzy_systems"]["two_sensor_steer_rad"]
+    assert steer == pytest.approx(-0.8686, abs=5e-5)
+    sec = section(md, "fuzzy_systems")
+    assert f"{steer:.4f} rad" in sec and "0.87 rad" in sec
+
+
+def test_avoid_gain_numbers_match_the_recordings(out: Path, md: str) -> None:
+    sec = section(md, "avoid_gain")
+    r0, r2, r35 = (load(out, f"avoid_gain_{g}") for g in ("0", "2", "3.5"))
+    assert r0.summary["end"] == "collision" and r0.scenario is not None
+    assert f"end collision, {r0.summary['collisions']} collision(s)" in sec
+    c2 = r2.summary["min_obstacle_clearance_m"]
+    c35 = r35.summary["min_obstacle_clearance_m"]
+    assert c35 > c2 > 0.5
+    assert f"min clearance {c2:.3f} m (gain 2), {c35:.3f} m (gain 3.5)" in sec
+    assert f"{r2.summary['first_goal_s']:.2f} s" in sec
+
+
+def test_goal_runs_numbers(out: Path, md: str) -> None:
+    g = load(out, "goal_around_obstacle").summary
+    assert f"goal reached at {g['first_goal_s']:.2f} s" in section(md, "goal_around_obstacle")
+    n, c = load(out, "goal_loop_narrow").summary, load(out, "goal_loop_clear").summary
+    sec = section(md, "goal_loop")
+    assert n["goals_reached"] == 0
+    assert f"end {n['end']} at {n['duration_s']:.2f} s" in sec
+    assert f"goal reached at {c['first_goal_s']:.2f} s" in sec
+
+
+def test_wall_numbers_are_recomputed_from_the_recordings(out: Path, md: str) -> None:
+    times = []
+    for g in ("0", "0.625", "1.25", "1.875", "2.5"):
+        rec = load(out, f"wall_gain_{g}")
+        times.append(np.count_nonzero(rec["wall_clearance_m"] < 1.0) * rec.dt_s)
+    assert all(b > a for a, b in zip(times, times[1:]))
+    assert ", ".join(f"{t:.2f}" for t in times) + " s" in section(md, "wall_gain")
+    bands = []
+    for s in range(6):
+        w = load(out, f"wall_following_seed{s}")["wall_clearance_m"]
+        bands.append(np.mean((w >= 0.2) & (w <= 1.5)))
+    assert ", ".join(f"{100 * b:.1f} %" for b in bands) in section(md, "wall_following")
+
+
+def test_wander_and_emotion_numbers(out: Path, md: str, results: dict) -> None:
+    lo = [load(out, f"wander_gain_0.2_seed{s}").summary["mean_wall_clearance_m"]
+          for s in range(10)]
+    hi = [load(out, f"wander_gain_0.4_seed{s}").summary["mean_wall_clearance_m"]
+          for s in range(10)]
+    assert f"{np.mean(lo):.3f} m vs {np.mean(hi):.3f} m" in section(md, "wander_gain")
+    hunger = [load(out, f"emotions_seed{s}").summary["emotion_activations"]["hunger"]
+              for s in range(6)]
+    assert results["measured"]["emotions"]["hunger_activations"] == hunger
+    assert f"| 7 | {', '.join(map(str, hunger))} |" in section(md, "emotions")
+
+
+def test_results_json_holds_every_summary(out: Path, results: dict) -> None:
+    assert set(results["runs"]) == {r.id for r in th._runs()}
+    rec = load(out, "blind_spot_wide_ring")
+    want = rec.summary
+    got = results["runs"]["blind_spot_wide_ring"]["summary"]
+    assert got["ticks"] == want["ticks"] == len(rec)
+    assert got["min_obstacle_clearance_m"] == want["min_obstacle_clearance_m"]
+
+
+def test_html_is_self_contained(out: Path, md: str) -> None:
+    page = (out / "report.html").read_text(encoding="utf-8")
+    assert page.startswith("<!DOCTYPE html>")
+    images = re.findall(r'<img alt="[^"]*" src="([^"]+)"', page)
+    assert len(images) == sum(th._FIGURE_COUNT.values())
+    for src in images:
+        assert src.startswith("data:image/png;base64,")
+    first = base64.b64decode(images[0].split(",", 1)[1])
+    assert first == (out / re.findall(r"\((figures/[^)]+\.png)\)", md)[0]).read_bytes()
+    assert "http://" not in page and "https://" not in page
+    assert not re.search(r'(src|href)="(?!data:|#)', page)
+    # the numbers are in the page too
+    steer = json.loads((out / "results.json").read_text())["measured"]["fuzzy_systems"][
+        "two_sensor_steer_rad"]
+    assert f"{steer:.4f} rad" in page
+
+
+# --- the pieces -------------------------------------------------------------------------------
+
+
+def test_progress_bar_modes() -> None:
+    class Tty(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    s = io.StringIO()
+    p = th.Progress(3, stream=s)
+    for k in ("a", "b", "c"):
+        p.step(k)
+    assert [ln.split(" ", 2)[0] for ln in s.getvalue().splitlines()] == ["[1/3]", "[2/3]",
+                                                                          "[3/3]"]
+    t = Tty()
+    p = th.Progress(2, stream=t, width=10)
+    p.step("x")
+    p.step("y")
+    text = t.getvalue()
+    assert text.count("\r") == 2 and text.endswith("\n") and "[##########]   2/2" in text
+    q = io.StringIO()
+    p = th.Progress(2, stream=q, quiet=True)
+    p.step("x")
+    assert q.getvalue() == ""
+
+
+def test_report_writer(tmp_path: Path) -> None:
+    from braitenberg import plot
+    from braitenberg.fuzzy import thesis as ft
+
+    (tmp_path / "figures").mkdir()
+    plot.membership(ft.two_sensor_example(), "left", save=tmp_path / "figures" / "a.png")
+    e = rp.Experiment("x", "A <test>", "figure 9-9", "it works", "it does", "reproduced",
+                      [rp.Row("q|1", "1", "1.000", "reproduced")],
+                      [rp.Figure("figures/a.png", "a & b")], [("run", "braitenberg view")])
+    r = rp.Report("T", ["intro"], [e])
+    md = rp.write_markdown(r, tmp_path / "r.md").read_text()
+    assert "| q\\|1 | 1 | 1.000 | reproduced |" in md and "![a & b](figures/a.png)" in md
+    page = rp.write_html(r, tmp_path / "r.html").read_text()
+    assert "A &lt;test&gt;" in page and "a &amp; b" in page
+    data = (tmp_path / "figures" / "a.png").read_bytes()
+    assert base64.b64encode(data).decode() in page
+    assert r.counts()["reproduced"] == 1
+    with pytest.raises(ValueError, match="verdict 'great'"):
+        rp.Experiment("y", "t", "r", "a", "b", "great")
