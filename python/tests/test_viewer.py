@@ -272,6 +272,28 @@ def test_commands_drive_the_core(viewer):
     assert viewer.inspect(lambda s: s.gains["avoid_obstacle"]) == 2.25
 
 
+def test_emotion_scenarios_report_that_the_emotions_own_the_gains():
+    scn = sim.Scenario.load(str(Path(__file__).resolve().parents[2] / "scenarios" / "emotions.toml"))
+    with ViewerServer(scenario=scn) as v:
+        info = get_json(v.url, "api/info")
+        assert info["gains_settable"] is False
+        assert info["emotions"] == ["hunger", "wander"]
+        status, body = command(v.url, type="set_gain", name="wander", value=2.0)
+        assert status == 422
+        assert "motivation sets the gains" in body["error"]
+        assert command(v.url, type="step", n=10)[0] == 200
+        frame = get_json(v.url, "api/state")
+        assert set(frame["emotions"]) == {"hunger", "wander"}
+        assert frame["emotions"]["wander"] == pytest.approx(1.0)  # Wander for the first 15 s
+    with ViewerServer(scenario=scenario()) as v:
+        assert get_json(v.url, "api/info")["gains_settable"] is True
+        before = get_json(v.url, "api/state")
+        assert all(r is None for r in before["sonar"]["obstacle"])  # nothing sensed at t = 0
+        command(v.url, type="step", n=1)
+        after = get_json(v.url, "api/state")
+        assert any(r is not None and 0 < r <= 10.0 for r in after["sonar"]["obstacle"])
+
+
 def test_the_event_stream_sends_frames_and_the_trail(viewer):
     command(viewer.url, type="step", n=200)
     with urllib.request.urlopen(viewer.url + "events", timeout=WAIT_S) as r:
@@ -301,28 +323,28 @@ def test_serve_prints_the_url_first_and_serves(tmp_path):
         "import sys; from braitenberg.viewer import serve; "
         "serve(scenario=sys.argv[1], port=0)"
     )
-    proc = subprocess.Popen(
+    with subprocess.Popen(
         [sys.executable, "-c", code, str(scn_file)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-    )
-    try:
-        assert proc.stdout is not None
-        url = proc.stdout.readline().strip()
-        if not url:
+    ) as proc:
+        try:
+            assert proc.stdout is not None
+            url = proc.stdout.readline().strip()
+            if not url:
+                proc.wait(timeout=WAIT_S)
+                pytest.fail(f"serve printed nothing; stderr: {proc.stderr.read() if proc.stderr else ''}")
+            assert url.startswith("http://127.0.0.1:") and url.endswith("/")
+            info = get_json(url, "api/info")
+            assert info["name"] == "viewer_test"
+            assert info["mode"] == "live"
+            with urllib.request.urlopen(url, timeout=WAIT_S) as r:
+                page = r.read().decode()
+            assert "/static/viewer.js" in page and "http" not in page.replace("http-equiv", "")
+        finally:
+            proc.terminate()
             proc.wait(timeout=WAIT_S)
-            pytest.fail(f"serve printed nothing; stderr: {proc.stderr.read() if proc.stderr else ''}")
-        assert url.startswith("http://127.0.0.1:") and url.endswith("/")
-        info = get_json(url, "api/info")
-        assert info["name"] == "viewer_test"
-        assert info["mode"] == "live"
-        with urllib.request.urlopen(url, timeout=WAIT_S) as r:
-            page = r.read().decode()
-        assert "/static/viewer.js" in page and "http" not in page.replace("http-equiv", "")
-    finally:
-        proc.terminate()
-        proc.wait(timeout=WAIT_S)
 
 
 def test_static_files_ship_in_the_package():

@@ -251,6 +251,7 @@ class LiveSession:
         self.world = self._sim.world_geometry()
         self.world_version = 0
         self.behaviors = list(self._sim.gains)
+        self.gains_settable = self._probe_gains()
         first = self._sim.state()
         self.emotions = list(first.get("emotions", {}))
         self._sonar_names = {
@@ -275,6 +276,18 @@ class LiveSession:
             target=self._loop, name="braitenberg-viewer-simulation", daemon=True
         )
 
+    def _probe_gains(self) -> bool:
+        """Whether ``set_gain`` works here (fixed gains) or the emotions own the gains."""
+        gains = self._sim.gains
+        if not gains:
+            return False
+        name, value = next(iter(gains.items()))
+        try:
+            self._sim.set_gain(name, value)  # the same value: changes nothing
+        except Exception:  # the core refuses: a motivation sets the gains
+            return False
+        return True
+
     # ------------------------------------------------------------------ public
 
     def start(self) -> None:
@@ -295,6 +308,7 @@ class LiveSession:
         info.update(
             mode=self.mode,
             behaviors=self.behaviors,
+            gains_settable=self.gains_settable,
             emotions=self.emotions,
             speeds=list(SPEEDS),
             world=self.world,
@@ -435,8 +449,12 @@ class LiveSession:
             self.event_count += 1
             self.events.append({"id": self.event_count, **ev})
         sonar: dict[str, list[Any]] = {}
+        sensed = self._sim.ticks > 0  # before the first tick nothing has been measured
         for key, names in self._sonar_names.items():
-            by_name = {s["name"]: s.get("range_m") for s in st.get(f"{key}_sonars", [])}
+            by_name = {
+                s["name"]: (s.get("range_m") if sensed and not s.get("no_echo") else None)
+                for s in st.get(f"{key}_sonars", [])
+            }
             sonar[key] = [by_name.get(n) for n in names]
         x, y, h = xyh(st.get("posture", self._sim.posture))
         frame = {
@@ -641,6 +659,7 @@ class ReplaySession:
         info.update(
             mode=self.mode,
             behaviors=list(rec.behavior_names),
+            gains_settable=False,
             emotions=list(rec.emotion_names),
             speeds=[],
             world=self._world,

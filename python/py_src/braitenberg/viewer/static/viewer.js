@@ -328,7 +328,7 @@
   function drawScaleBar() {
     ctx.setTransform(view.dpr, 0, 0, view.dpr, 0, 0);
     const m = view.scale >= 40 ? 1 : 5;
-    const x = view.w - 20 - m * view.scale, y = view.h - 16;
+    const x = view.w - 12 - m * view.scale, y = 18;
     ctx.strokeStyle = "#667085";
     ctx.lineWidth = 2;
     ctx.beginPath();
@@ -336,7 +336,7 @@
     ctx.stroke();
     ctx.fillStyle = "#667085";
     ctx.font = "11px system-ui, sans-serif";
-    ctx.fillText(`${m} m`, x, y - 4);
+    ctx.fillText(`${m} m`, x, y + 13);
   }
 
   // ------------------------------------------------------------------ plots
@@ -487,7 +487,11 @@
       box.append(row);
       const entry = { input, out, busyUntil: 0, timer: null };
       sliders[name] = entry;
-      if (S.mode !== "live") { input.disabled = true; continue; }
+      if (S.mode !== "live" || !S.info.gains_settable) {
+        input.disabled = true;
+        input.title = S.mode === "live" ? "the emotions set the gains in this scenario" : "recorded gains";
+        continue;
+      }
       const sendGain = () => {
         entry.timer = null;
         send({ type: "set_gain", name, value: Number(input.value) });
@@ -502,6 +506,15 @@
         if (entry.timer) { clearTimeout(entry.timer); }
         sendGain();
       });
+    }
+  }
+
+  function gainNote() {
+    if (S.mode === "live" && !S.info.gains_settable && S.info.behaviors.length) {
+      const p = document.createElement("p");
+      p.id = "gain-note";
+      p.textContent = "The emotions set the gains in this scenario; the sliders follow them.";
+      $("gain-sliders").append(p);
     }
   }
 
@@ -930,6 +943,7 @@
       showMessage(e.message);
     }
     buildSliders();
+    gainNote();
     S.ready = true;
     requestDraw();
     requestAnimationFrame(frameLoop);
