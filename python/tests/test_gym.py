@@ -78,11 +78,16 @@ def test_spaces_shapes_dtypes_and_bounds(normalize):
         obs, _, term, trunc, info = env.step(env.action_space.sample())
         if term or trunc:
             obs, info = env.reset()
-    # A sonar facing a wall at a known distance reads it: robot at (2, 5) facing -x, the
-    # wall at x = 0 is 2 m ahead of the two central sonars (+-8 degrees, 8 rays each).
+    # The sonars read the wall at known distances: robot at (2, 5) facing -x, the wall x = 0
+    # 2 m ahead; a 16-degree cone's nearest ray is its inner edge, at 0, 15 and 30 degrees
+    # off the heading for the central, middle and outer pairs.
     obs, _ = env.reset(seed=1, options={"start": (2.0, 5.0, math.pi), "goal": (8.0, 5.0)})
-    central = obs[2:4] * (10.0 if normalize else 1.0)
-    assert np.all(np.abs(central - 2.0) < 2.0 / math.cos(math.radians(16)) - 2.0 + 1e-3)
+    ranges = obs[:n] * (10.0 if normalize else 1.0)
+    expected = [2.0 / math.cos(math.radians(a)) for a in (30, 15, 0, 0, 15, 30)]
+    np.testing.assert_allclose(ranges, expected, rtol=1e-5)
+    # The goal is straight behind, 6 m away.
+    assert abs(obs[-2]) * (1.0 if normalize else 1.0 / math.pi) == pytest.approx(1.0, rel=1e-6)
+    assert obs[-1] * (diagonal if normalize else 1.0) == pytest.approx(6.0, rel=1e-5)
 
 
 def test_scripted_policy_reaches_the_goal_and_gets_the_bonus():
@@ -242,3 +247,20 @@ def test_bad_input_is_refused_with_clear_errors():
     # Out-of-range actions are clipped to the robot's limits.
     assert env.command([3.0, -7.0]) == (1.0, -math.pi / 2)
     np.testing.assert_allclose(env.action_for(0.25, 0.5), [0.25, 0.5 / (math.pi / 2)], rtol=1e-6)
+
+
+def test_missing_gymnasium_is_a_clear_import_error():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['gymnasium'] = None\n"
+        "import braitenberg\n"  # the package itself never needs gymnasium
+        "try:\n"
+        "    import braitenberg.gym\n"
+        "except ImportError as e:\n"
+        "    print(e)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    assert "braitenberg.gym needs the gymnasium package" in out.stdout
+    assert "pip install" in out.stdout

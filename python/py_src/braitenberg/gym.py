@@ -40,7 +40,8 @@ collisions, ranges and the world come from :class:`braitenberg.sim.Simulation` (
 ``set_posture`` refuses a posture in contact; one tick with every behaviour gain at zero reads
 the sonars at the new posture).
 
-Example::
+Example (``gymnasium.make("braitenberg.gym:braitenberg/Navigate-v0")`` imports this module
+itself)::
 
     import gymnasium
     import braitenberg.gym  # registers the id
@@ -226,7 +227,7 @@ class NavigateEnv(gymnasium.Env):
             template = _sim.Scenario.from_dict(self._random_world_dict(None, 0))
         else:
             original = scenario if isinstance(scenario, _sim.Scenario) else _sim.Scenario.load(os.fspath(scenario))
-            limits = scenario_limits(original)
+            limits = _scenario_limits(original)
             self._fixed = self._idle_scenario(original)
             template = self._fixed
             d = template.to_dict()
@@ -622,7 +623,7 @@ class NavigateEnv(gymnasium.Env):
         self._figure = None
 
 
-def scenario_limits(scenario: Any) -> dict[str, float]:
+def _scenario_limits(scenario: Any) -> dict[str, float]:
     """The command limits of a scenario's coordinator (``max_speed_mps``, ``min_speed_mps``,
     ``steer_limit_rad``), with the simulator's defaults for what it leaves out."""
     coordinator = scenario.to_dict().get("coordinator") or {}
