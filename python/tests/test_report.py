@@ -57,8 +57,8 @@ def load(out: Path, run_id: str) -> sim.Recording:
 
 def section(md: str, key: str) -> str:
     start = md.index(f'<a id="{key}"></a>')
-    nxt = md.find('<a id="', start + 1)
-    return md[start: nxt if nxt > 0 else len(md)]
+    ends = [i for i in (md.find('<a id="', start + 1), md.find("\n---\n", start)) if i > 0]
+    return md[start: min(ends, default=len(md))]
 
 
 def test_files_exist(out: Path) -> None:

@@ -120,7 +120,8 @@ def write_markdown(report: Report, path: Path) -> Path:
             lines += ["Replay:", "", "```sh"]
             lines += [f"{cmd}    # {label}" for label, cmd in e.replay]
             lines += ["```", ""]
-    lines += report.footer
+    if report.footer:
+        lines += ["---", "", *report.footer]
     path.write_text("\n".join(lines).rstrip() + "\n", encoding="utf-8")
     return path
 
