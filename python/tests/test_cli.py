@@ -18,7 +18,9 @@ from braitenberg.fuzzy import FuzzySystem, thesis
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
-def bt(*args: str, cwd: Path | None = None, stdin: str | None = None) -> subprocess.CompletedProcess[str]:
+def bt(
+    *args: str, cwd: Path | None = None, stdin: str | None = None
+) -> subprocess.CompletedProcess[str]:
     """Runs ``python -m braitenberg ARGS``."""
     return subprocess.run([sys.executable, "-m", "braitenberg", *args], capture_output=True,
                           text=True, cwd=cwd, input=stdin, timeout=300)

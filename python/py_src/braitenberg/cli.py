@@ -3,11 +3,13 @@
 Subcommands::
 
     braitenberg run SCENARIO [--set PATH=VALUE ...] [--plot DIR] [--export FILE]
-    braitenberg sweep SCENARIO --grid PATH=V1,V2,... [--grid ...] [--set ...] [--threads N] [--out DIR]
+    braitenberg sweep SCENARIO --grid PATH=V1,V2,... [--grid ...] [--set ...] [--threads N]
+                      [--out DIR]
     braitenberg fuzzy eval FILE [--input NAME=VALUE ...] [--csv FILE] [--out FILE]
     braitenberg fuzzy convert IN OUT
     braitenberg thesis --out DIR [--quiet] [--scenarios DIR] [--threads N]
-    braitenberg view [SCENARIO] [--replay FILE.npz] [--host H] [--port P] [--allow-remote] [--no-browser]
+    braitenberg view [SCENARIO] [--replay FILE.npz] [--host H] [--port P] [--allow-remote]
+                     [--no-browser]
 
 ``SCENARIO`` is a scenario file (``.toml``, ``.json``, ``.yaml``; see ``scenarios/``). A fuzzy
 ``FILE`` is ``.fis`` (MATLAB), ``.fll`` (fuzzylite), ``.fcl`` (IEC 61131-7) or ``.json`` (the
@@ -83,7 +85,8 @@ def parse_assignment(text: str, option: str) -> tuple[str, str]:
     """``"path=value"`` -> ``("path", "value")``, with an error naming ``option`` otherwise."""
     path, sep, value = text.partition("=")
     if not sep or not path.strip():
-        raise CliError(f"{option} {text!r}: expected PATH=VALUE, e.g. {option} gains.avoid_obstacle=2")
+        raise CliError(f"{option} {text!r}: expected PATH=VALUE, "
+                       f"e.g. {option} gains.avoid_obstacle=2")
     return path.strip(), value
 
 
@@ -290,7 +293,8 @@ def _print_summary(name: str, rec: Any, wall_s: float) -> None:
         ("simulated", f"{_num(s.get('duration_s'), 2)} s in {_num(s.get('ticks'))} ticks "
                       f"({wall_s:.2f} s wall time)"),
         ("collisions", f"{s.get('collisions')} (first at {_num(s.get('first_collision_s'), 2)} s)"),
-        ("goals reached", f"{s.get('goals_reached')} (first at {_num(s.get('first_goal_s'), 2)} s)"),
+        ("goals reached",
+         f"{s.get('goals_reached')} (first at {_num(s.get('first_goal_s'), 2)} s)"),
         ("min clearance", f"{_num(s.get('min_clearance_m'))} m (obstacles "
                           f"{_num(s.get('min_obstacle_clearance_m'))} m)"),
         ("mean wall clearance", f"{_num(s.get('mean_wall_clearance_m'))} m"),

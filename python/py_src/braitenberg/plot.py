@@ -472,8 +472,8 @@ def _draw_geometry(ax: Axes, geom: Mapping[str, Any]) -> None:
 
     walls = geom.get("walls") or []
     if walls:
-        ax.add_collection(LineCollection(list(np.asarray(walls, dtype=float)), colors="0.15", lw=2.2,
-                                         zorder=2))
+        segments = list(np.asarray(walls, dtype=float))
+        ax.add_collection(LineCollection(segments, colors="0.15", lw=2.2, zorder=2))
     for ob in geom.get("obstacles") or []:
         kind = ob.get("kind")
         if kind == "polygon":

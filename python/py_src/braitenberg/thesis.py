@@ -104,7 +104,8 @@ def _runs() -> list[Run]:
     for g in (0.0, 2.0, 3.5):
         runs.append(Run(f"avoid_gain_{g:g}", "avoid_gain.toml",
                         {"gains.avoid_obstacle": g}, f"avoid gain {g:g}"))
-    runs.append(Run("goal_around_obstacle", "goal_around_obstacle.toml", {}, "avoid + move to goal"))
+    runs.append(Run("goal_around_obstacle", "goal_around_obstacle.toml", {},
+                    "avoid + move to goal"))
     runs.append(Run("goal_loop_narrow", "goal_loop.toml", {}, 'narrow "ahead"'))
     runs.append(Run("goal_loop_clear", "goal_loop.toml",
                     {"behaviors[1].variant": "clear_ahead"}, 'clear "ahead"'))
@@ -233,7 +234,8 @@ def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
     ]
     figs = [
         ctx.figures("fig3-6_two_sensor_sets", "plot:memberships", two,
-                    caption="Figure 3-6: the basic obstacle-avoid sets (close/far, left/straight/right)"),
+                    caption="Figure 3-6: the basic obstacle-avoid sets (close/far; "
+                            "left/straight/right)"),
         ctx.figures("fig3-7_inference", "plot:rule_firing", two, {"left": 8.0, "right": 20.0},
                     caption="Figure 3-7: the inference for left = 8 m, right = 20 m"),
         ctx.figures("two_sensor_surface", "plot:control_surface", two,
@@ -542,6 +544,8 @@ def _exp_kinematics(ctx: _Ctx) -> rp.Experiment:
     m = {"max_abs_steer_rad": float(np.max(np.abs(steer))),
          "max_abs_wheel_speed_radps": float(np.max(np.abs(speed))),
          "max_abs_wheel_torque_nm": float(np.max(np.abs(torque))),
+         "max_abs_wheel_torque_after_1s_nm":
+             float(np.max(np.abs(torque[np.asarray(rec.t) > 1.0]))),
          "energy_j": float(rec.summary["energy_j"])}
     ctx.measured["kinematics"] = m
     rows = [
@@ -550,7 +554,9 @@ def _exp_kinematics(ctx: _Ctx) -> rp.Experiment:
         rp.Row("largest wheel speed", "plotted, no number",
                f"{_f(m['max_abs_wheel_speed_radps'])} rad/s", "shown"),
         rp.Row("largest wheel torque", "plotted, no number",
-               f"{_f(m['max_abs_wheel_torque_nm'])} N m", "shown"),
+               f"{_f(m['max_abs_wheel_torque_nm'])} N m (the start from rest); "
+               f"{_f(m['max_abs_wheel_torque_after_1s_nm'])} N m after the first second",
+               "shown"),
         rp.Row("energy of the run", "not given", f"{_f(m['energy_j'], 2)} J", "shown"),
     ]
     figs = [ctx.figures("fig5-15_kinematics", "plot:kinematics", rec,
