@@ -299,21 +299,27 @@ def test_the_event_stream_sends_frames_and_the_trail(viewer):
     with urllib.request.urlopen(viewer.url + "events", timeout=WAIT_S) as r:
         assert r.headers["Content-Type"] == "text/event-stream"
         events: dict[str, Any] = {}
-        while len(events) < 2:
+        while len(events) < 3:
             line = r.readline().decode()
             if line.startswith("event: "):
                 kind = line[len("event: ") :].strip()
                 events[kind] = json.loads(r.readline().decode()[len("data: ") :])
-    frame, trail = events["state"], events["trail"]
+    frame, trail, samples = events["state"], events["trail"], events["samples"]
     assert frame["ticks"] == 200
     assert frame["t_s"] == pytest.approx(2.0)
     posture = viewer.inspect(lambda s: s.posture)
     assert frame["posture"] == pytest.approx(list(posture))
     assert len(frame["sonar"]["obstacle"]) == 6  # the thesis's front ring
     assert trail["reset"] is True
-    points = [p for p in trail["points"] if p is not None]
+    points = [p for p in trail["items"] if p is not None]
     assert len(points) > 50  # one point per centimetre of a ~0.8 m path
     assert points[-1] == pytest.approx(list(posture[:2]), abs=0.011)
+    # the plots get a sample every 0.1 s of simulated time: 20 in 2 s
+    assert samples["reset"] is True
+    assert [q["t_s"] for q in samples["items"]] == pytest.approx([0.1 * k for k in range(1, 21)])
+    last = samples["items"][-1]
+    assert last["gains"] == {"avoid_obstacle": 1.0, "move_to_goal": 1.0}
+    assert set(last["steer_rad"]) == {"avoid_obstacle", "move_to_goal"}
 
 
 def test_serve_prints_the_url_first_and_serves(tmp_path):

@@ -10,8 +10,9 @@ Routes (all answers carry ``Cache-Control: no-store``; errors are JSON
 ``GET /api/world``         the current world geometry (after obstacles or goals were moved)
 ``GET /api/state``         the latest frame (live) or the replay's status
 ``GET /api/recording``     replay mode: the recorded signals, column by column
-``GET /events``            live mode: Server-Sent Events, ``state`` (a frame, at most ~30/s)
-                           and ``trail`` (new trail points) events
+``GET /events``            live mode: Server-Sent Events: ``state`` (a frame, at most ~30/s),
+                           ``trail`` (new trail points) and ``samples`` (new plot points,
+                           one per 0.1 s simulated, whatever the speed)
 ``POST /api/command``      one command (:mod:`braitenberg.viewer.protocol`), JSON in and out
 =========================  ==================================================================
 
@@ -300,17 +301,18 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         if self.command == "HEAD":
             return
         broadcaster = session.broadcaster
-        trail = session.trail
-        epoch, seen = -1, 0
+        logs = {"trail": session.trail, "samples": session.samples}
+        cursors = {name: (-1, 0) for name in logs}
         seq, _, text = broadcaster.latest()
         self.wfile.write(b"retry: 1000\n\n")
         while not broadcaster.closed and not self.server.viewer.stopping:
-            epoch, end, reset, points = trail.since(epoch, seen)
             out = []
-            if reset or points:
-                delta = {"epoch": epoch, "reset": reset, "points": points}
-                out.append(f"event: trail\ndata: {to_json(delta)}\n\n")
-                seen = end
+            for name, log in logs.items():
+                epoch, end, reset, items = log.since(*cursors[name])
+                if reset or items:
+                    delta = {"epoch": epoch, "reset": reset, "items": items}
+                    out.append(f"event: {name}\ndata: {to_json(delta)}\n\n")
+                    cursors[name] = (epoch, end)
             out.append(f"event: state\ndata: {text}\n\n")
             self.wfile.write("".join(out).encode())
             self.wfile.flush()

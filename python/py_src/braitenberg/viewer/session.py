@@ -30,6 +30,10 @@ STEP_BUDGET_S = 1.0 / 60.0
 TRAIL_SPACING_M = 0.01
 #: Most trail points kept; beyond, the older half is dropped.
 TRAIL_CAPACITY = 200_000
+#: Simulated time between two samples of the side panel's plots [s].
+PLOT_SAMPLE_S = 0.1
+#: Most plot samples kept; beyond, the older half is dropped.
+SAMPLE_CAPACITY = 20_000
 #: How long a command waits for the simulation thread [s].
 COMMAND_TIMEOUT_S = 30.0
 #: Events kept for the page.
@@ -90,16 +94,57 @@ def wrap_angle(a: float) -> float:
     return w - math.pi
 
 
-class Trail:
+class Log:
+    """An append-only list that stream readers follow with a cursor ``(epoch, index)``.
+
+    Thread-safe; ``epoch`` changes whenever items are removed (a clear, or the older half
+    dropped beyond ``capacity``), so a reader that saw an older epoch starts over."""
+
+    def __init__(self, capacity: int) -> None:
+        self._lock = threading.Lock()
+        self._items: list[Any] = []
+        self._epoch = 0
+        self._capacity = capacity
+
+    def append(self, item: Any) -> None:
+        """Appends ``item``."""
+        with self._lock:
+            self._append(item)
+
+    def _append(self, item: Any) -> None:
+        self._items.append(item)
+        if len(self._items) > self._capacity:
+            del self._items[: self._capacity // 2]
+            self._epoch += 1
+            self._dropped()
+
+    def _dropped(self) -> None:
+        """Called (under the lock) after the older half was dropped."""
+
+    def clear(self) -> None:
+        """Removes every item."""
+        with self._lock:
+            self._items.clear()
+            self._epoch += 1
+            self._dropped()
+
+    def since(self, epoch: int, start: int) -> tuple[int, int, bool, list[Any]]:
+        """Items a reader that has seen ``start`` items of ``epoch`` has not seen yet:
+        ``(epoch, end, reset, items)``; ``reset`` means "drop what you have first"."""
+        with self._lock:
+            if epoch != self._epoch or start > len(self._items):
+                return self._epoch, len(self._items), True, list(self._items)
+            return self._epoch, len(self._items), False, self._items[start:]
+
+
+class Trail(Log):
     """The robot's path as the page draws it: points ``[x, y]`` and ``None`` for breaks
-    (a reset or a teleport). Thread-safe; ``epoch`` changes when points are removed, so a
-    reader that saw an older epoch starts over."""
+    (a reset or a teleport), one point per :data:`TRAIL_SPACING_M` of motion."""
 
     def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self._points: list[list[float] | None] = []
-        self._epoch = 0
+        super().__init__(TRAIL_CAPACITY)
         self._last: tuple[float, float] | None = None
+        self._count = 0
 
     def add(self, x: float, y: float) -> None:
         """Adds the robot position if it moved at least :data:`TRAIL_SPACING_M`."""
@@ -107,37 +152,26 @@ class Trail:
             last = self._last
             if last is not None and math.hypot(x - last[0], y - last[1]) < TRAIL_SPACING_M:
                 return
-            self._points.append([round(x, 4), round(y, 4)])
             self._last = (x, y)
-            if len(self._points) > TRAIL_CAPACITY:
-                del self._points[: TRAIL_CAPACITY // 2]
-                self._epoch += 1
+            self._count += 1
+            self._append([round(x, 4), round(y, 4)])
+
+    def _dropped(self) -> None:
+        self._count = sum(p is not None for p in self._items)
+        if not self._items:
+            self._last = None
 
     def cut(self) -> None:
         """Ends the current stroke (the next point starts a new one)."""
         with self._lock:
-            if self._points and self._points[-1] is not None:
-                self._points.append(None)
+            if self._items and self._items[-1] is not None:
+                self._items.append(None)
             self._last = None
-
-    def clear(self) -> None:
-        """Removes every point."""
-        with self._lock:
-            self._points.clear()
-            self._last = None
-            self._epoch += 1
 
     def __len__(self) -> int:
+        """Number of points (breaks not counted)."""
         with self._lock:
-            return sum(p is not None for p in self._points)
-
-    def since(self, epoch: int, start: int) -> tuple[int, int, bool, list[list[float] | None]]:
-        """Points a reader that has seen ``start`` points of ``epoch`` has not seen yet:
-        ``(epoch, end, reset, points)``; ``reset`` means "drop what you have first"."""
-        with self._lock:
-            if epoch != self._epoch or start > len(self._points):
-                return self._epoch, len(self._points), True, list(self._points)
-            return self._epoch, len(self._points), False, self._points[start:]
+            return self._count
 
 
 class Broadcaster:
@@ -264,6 +298,8 @@ class LiveSession:
         self.trail = Trail()
         x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
+        self.samples = Log(SAMPLE_CAPACITY)
+        self._sample_every = max(1, round(PLOT_SAMPLE_S / self.dt_s))
         self.broadcaster = Broadcaster()
         self._queue: queue.Queue[tuple[Callable[[], Any], Future[Any]]] = queue.Queue()
         self._quit = threading.Event()
@@ -436,6 +472,8 @@ class LiveSession:
         x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)
         self._dirty = True
+        if self._sim.ticks % self._sample_every == 0:
+            self._sample()
         if outcome != "running" or self._sim.ended is not None:
             self.run = "ended"
             self.end = str(self._sim.ended or "running")
@@ -443,11 +481,30 @@ class LiveSession:
             self.run = "ended"
             self.end = "time_limit"
 
-    def _publish(self, state: dict[str, Any] | None = None) -> None:
-        st = state if state is not None else self._sim.state()
+    def _harvest(self, st: dict[str, Any]) -> None:
         for ev in st.get("events_since_last_state", []) or []:
             self.event_count += 1
-            self.events.append({"id": self.event_count, **ev})
+            self.events.append({"id": self.event_count, **finite_or_none(ev)})
+
+    def _sample(self) -> None:
+        """One point of the side panel's plots (every :data:`PLOT_SAMPLE_S` simulated)."""
+        st = self._sim.state()
+        self._harvest(st)
+        steer = {k: v.get("steer_rad") for k, v in _gained(st.get("behaviors", {})).items()}
+        self.samples.append(
+            finite_or_none(
+                {
+                    "t_s": float(st.get("t_s", self._sim.time_s)),
+                    "gains": dict(st.get("gains", {})),
+                    "emotions": dict(st.get("emotions", {})),
+                    "steer_rad": steer,
+                }
+            )
+        )
+
+    def _publish(self, state: dict[str, Any] | None = None) -> None:
+        st = state if state is not None else self._sim.state()
+        self._harvest(st)
         sonar: dict[str, list[Any]] = {}
         sensed = self._sim.ticks > 0  # before the first tick nothing has been measured
         for key, names in self._sonar_names.items():
@@ -497,6 +554,7 @@ class LiveSession:
             ) from None
         self.end = None
         self.error = None
+        self.samples.clear()
         self.trail.cut()
         x, y, _ = xyh(self._sim.posture)
         self.trail.add(x, y)

@@ -408,6 +408,7 @@
     }
   }
 
+  // One plot sample from the server: {t_s, gains, emotions, steer_rad}.
   function historyPush(f) {
     const H = S.history;
     const t = f.t_s;
@@ -420,7 +421,7 @@
     };
     for (const [k, v] of Object.entries(f.emotions || {})) add(`emotion.${k}`, v);
     for (const [k, v] of Object.entries(f.gains || {})) add(`gain.${k}`, v);
-    for (const [k, v] of Object.entries(f.behaviors || {})) add(`steer.${k}`, v ? v.steer_rad : null);
+    for (const [k, v] of Object.entries(f.steer_rad || {})) add(`steer.${k}`, v);
     for (const arr of Object.values(H.series)) while (arr.length < H.t.length) arr.push(null);
     let cut = 0;
     while (cut < H.t.length - 1 && (t - H.t[cut] > HISTORY_S || H.t.length - cut > HISTORY_MAX)) cut++;
@@ -624,7 +625,26 @@
     return body;
   }
 
-  async function send(cmd) {
+  // Commands go out one at a time, in order (the server answers concurrent requests in any
+  // order); a gain that changes again before its command went out is sent once, at its
+  // latest value.
+  let chain = Promise.resolve();
+  const queuedGains = {};
+  function send(cmd) {
+    if (cmd.type === "set_gain" && queuedGains[cmd.name]) {
+      queuedGains[cmd.name].cmd.value = cmd.value;
+      return queuedGains[cmd.name].promise;
+    }
+    const promise = chain.then(() => {
+      if (cmd.type === "set_gain") delete queuedGains[cmd.name];
+      return sendNow(cmd);
+    });
+    if (cmd.type === "set_gain") queuedGains[cmd.name] = { cmd, promise };
+    chain = promise.catch(() => null);
+    return promise;
+  }
+
+  async function sendNow(cmd) {
     S.commandsSent += 1;
     try {
       const r = await fetch("/api/command", {
@@ -664,15 +684,21 @@
       S.worldVersion = f.world_version;
       if (prev) refreshWorld();
     }
-    historyPush(f);
     updateEvents(f.events || []);
+    requestDraw();
+  }
+
+  function onSamples(d) {
+    if (d.reset) S.history = { t: [], series: {} };
+    for (const q of d.items) historyPush(q);
+    S.samples = S.history.t.length;
     requestDraw();
   }
 
   function onTrail(d) {
     if (d.reset) S.trail = [];
     S.trailEpoch = d.epoch;
-    for (const q of d.points) S.trail.push(q);
+    for (const q of d.items) S.trail.push(q);
     S.trailPoints = S.trail.reduce((n, q) => n + (q ? 1 : 0), 0);
     requestDraw();
   }
@@ -683,6 +709,7 @@
     es.addEventListener("error", () => { S.connected = false; requestDraw(); });
     es.addEventListener("state", (e) => { S.connected = true; onFrame(JSON.parse(e.data)); });
     es.addEventListener("trail", (e) => onTrail(JSON.parse(e.data)));
+    es.addEventListener("samples", (e) => onSamples(JSON.parse(e.data)));
     S.eventSource = es;
   }
 
