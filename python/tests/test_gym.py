@@ -56,6 +56,7 @@ def test_spaces_shapes_dtypes_and_bounds(normalize):
     assert env.observation_space.shape == (n + 2,)
     assert env.observation_space.dtype == np.float32
     assert env.action_space.shape == (2,)
+    assert env.metadata["render_fps"] == pytest.approx(10.0)  # one frame per 0.1 s step
     assert env.action_space.dtype == np.float32
     np.testing.assert_array_equal(env.action_space.low, [0.0, -1.0])
     np.testing.assert_array_equal(env.action_space.high, [1.0, 1.0])

@@ -240,6 +240,8 @@ class NavigateEnv(gymnasium.Env):
                 float(template.duration_s) if max_episode_s is None else _finite_positive("max_episode_s", max_episode_s)
             )
 
+        # Frames come once per step: the control rate.
+        self.metadata = {**self.metadata, "render_fps": 1.0 / (self.frame_skip * self.dt_s)}
         self.footprint_radius_m = float(template.footprint_radius_m)
         layout = template.sensor_layout()["obstacle"]
         self.sonar_names: tuple[str, ...] = tuple(s["name"] for s in layout)
