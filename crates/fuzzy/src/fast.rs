@@ -15,6 +15,7 @@ use crate::defuzz::{
 };
 use crate::membership::{MembershipFunction, Polyline};
 use crate::operators::{Hedge, SNorm, TNorm};
+use crate::rule::Node;
 
 /// The most active implied sets handled here (more go to the general sweep).
 const MAX_SETS: usize = 12;
@@ -379,6 +380,15 @@ const TABLE_OUTPUTS: usize = 4;
 /// The most terms on one cut.
 const CUT_TERMS: usize = 6;
 
+/// The most rules tabled.
+const TABLE_RULES: usize = 64;
+
+/// The most propositions of all tabled rules.
+const TABLE_PROPS: usize = 192;
+
+/// The most consequents of all tabled rules.
+const TABLE_CONS: usize = 96;
+
 /// One output universe cut at every vertex of every term, built once with the system.
 ///
 /// On each cut every term is one straight piece; the table keeps, per cut, the pieces of the
@@ -397,6 +407,36 @@ pub(crate) struct Tables<T> {
     lines: [(T, T, T); TABLE_ENTRIES],
     /// Per entry: the term.
     terms: [u8; TABLE_ENTRIES],
+    /// Whether the rules are tabled (a conjunctive rule base that fits).
+    rules_on: bool,
+    /// Number of rules.
+    rules: usize,
+    /// Whether some tabled proposition is negated.
+    negations: bool,
+    /// Per rule: where its propositions and consequents are, and its weight.
+    rows: [Row<T>; TABLE_RULES],
+    /// Per further proposition: the index of its degree (`input * terms_per_input + term`)
+    /// and whether it is negated.
+    props: [Prop; TABLE_PROPS],
+    /// Per consequent (maximum aggregation only): its implied slot
+    /// (`output * implied_per_output + term`).
+    cons: [u16; TABLE_CONS],
+}
+
+/// A proposition of a tabled rule: the index of its degree, and whether it is negated.
+type Prop = (u16, bool);
+
+/// One tabled rule: its first proposition, further ones `props[rest..rest + n_rest]`; its
+/// first implied slot `s0` (`u16::MAX`: none), further ones `cons[more..more + n_more]`.
+#[derive(Clone, Copy, PartialEq)]
+struct Row<T> {
+    weight: T,
+    first: Prop,
+    s0: u16,
+    rest: u16,
+    n_rest: u16,
+    more: u16,
+    n_more: u16,
 }
 
 /// [`Tables`] on the heap where there is one (they take a few KiB), inline otherwise.
@@ -445,30 +485,210 @@ fn piece_ends<T: Real>(pl: &Polyline<'_, T>, xa: T, xb: T) -> (T, T) {
 
 impl<T: Real> Tables<T> {
     /// [`Tables::new`], boxed where there is a heap.
-    pub(crate) fn boxed(def: &crate::system::Definition<'_, T>, per_term: bool) -> Boxed<T> {
+    pub(crate) fn boxed(
+        def: &crate::system::Definition<'_, T>,
+        req: &crate::scratch::Requirements,
+        per_term: bool,
+    ) -> Boxed<T> {
         #[cfg(feature = "alloc")]
-        return alloc::boxed::Box::new(Self::new(def, per_term));
+        return alloc::boxed::Box::new(Self::new(def, req, per_term));
         #[cfg(not(feature = "alloc"))]
-        return Self::new(def, per_term);
+        return Self::new(def, req, per_term);
     }
 
-    /// Tables for every output they serve: centroid or bisector, every term piecewise linear
-    /// and not a singleton, and (from `per_term`) maximum aggregation and no consequent hedges.
-    pub(crate) fn new(def: &crate::system::Definition<'_, T>, per_term: bool) -> Self {
-        let mut t = Self {
+    /// The tables of a checked definition: its rules (see [`Self::add_rules`]) and every
+    /// output they serve (see [`Self::add_cuts`]).
+    pub(crate) fn new(
+        def: &crate::system::Definition<'_, T>,
+        req: &crate::scratch::Requirements,
+        per_term: bool,
+    ) -> Self {
+        let mut t = Self::empty();
+        t.rules_on = t.add_rules(def, req, per_term).is_some();
+        t.add_cuts(def, per_term);
+        t
+    }
+
+    /// Nothing tabled.
+    fn empty() -> Self {
+        Self {
             outputs: [(0, 0); TABLE_OUTPUTS],
             cuts: [(T::ZERO, T::ZERO); TABLE_CUTS],
             first: [0; TABLE_CUTS + 1],
             lines: [(T::ZERO, T::ZERO, T::ZERO); TABLE_ENTRIES],
             terms: [0; TABLE_ENTRIES],
+            rules_on: false,
+            rules: 0,
+            negations: false,
+            rows: [Row {
+                weight: T::ZERO,
+                first: (0, false),
+                s0: u16::MAX,
+                rest: 0,
+                n_rest: 0,
+                more: 0,
+                n_more: 0,
+            }; TABLE_RULES],
+            props: [(0, false); TABLE_PROPS],
+            cons: [0; TABLE_CONS],
+        }
+    }
+
+    /// Tables the rules; `None` if they do not fit or an antecedent is not a conjunction of
+    /// (possibly negated) propositions.
+    fn add_rules(
+        &mut self,
+        def: &crate::system::Definition<'_, T>,
+        req: &crate::scratch::Requirements,
+        per_term: bool,
+    ) -> Option<()> {
+        if def.rules.len() > TABLE_RULES {
+            return None;
+        }
+        let (mut np, mut nc) = (0usize, 0usize);
+        for (r, rule) in def.rules.iter().enumerate() {
+            // `a [not] b [not] and c [not] and ...` in postfix.
+            let nodes: &[Node] = &rule.antecedent;
+            let literal = |i: usize| -> Option<(Prop, usize)> {
+                let Node::Is { input, term } = *nodes.get(i)? else {
+                    return None;
+                };
+                let degree = u16::try_from(input as usize * req.terms_per_input + term as usize);
+                let negated = nodes.get(i + 1) == Some(&Node::Not);
+                Some(((degree.ok()?, negated), i + 1 + usize::from(negated)))
+            };
+            let mut literal = |i: usize| {
+                let l = literal(i);
+                if let Some(((_, true), _)) = l {
+                    self.negations = true;
+                }
+                l
+            };
+            let (first, mut i) = literal(0)?;
+            let rest = np;
+            while i < nodes.len() {
+                let (p, j) = literal(i)?;
+                if nodes.get(j) != Some(&Node::And) {
+                    return None;
+                }
+                *self.props.get_mut(np)? = p;
+                np += 1;
+                i = j + 1;
+            }
+            let mut s0 = u16::MAX;
+            let more = nc;
+            if per_term {
+                for (i, c) in rule.consequents.iter().enumerate() {
+                    let s = c.output as usize * req.implied_per_output + c.term as usize;
+                    let s = u16::try_from(s).ok().filter(|&s| s != u16::MAX)?;
+                    if i == 0 {
+                        s0 = s;
+                    } else {
+                        *self.cons.get_mut(nc)? = s;
+                        nc += 1;
+                    }
+                }
+            }
+            self.rows[r] = Row {
+                weight: rule.weight,
+                first,
+                s0,
+                rest: u16::try_from(rest).ok()?,
+                n_rest: u16::try_from(np - rest).ok()?,
+                more: u16::try_from(more).ok()?,
+                n_more: u16::try_from(nc - more).ok()?,
+            };
+        }
+        self.rules = def.rules.len();
+        Some(())
+    }
+
+    /// Fires every rule of a tabled rule base: writes each firing strength to `firing` and,
+    /// for maximum aggregation, raises the level of each consequent's slot in `implied` to it.
+    /// `false` (and nothing written) if the rules are not tabled.
+    #[inline]
+    pub(crate) fn fire(
+        &self,
+        conjunction: TNorm,
+        degrees: &[T],
+        firing: &mut [T],
+        implied: &mut [Implied<T>],
+    ) -> bool {
+        if !self.rules_on {
+            return false;
+        }
+        // One loop per common T-norm, so the inner `and` is a single instruction.
+        match (conjunction, self.negations) {
+            (TNorm::Minimum, false) => {
+                self.fire_with::<false, _>(Real::min, degrees, firing, implied);
+            }
+            (TNorm::Minimum, true) => {
+                self.fire_with::<true, _>(Real::min, degrees, firing, implied);
+            }
+            (TNorm::AlgebraicProduct, false) => {
+                self.fire_with::<false, _>(|a, b| a * b, degrees, firing, implied);
+            }
+            (t, _) => self.fire_with::<true, _>(|a, b| t.apply(a, b), degrees, firing, implied),
+        }
+        true
+    }
+
+    /// The firing loop; `NOT`: some proposition is negated.
+    #[inline]
+    fn fire_with<const NOT: bool, A: Fn(T, T) -> T>(
+        &self,
+        and: A,
+        degrees: &[T],
+        firing: &mut [T],
+        implied: &mut [Implied<T>],
+    ) {
+        let rows = self.rows.get(..self.rules).unwrap_or(&[]);
+        let degree = |(p, negated): Prop| {
+            let d = degrees.get(p as usize).copied().unwrap_or(T::ZERO);
+            if NOT && negated { T::ONE - d } else { d }
         };
+        for (row, strength) in rows.iter().zip(firing.iter_mut()) {
+            let mut acc = degree(row.first);
+            if row.n_rest != 0 {
+                let r = row.rest as usize;
+                // Every T-norm has T(0, x) = 0: the first zero degree decides the rule.
+                for &q in self.props.get(r..r + row.n_rest as usize).unwrap_or(&[]) {
+                    if acc <= T::ZERO {
+                        break;
+                    }
+                    let d = degree(q);
+                    acc = if d > T::ZERO { and(acc, d) } else { T::ZERO };
+                }
+            }
+            let w = acc * row.weight;
+            *strength = w;
+            if w > T::ZERO {
+                if let Some(slot) = implied.get_mut(row.s0 as usize) {
+                    slot.level = slot.level.max(w);
+                }
+                if row.n_more != 0 {
+                    let m = row.more as usize;
+                    for &s in self.cons.get(m..m + row.n_more as usize).unwrap_or(&[]) {
+                        if let Some(slot) = implied.get_mut(s as usize) {
+                            slot.level = slot.level.max(w);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Tables every output the cuts serve: centroid or bisector, every term piecewise linear
+    /// and not a singleton, and (from `per_term`) maximum aggregation and no consequent hedges.
+    fn add_cuts(&mut self, def: &crate::system::Definition<'_, T>, per_term: bool) {
+        let t = self;
         if !per_term
             || !matches!(
                 def.operators.implication,
                 TNorm::Minimum | TNorm::AlgebraicProduct
             )
         {
-            return t;
+            return;
         }
         let (mut nc, mut ne) = (0usize, 0usize);
         for (o, var) in def.outputs.iter().enumerate().take(TABLE_OUTPUTS) {
@@ -550,7 +770,6 @@ impl<T: Real> Tables<T> {
                 t.first[nc] = ne as u8;
             }
         }
-        t
     }
 
     /// The centroid or bisector of output `o` from the levels of its terms (`slots[t]` holds
@@ -805,6 +1024,12 @@ mod tests {
     use alloc::vec;
     use alloc::vec::Vec;
 
+    fn cut_tables(def: &Definition<'_, f64>, per_term: bool) -> Tables<f64> {
+        let mut t = Tables::empty();
+        t.add_cuts(def, per_term);
+        t
+    }
+
     /// xorshift64*: reproducible without a dependency.
     struct Rng(u64);
     impl Rng {
@@ -923,7 +1148,7 @@ mod tests {
                 },
                 resolution: 1000,
             };
-            let tables = Tables::new(&def, true);
+            let tables = cut_tables(&def, true);
             let slots: Vec<Implied<f64>> = (0..n)
                 .map(|t| Implied {
                     level: match r.below(4) {
@@ -970,6 +1195,137 @@ mod tests {
         assert!(checked > 2000, "only {checked} cases compared");
     }
 
+    /// The rule table fires as the stack evaluator does, bit for bit, for every T-norm;
+    /// antecedents it cannot hold are refused.
+    #[test]
+    fn rule_table_fires_like_the_stack_evaluator() {
+        use crate::rule::{Consequent, MAX_ANTECEDENT_DEPTH, Node, Rule};
+        use crate::scratch::Requirements;
+        let norms = [
+            TNorm::Minimum,
+            TNorm::AlgebraicProduct,
+            TNorm::BoundedDifference,
+            TNorm::DrasticProduct,
+            TNorm::EinsteinProduct,
+            TNorm::HamacherProduct,
+            TNorm::NilpotentMinimum,
+        ];
+        let mut r = Rng(0x2545_f491_4f6c_dd1d);
+        let (inputs, stride, outputs, slots_per) = (3usize, 4usize, 2usize, 5usize);
+        for case in 0..400 {
+            let rules: Vec<Rule<'static, f64>> = (0..=r.below(12))
+                .map(|_| {
+                    let mut nodes = Vec::new();
+                    for k in 0..=r.below(4) {
+                        nodes.push(Node::is(r.below(inputs) as u8, r.below(stride) as u8));
+                        if r.unit() < 0.3 {
+                            nodes.push(Node::Not);
+                        }
+                        if k > 0 {
+                            nodes.push(Node::And);
+                        }
+                    }
+                    let cons = (0..=r.below(2))
+                        .map(|_| Consequent::new(r.below(outputs) as u8, r.below(slots_per) as u8))
+                        .collect();
+                    Rule {
+                        antecedent: Seq::Owned(nodes),
+                        consequents: Seq::Owned(cons),
+                        weight: if r.unit() < 0.5 { 1.0 } else { r.unit() },
+                    }
+                })
+                .collect();
+            let operators = Operators {
+                conjunction: norms[case % norms.len()],
+                ..Operators::MAMDANI
+            };
+            let def = Definition {
+                name: Text::Borrowed("r"),
+                inputs: Seq::Borrowed(&[]),
+                outputs: Seq::Borrowed(&[]),
+                rules: Seq::Owned(rules),
+                operators,
+                resolution: 1000,
+            };
+            let req = Requirements {
+                rules: def.rules.len(),
+                inputs,
+                outputs,
+                terms_per_input: stride,
+                implied_per_output: slots_per,
+                breakpoints: 0,
+                pairs: 0,
+            };
+            let tables = Tables::new(&def, &req, true);
+            let degrees: Vec<f64> = (0..inputs * stride)
+                .map(|_| match r.below(4) {
+                    0 => 0.0,
+                    1 => 1.0,
+                    _ => r.unit(),
+                })
+                .collect();
+            let mut firing = vec![-1.0; def.rules.len()];
+            let mut implied = vec![Implied::EMPTY; outputs * slots_per];
+            assert!(tables.fire(operators.conjunction, &degrees, &mut firing, &mut implied));
+            let mut levels = vec![0.0f64; outputs * slots_per];
+            let mut stack = [0.0; MAX_ANTECEDENT_DEPTH];
+            for (rule, &w) in def.rules.iter().zip(&firing) {
+                let expected = crate::system::eval_antecedent(
+                    &rule.antecedent,
+                    &degrees,
+                    stride,
+                    operators,
+                    &mut stack,
+                ) * rule.weight;
+                assert_eq!(w, expected, "case {case}: {:?}", rule.antecedent);
+                for c in rule.consequents.iter() {
+                    let s = c.output as usize * slots_per + c.term as usize;
+                    if w > 0.0 {
+                        levels[s] = levels[s].max(w);
+                    }
+                }
+            }
+            let got: Vec<f64> = implied.iter().map(|s| s.level).collect();
+            assert_eq!(got, levels, "case {case}");
+        }
+        // `a or b` and `not (a and b)` are not conjunctions of literals.
+        for nodes in [
+            vec![Node::is(0, 0), Node::is(0, 1), Node::Or],
+            vec![Node::is(0, 0), Node::is(0, 1), Node::And, Node::Not],
+            vec![Node::is(0, 0), Node::Not, Node::Not],
+        ] {
+            let def = Definition {
+                name: Text::Borrowed("r"),
+                inputs: Seq::Borrowed(&[]),
+                outputs: Seq::Borrowed(&[]),
+                rules: Seq::Owned(vec![Rule {
+                    antecedent: Seq::Owned(nodes),
+                    consequents: Seq::Owned(vec![Consequent::new(0, 0)]),
+                    weight: 1.0,
+                }]),
+                operators: Operators::MAMDANI,
+                resolution: 1000,
+            };
+            let req = Requirements {
+                rules: 1,
+                inputs: 1,
+                outputs: 1,
+                terms_per_input: 2,
+                implied_per_output: 2,
+                breakpoints: 0,
+                pairs: 0,
+            };
+            let mut firing = [0.0];
+            let mut implied = [Implied::EMPTY; 2];
+            assert!(!Tables::new(&def, &req, true).fire(
+                TNorm::Minimum,
+                &[0.5, 0.5],
+                &mut firing,
+                &mut implied
+            ));
+        }
+    }
+
     /// Outputs the tables cannot serve are left to the sweeps.
     #[test]
     fn tables_refuse_singletons_and_other_defuzzifiers() {
@@ -1004,7 +1360,7 @@ mod tests {
             rule: u32::MAX,
         }];
         let served = |m, d, per_term| {
-            Tables::new(&def(m, d), per_term)
+            cut_tables(&def(m, d), per_term)
                 .defuzzify(0, &slots, d, false, 0.0, 2.0)
                 .is_some()
         };
@@ -1025,7 +1381,7 @@ mod tests {
             true
         ));
         // Triangle clipped at 0.5 over [0, 2]: centroid 1 by symmetry.
-        let c = Tables::new(&def(tri, Defuzzifier::Centroid), true).defuzzify(
+        let c = cut_tables(&def(tri, Defuzzifier::Centroid), true).defuzzify(
             0,
             &slots,
             Defuzzifier::Centroid,

@@ -154,7 +154,7 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 .rules
                 .iter()
                 .all(|r| r.consequents.iter().all(|c| c.hedges.is_empty()));
-        let tables = crate::fast::Tables::boxed(&definition, per_term);
+        let tables = crate::fast::Tables::boxed(&definition, &req, per_term);
         Ok(Self {
             def: definition,
             req,
@@ -313,6 +313,10 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 }
             }
         }
+        // Conjunctive rule bases that fit fire from a flat table.
+        let fired = self
+            .tables
+            .fire(ops.conjunction, degrees, firing, b.implied);
         let implied = &mut *b.implied;
         let per_term = self.per_term;
         let mut imply = |rule: &Rule<'a, T>, w: T| {
@@ -327,7 +331,8 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 }
             }
         };
-        if self.conjunctive {
+        if fired {
+        } else if self.conjunctive {
             // Every T-norm has T(0, x) = 0: the first zero degree decides the rule. The
             // propositions of a conjunctive antecedent sit at index 0 and every odd index.
             let degree = |node: &Node| match *node {
@@ -611,7 +616,7 @@ fn check_len(what: &'static str, needed: usize, available: usize) -> Result<(), 
 }
 
 #[inline]
-fn eval_antecedent<T: Real>(
+pub(crate) fn eval_antecedent<T: Real>(
     nodes: &[Node],
     degrees: &[T],
     stride: usize,
