@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +15,9 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 from braitenberg import gym as bgym  # noqa: E402
 from braitenberg import sim  # noqa: E402
+from braitenberg.robot import wrap_angle  # noqa: E402
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def goal_seeker(env: bgym.NavigateEnv, info: dict) -> np.ndarray:
@@ -265,3 +269,29 @@ def test_missing_gymnasium_is_a_clear_import_error():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
     assert "braitenberg.gym needs the gymnasium package" in out.stdout
     assert "pip install" in out.stdout
+
+
+def test_replaying_the_simulators_commands_gives_its_run():
+    """The environment drives and senses like the simulator: the coordinated commands of a
+    Rust run (fuzzy avoid + move to goal, the adder with head-on), replayed as actions one
+    tick per step, give the same postures, sonar readings and goal tick."""
+    scn = sim.Scenario.load(SCENARIOS / "goal_around_obstacle.toml").with_overrides(
+        {"coordinator.head_on_gain_per_s": 1.0}
+    )
+    rec = sim.run(scn)
+    assert rec.end == "goals_reached"
+    env = bgym.NavigateEnv(scn, frame_skip=1, turn_rate_per_s=1.0)
+    obs, info = env.reset(seed=0)
+    speed, steer = rec["cmd.speed_mps"], rec["cmd.steer_rad"]
+    sonars = np.column_stack([rec[f"sonar.{n}_m"] for n in env.sonar_names])
+    for i in range(len(rec)):
+        # The reading the simulator's behaviours saw at tick i is the one the agent sees.
+        np.testing.assert_allclose(obs[:6] * 10.0, sonars[i], rtol=1e-6, atol=1e-6)
+        action = np.array([speed[i] / env.max_speed_mps, steer[i] / env.steer_limit_rad])
+        obs, _, term, trunc, info = env.step(action)
+        assert info["x_m"] == pytest.approx(rec["x_m"][i], abs=1e-9)
+        assert info["y_m"] == pytest.approx(rec["y_m"][i], abs=1e-9)
+        assert wrap_angle(info["heading_rad"] - rec["heading_rad"][i]) == pytest.approx(0.0, abs=1e-9)
+        if term or trunc:
+            break
+    assert i == len(rec) - 1 and term and info["goal_reached"]
