@@ -433,6 +433,12 @@ def test_page_start_moves_the_robot_and_grows_the_trail(browser, viewer):
     assert core[0] >= js(browser, "window.viewerState.frame.ticks")
     assert math.hypot(core[1][0] - start[0], core[1][1] - start[1]) > 0.2
     assert js(browser, "window.viewerState.frame.run") == "running"
+    # the speed selector reaches the server (which paces the core by it)
+    from selenium.webdriver.support.ui import Select
+
+    for speed in ("x10", "max", "realtime"):
+        Select(browser.find_element("id", "speed")).select_by_value(speed)
+        wait(browser, lambda d: get_json(viewer.url, "api/state")["speed"] == speed, speed)
     # clear trails: the page and the server start over from the current position
     click(browser, "btn-clear-trails")
     wait(browser, lambda d: js(d, "window.viewerState.trailPoints") < 20, "trail not cleared")
