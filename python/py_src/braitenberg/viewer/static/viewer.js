@@ -929,6 +929,18 @@
     $("speed").addEventListener("change", (e) => send({ type: "speed", value: e.target.value }));
     $("show-trails").addEventListener("change", (e) => { S.showTrails = e.target.checked; requestDraw(); });
     $("btn-clear-trails").addEventListener("click", () => send({ type: "clear_trail" }));
+    // Keys: space start/pause, "s" one step, "n" N steps, Escape stop (not while typing).
+    document.addEventListener("keydown", (ev) => {
+      const t = ev.target;
+      if (ev.ctrlKey || ev.metaKey || ev.altKey || (t && /^(INPUT|SELECT|TEXTAREA|BUTTON)$/.test(t.tagName))) return;
+      const run = S.frame ? S.frame.run : "stopped";
+      if (ev.key === " ") send({ type: run === "running" ? "pause" : "start" });
+      else if (ev.key === "s") $("btn-step").click();
+      else if (ev.key === "n") $("btn-step-n").click();
+      else if (ev.key === "Escape") send({ type: "stop" });
+      else return;
+      ev.preventDefault();
+    });
     connect();
   }
 
