@@ -383,10 +383,7 @@ type = "wander"
     );
 
     let unknown = "name = \"u\"\n[world]\n[[behaviors]]\ntype = \"teleport\"\n";
-    assert!(matches!(
-        parse(unknown).unwrap_err(),
-        SimError::Parse { .. }
-    ));
+    assert_eq!(field_of(&parse(unknown).unwrap_err()), "behaviors[0].type");
 
     let avoid_on_wide_wall_ring = r#"
 [world]

@@ -849,6 +849,8 @@ impl Default for FuzzyEmotionsSpec {
 /// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]
+// Built once at set-up; boxing a variant would change the public API.
+#[allow(clippy::large_enum_variant)]
 pub enum MotivationSpec {
     /// [`FixedGains`].
     Fixed(FixedGainsSpec),

@@ -38,6 +38,7 @@ pub mod emotions;
 pub mod error;
 pub mod geometry;
 pub mod motivation;
+mod parse;
 pub mod recording;
 pub mod rng;
 pub mod scenario;

@@ -280,7 +280,10 @@ fn default_rays() -> u32 {
 }
 
 /// A sonar ring: a preset name, a fan, or a full [`SonarRingSpec`].
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// Read by shape (a string is a preset, a table with only `fan` a fan, any other table a
+/// ring), so that an error inside a ring names its field rather than "no variant matched".
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum RingChoice {
     /// A preset (`"thesis_front"`, `"wide_front"`, `"thesis_wall_following"`, `"none"`).
@@ -292,6 +295,29 @@ pub enum RingChoice {
     },
     /// Every sonar spelled out.
     Custom(SonarRingSpec),
+}
+
+impl<'de> Deserialize<'de> for RingChoice {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let v = serde_json::Value::deserialize(deserializer)?;
+        let is_fan = v
+            .as_object()
+            .is_some_and(|m| m.len() == 1 && m.contains_key("fan"));
+        let out = if v.is_string() {
+            RingPreset::deserialize(v).map(RingChoice::Preset)
+        } else if is_fan {
+            #[derive(Deserialize)]
+            #[serde(deny_unknown_fields)]
+            struct FanOnly {
+                fan: Fan,
+            }
+            FanOnly::deserialize(v).map(|f| RingChoice::Fan { fan: f.fan })
+        } else {
+            SonarRingSpec::deserialize(v).map(RingChoice::Custom)
+        };
+        out.map_err(D::Error::custom)
+    }
 }
 
 const THESIS_NAMES: [&str; 6] = [

@@ -1119,17 +1119,20 @@ impl WorldFormat {
     ///
     /// # Errors
     ///
-    /// [`SimError::Parse`] with the parser's message.
+    /// [`SimError::InvalidField`] naming the full path of the offending field
+    /// (`behaviors[2].gain_per_s`, `world.obstacles[0].at_m[1]`, an unknown key's own path)
+    /// with the parser's message and, where the format gives it, the line and column;
+    /// [`SimError::Parse`] for malformed text (no field to name), with line and column.
+    ///
+    /// ```
+    /// use braitenberg_sim::{SimError, WorldFormat, WorldSpec};
+    /// let e = WorldFormat::Toml
+    ///     .parse::<WorldSpec>("[[obstacles]]\nkind = \"point\"\nat_m = [1.0, \"x\"]\n")
+    ///     .unwrap_err();
+    /// assert!(matches!(&e, SimError::InvalidField { field, .. } if field == "obstacles[0].at_m[1]"), "{e}");
+    /// ```
     pub fn parse<T: serde::de::DeserializeOwned>(self, text: &str) -> Result<T, SimError> {
-        let err = |message: String| SimError::Parse {
-            format: self,
-            message,
-        };
-        match self {
-            WorldFormat::Toml => toml::from_str(text).map_err(|e| err(e.to_string())),
-            WorldFormat::Json => serde_json::from_str(text).map_err(|e| err(e.to_string())),
-            WorldFormat::Yaml => serde_yaml_ng::from_str(text).map_err(|e| err(e.to_string())),
-        }
+        crate::parse::parse(self, text)
     }
 
     /// Serialises any serde type as text in this format.

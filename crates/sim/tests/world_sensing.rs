@@ -937,23 +937,27 @@ fn bad_world_values_name_the_field() {
 
 #[test]
 fn malformed_files_are_parse_errors_naming_the_key() {
-    // Unknown field: the parser names it.
+    // Unknown field: the full path of the unknown key, with the place.
     let e = world_err(
         "[[obstacles]]\nkind = \"circle\"\ncenter_m = [1.0, 1.0]\nradius = 1.0\n",
         WorldFormat::Toml,
     );
-    assert!(e.starts_with("cannot parse TOML text"), "{e}");
-    assert!(e.contains("radius"), "{e}");
-    // Missing field, YAML names the path.
+    assert!(e.starts_with("obstacles[0].radius: unknown field `radius`"), "{e}");
+    assert!(e.ends_with("(TOML line 1, column 1)"), "{e}");
+    // Missing field.
     let e = world_err(
         "obstacles:\n  - kind: circle\n    center_m: [1.0, 1.0]\n",
         WorldFormat::Yaml,
     );
-    assert!(e.contains("radius_m"), "{e}");
-    assert!(e.contains("obstacles"), "{e}");
+    assert!(e.starts_with("obstacles[0].radius_m: missing field `radius_m`"), "{e}");
     // Unknown kind.
     let e = world_err(r#"{"walls": [{"kind": "arc"}]}"#, WorldFormat::Json);
-    assert!(e.contains("arc"), "{e}");
+    assert!(e.starts_with("walls[0].kind: unknown variant `arc`"), "{e}");
+    assert!(e.ends_with("(JSON line 1, column 25)"), "{e}");
+    // Malformed text: a parse error with the place.
+    let e = world_err("obstacles = [", WorldFormat::Toml);
+    assert!(e.starts_with("cannot parse TOML text"), "{e}");
+    assert!(e.contains("line 1, column"), "{e}");
     // Unknown extension.
     assert!(matches!(
         World::load("world.ini"),

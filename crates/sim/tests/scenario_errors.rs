@@ -1,0 +1,246 @@
+//! Bad scenarios are refused with an error that names the field (full path), in TOML, JSON
+//! and YAML, with the line and column where the format gives them; nothing half-built runs.
+#![allow(missing_docs, clippy::print_stderr)]
+
+use braitenberg_sim::scenario::Scenario;
+use braitenberg_sim::{SimError, WorldFormat};
+
+/// A valid scenario: avoid, move to goal and head-on round a point obstacle.
+const TOML: &str = r#"
+name = "ok"
+dt_s = 0.01
+duration_s = 5.0
+
+[world]
+arena = { width_m = 20.0, height_m = 20.0 }
+obstacles = [{ kind = "point", at_m = [10.0, 10.2] }]
+goals = [{ at_m = [15.0, 10.0], reach_radius_m = 0.5 }]
+
+[robot]
+start = { x_m = 3.0, y_m = 10.0, heading_deg = 0.0 }
+
+[[behaviors]]
+type = "avoid_obstacle"
+
+[[behaviors]]
+type = "move_to_goal"
+variant = "narrow"
+
+[[behaviors]]
+type = "head_on"
+gain_per_s = 1.5
+
+[coordinator]
+type = "adder"
+"#;
+
+fn formats() -> Vec<(WorldFormat, String)> {
+    let s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    vec![
+        (WorldFormat::Toml, TOML.to_string()),
+        (WorldFormat::Json, s.to_string(WorldFormat::Json).unwrap()),
+        (WorldFormat::Yaml, s.to_string(WorldFormat::Yaml).unwrap()),
+    ]
+}
+
+/// The field an error names (`InvalidField`), else its text.
+fn field_of(e: &SimError) -> String {
+    match e {
+        SimError::InvalidField { field, .. } => field.clone(),
+        other => format!("not a field error: {other}"),
+    }
+}
+
+/// Parses `text`, which must fail, and returns the error.
+fn refused(format: WorldFormat, text: &str) -> SimError {
+    match Scenario::from_str(text, format) {
+        Ok(s) => s.build().map(drop).expect_err("should be refused"),
+        Err(e) => e,
+    }
+}
+
+/// Edits a scenario as a JSON document, then writes it back in `format`.
+fn edited(format: WorldFormat, edit: impl Fn(&mut serde_json::Value)) -> String {
+    let s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let mut doc = serde_json::to_value(&s).unwrap();
+    edit(&mut doc);
+    match format {
+        WorldFormat::Toml => toml::to_string(&doc).unwrap(),
+        WorldFormat::Json => serde_json::to_string_pretty(&doc).unwrap(),
+        WorldFormat::Yaml => serde_yaml_ng::to_string(&doc).unwrap(),
+    }
+}
+
+#[test]
+fn the_valid_scenario_builds_in_every_format() {
+    for (f, text) in formats() {
+        Scenario::from_str(&text, f).unwrap().validate().unwrap();
+    }
+}
+
+type Edit = fn(&mut serde_json::Value);
+
+/// (what, edit, the field the error must name).
+const CASES: [(&str, Edit, &str); 13] = [
+    (
+        "unknown behaviour",
+        |d| d["behaviors"][1]["type"] = "teleport".into(),
+        "behaviors[1].type",
+    ),
+    (
+        "a string for a number in a behaviour",
+        |d| d["behaviors"][2]["gain_per_s"] = "fast".into(),
+        "behaviors[2].gain_per_s",
+    ),
+    (
+        "unknown key in a behaviour",
+        |d| d["behaviors"][2]["gian"] = 1.0.into(),
+        "behaviors[2].gian",
+    ),
+    (
+        "unknown variant value",
+        |d| d["behaviors"][1]["variant"] = "wide".into(),
+        "behaviors[1].variant",
+    ),
+    (
+        "unknown top-level key",
+        |d| d["duraton_s"] = 1.0.into(),
+        "duraton_s",
+    ),
+    (
+        "unknown nested key",
+        |d| d["robot"]["start"]["z_m"] = 1.0.into(),
+        "robot.start.z_m",
+    ),
+    (
+        "a string in a point",
+        |d| d["world"]["obstacles"][0]["at_m"][1] = "x".into(),
+        "world.obstacles[0].at_m[1]",
+    ),
+    (
+        "unknown obstacle kind",
+        |d| d["world"]["obstacles"][0]["kind"] = "blob".into(),
+        "world.obstacles[0].kind",
+    ),
+    ("dt < 0", |d| d["dt_s"] = (-0.01).into(), "dt_s"),
+    ("dt = 0", |d| d["dt_s"] = 0.0.into(), "dt_s"),
+    ("a string for dt", |d| d["dt_s"] = "x".into(), "dt_s"),
+    (
+        "a string in the coordinator",
+        |d| d["coordinator"]["head_on_gain_per_s"] = "x".into(),
+        "coordinator.head_on_gain_per_s",
+    ),
+    (
+        "negative sonar range",
+        |d| d["sensors"]["obstacle"] = serde_json::json!({"sonars": [{"name": "a", "beam_width_rad": 0.2, "max_range_m": -1.0}]}),
+        "sensors.obstacle.sonars[0].max_range_m",
+    ),
+];
+
+#[test]
+fn every_bad_input_names_its_field_in_every_format() {
+    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+        for (what, edit, field) in CASES {
+            let text = edited(format, edit);
+            let e = refused(format, &text);
+            eprintln!("{format}, {what}: {e}");
+            assert_eq!(field_of(&e), field, "{format}, {what}: {e}");
+        }
+    }
+}
+
+#[test]
+fn parse_errors_give_line_and_column() {
+    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+        let text = edited(format, |d| d["behaviors"][2]["gain_per_s"] = "fast".into());
+        let e = refused(format, &text);
+        let SimError::InvalidField { reason, .. } = &e else {
+            panic!("{e}")
+        };
+        assert!(reason.contains("expected f64"), "{e}");
+        assert!(reason.contains(&format!("({format} line ")), "{e}");
+    }
+    // The TOML type error of `dt_s` sits on line 3 of this text, its value at column 8.
+    let e = refused(
+        WorldFormat::Toml,
+        &TOML.replace("dt_s = 0.01", "dt_s = \"x\""),
+    );
+    assert_eq!(
+        e.to_string(),
+        "dt_s: invalid type: string \"x\", expected f64 (TOML line 3, column 8)"
+    );
+    // Malformed text has no field: a parse error with the place.
+    let e = refused(WorldFormat::Toml, "name = \n");
+    assert!(
+        matches!(&e, SimError::Parse { message, .. } if message.contains("line 1")),
+        "{e}"
+    );
+    let e = refused(WorldFormat::Json, "{\"name\": }");
+    assert!(
+        matches!(&e, SimError::Parse { message, .. } if message.contains("(JSON line 1, column 10)")),
+        "{e}"
+    );
+    let e = refused(WorldFormat::Yaml, "name: [\n");
+    assert!(
+        matches!(&e, SimError::Parse { message, .. } if message.contains("(YAML line 2, column 1)")),
+        "{e}"
+    );
+}
+
+#[test]
+fn nan_anywhere_is_refused() {
+    // In the text: TOML and YAML have NaN literals; JSON has none, so "NaN" is malformed.
+    let e = refused(
+        WorldFormat::Toml,
+        &TOML.replace("gain_per_s = 1.5", "gain_per_s = nan"),
+    );
+    assert_eq!(field_of(&e), "behaviors[2].gain_per_s", "{e}");
+    let e = refused(
+        WorldFormat::Toml,
+        &TOML.replace("[10.0, 10.2]", "[10.0, -inf]"),
+    );
+    assert_eq!(field_of(&e), "world.obstacles[0].at_m[1]", "{e}");
+    let yaml = edited(WorldFormat::Yaml, |d| {
+        d["robot"]["start"]["y_m"] = 1234.5.into();
+    });
+    let e = refused(WorldFormat::Yaml, &yaml.replace("1234.5", ".nan"));
+    assert_eq!(field_of(&e), "robot.start.y_m", "{e}");
+    let json = edited(WorldFormat::Json, |d| d["duration_s"] = 1234.5.into());
+    let e = refused(WorldFormat::Json, &json.replace("1234.5", "NaN"));
+    assert!(matches!(e, SimError::Parse { .. }), "{e}");
+    // Built in code: every number is checked before anything is built.
+    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let mut s = base.clone();
+    s.gains.insert("head_on".into(), f64::NAN);
+    assert_eq!(field_of(&s.build().unwrap_err()), "gains.head_on");
+    let mut s = base.clone();
+    s.robot.start.x_m = f64::NAN;
+    assert_eq!(field_of(&s.build().unwrap_err()), "robot.start.x_m");
+    let mut s = base.clone();
+    s.world.obstacles = vec![braitenberg_sim::Obstacle::point([10.0, f64::NAN])];
+    assert!(field_of(&s.build().unwrap_err()).starts_with("world.obstacles[0]"));
+    let mut s = base;
+    s.duration_s = f64::NAN;
+    assert_eq!(field_of(&s.build().unwrap_err()), "duration_s");
+}
+
+#[test]
+fn a_robot_starting_inside_an_obstacle_is_refused() {
+    let text = TOML.replace("x_m = 3.0, y_m = 10.0", "x_m = 10.0, y_m = 10.1");
+    let e = refused(WorldFormat::Toml, &text);
+    assert!(
+        matches!(
+            e,
+            SimError::StartInCollision {
+                object: braitenberg_sim::ObjectId::Obstacle { index: 0 },
+                ..
+            }
+        ),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .starts_with("start posture (10 m, 10.1 m) overlaps"),
+        "{e}"
+    );
+}
