@@ -17,7 +17,7 @@ Each robot steers itself to the goal: braitenberg's thesis robot (4-wheel steeri
 kinematics, torques) with the fuzzy move-to-goal behaviour and the adder's head-on turn;
 IR-SIM's differential-drive robot with its ``dash`` behaviour. IR-SIM runs headless (no
 figure). Figures are medians over ``--repeat`` runs, each on a freshly built world (building
-is not timed):
+is not timed; braitenberg gets ten times as many runs, as each takes under a millisecond):
 
 - braitenberg ``Simulation.step(n)``: the steps in one call (the loop in Rust), recording on;
 - braitenberg ``Simulation.step()`` per step from a Python loop (what a Python controller
@@ -224,11 +224,13 @@ def main(argv: list[str] | None = None) -> int:
     except ImportError:
         parser.error("IR-SIM is not installed: .venv/bin/pip install -r python/requirements-bench.txt")
 
-    ours = bench_braitenberg(args.steps, args.repeat)
+    # braitenberg's runs take well under a millisecond, so one preemption by another process
+    # moves a sample a lot: ten times as many runs steady its median.
+    ours = bench_braitenberg(args.steps, 10 * args.repeat)
     peer = bench_irsim(args.steps, args.repeat)
     print(f"world: {ARENA_M:g} m arena, {len(OBSTACLES)} discs r {OBSTACLE_RADIUS_M} m, robot r {ROBOT_RADIUS_M} m, "
-          f"{RAYS} rays over {SPREAD_DEG:g} deg to {RANGE_M:g} m, dt {DT_S} s, {args.steps} steps, "
-          f"median of {args.repeat}")
+          f"{RAYS} rays over {SPREAD_DEG:g} deg to {RANGE_M:g} m, dt {DT_S} s, {args.steps} steps; "
+          f"medians of {10 * args.repeat} runs (braitenberg) and {args.repeat} (IR-SIM)")
     if peer["scan"] is not None:
         diff = float(np.max(np.abs(ours["scan"] - peer["scan"])))
         print(f"start scan, largest difference between the two sensors: {diff:.2e} m")
