@@ -28,6 +28,13 @@ def pixels(path: Path) -> np.ndarray:
     return np.asarray(mpimg.imread(str(path)))
 
 
+def legend_texts(ax) -> list[str]:
+    """The texts of an axes' legend (which must exist)."""
+    legend = ax.get_legend()
+    assert legend is not None
+    return [t.get_text() for t in legend.get_texts()]
+
+
 def assert_png(path: Path) -> np.ndarray:
     """The file is a PNG with more than one colour in it; returns its pixels."""
     data = path.read_bytes()
@@ -116,9 +123,11 @@ def test_rule_firing_shows_the_crisp_output(tmp_path: Path) -> None:
     fig = plot.rule_firing(s, {"left": 8.0, "right": 20.0}, save=tmp_path / "r.png")
     assert_png(tmp_path / "r.png")
     rules_ax, out_ax = fig.axes
-    widths = [p.get_width() for p in rules_ax.patches]
+    from matplotlib.patches import Rectangle
+
+    widths = [p.get_width() for p in rules_ax.patches if isinstance(p, Rectangle)]
     np.testing.assert_allclose(sorted(widths), [0.0, 0.4, 0.6], atol=1e-12)
-    labels = [t.get_text() for t in out_ax.get_legend().get_texts()]
+    labels = legend_texts(out_ax)
     assert any(lbl.startswith("steer = -0.8686") for lbl in labels), labels
 
 
@@ -178,7 +187,7 @@ def test_collision_is_marked(avoid_runs) -> None:
     rec = avoid_runs[0.0]
     assert rec.summary["collisions"] >= 1
     fig = plot.world(rec)
-    labels = [ln.get_label() for ln in fig.axes[0].get_lines()]
+    labels = [str(ln.get_label()) for ln in fig.axes[0].get_lines()]
     assert any(lbl.startswith("collision") for lbl in labels)
 
 
@@ -186,7 +195,7 @@ def test_overlay_labels_by_parameter(tmp_path: Path, avoid_runs) -> None:
     runs = [avoid_runs[0.0], avoid_runs[3.5]]
     fig = plot.overlay(runs, param="gains.avoid_obstacle", save=tmp_path / "o.png")
     assert_png(tmp_path / "o.png")
-    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    texts = legend_texts(fig.axes[0])
     assert texts[0] == "goal"
     texts = texts[1:]
     assert texts[0].startswith("gains.avoid_obstacle = 0") and "collision" in texts[0]
@@ -218,16 +227,16 @@ def test_timeseries_sensor_outputs(tmp_path: Path, avoid_runs, wall_run) -> None
 def test_emotions_and_kinematics(tmp_path: Path, emotion_run, avoid_runs) -> None:
     fig = plot.emotions(emotion_run, gains=True, save=tmp_path / "e.png")
     assert len(fig.axes) == 2
-    names = [ln.get_label() for ln in fig.axes[0].get_lines()
-             if ln.get_label().startswith("emotion.")]
+    names = [str(ln.get_label()) for ln in fig.axes[0].get_lines()
+             if str(ln.get_label()).startswith("emotion.")]
     assert names == [f"emotion.{n}" for n in emotion_run.emotion_names]
     assert_png(tmp_path / "e.png")
     with pytest.raises(ValueError, match="no emotions"):
         plot.emotions(avoid_runs[3.5])
     fig = plot.kinematics(avoid_runs[3.5], save=tmp_path / "k.png")
     assert len(fig.axes) == 5
-    assert [ln.get_label() for ln in fig.axes[2].get_lines()
-            if not ln.get_label().startswith("_")] == [
+    assert [str(ln.get_label()) for ln in fig.axes[2].get_lines()
+            if not str(ln.get_label()).startswith("_")] == [
         f"wheel_torque_{i}_nm" for i in range(1, 5)]
     assert_png(tmp_path / "k.png")
 
@@ -239,7 +248,7 @@ def test_animate_gif(tmp_path: Path, avoid_runs) -> None:
     from PIL import Image
 
     with Image.open(io.BytesIO(data)) as im:
-        assert im.n_frames == 6
+        assert getattr(im, "n_frames", 1) == 6
 
 
 def test_animate_errors(tmp_path: Path, avoid_runs) -> None:
