@@ -458,9 +458,11 @@ class ViewerServer:
         return self.session.inspect(fn)
 
     def __enter__(self) -> ViewerServer:
+        """Starts serving (see :meth:`start`)."""
         return self.start()
 
     def __exit__(self, *exc: object) -> None:
+        """Stops serving (see :meth:`stop`)."""
         self.stop()
 
 
