@@ -267,3 +267,9 @@ def test_draws_into_a_given_axes(avoid_runs) -> None:
     assert plot.world(avoid_runs[0.0], ax=a1) is fig
     assert plot.membership(thesis.two_sensor_example(), "right", ax=a2) is fig
     assert len(fig.axes) == 2
+    big = plot._new_figure((8, 10))
+    axs = [big.add_subplot(5, 1, i + 1) for i in range(5)]
+    assert plot.kinematics(avoid_runs[0.0], axes=axs) is big
+    assert len(big.axes) == 5 and all(a.get_lines() for a in axs)
+    with pytest.raises(ValueError, match="2 axes for 5 panels"):
+        plot.kinematics(avoid_runs[0.0], axes=axs[:2])

@@ -1,8 +1,10 @@
 """Pictures of fuzzy systems and simulation runs (matplotlib).
 
 Every function returns the :class:`matplotlib.figure.Figure` it drew on, draws into ``ax=``
-when one is given (otherwise into a new figure), and writes the figure to ``save=`` when a
-path is given (the format follows the extension: ``.png``, ``.svg`` or ``.pdf``).
+(one panel) or ``axes=`` (the time-series figures, one axes per panel) when given, otherwise
+into a new figure, and writes the figure to ``save=`` when a path is given (the format follows
+the extension: ``.png``, ``.svg`` or ``.pdf``). :func:`animate` writes a file and returns its
+path.
 
 matplotlib is an optional dependency (``pip install braitenberg[plot]``); it is imported on
 the first call. Without a display (no ``DISPLAY``/``WAYLAND_DISPLAY``, no ``MPLBACKEND``)
@@ -843,6 +845,7 @@ def sensor_outputs(
     output: str = "steer_rad",
     save: PathLike | None = None,
     title: str | None = None,
+    axes: Sequence[Axes] | None = None,
 ) -> Figure:
     """Sonar ranges and a behaviour's fuzzy output over time (figures 3-11 and 3-18).
 
@@ -883,7 +886,7 @@ def sensor_outputs(
     groups: list[str | Sequence[str]] = [*names, f"raw.{behavior}.{output}"]
     return timeseries(rec, groups, titles=[*names, f"{behavior} output {output}"],
                       ylabels=["m"] * len(names) + [output.rsplit("_", 1)[-1]], save=save,
-                      title=title)
+                      title=title, axes=axes)
 
 
 def emotions(
@@ -892,6 +895,7 @@ def emotions(
     gains: bool = False,
     save: PathLike | None = None,
     title: str | None = None,
+    axes: Sequence[Axes] | None = None,
 ) -> Figure:
     """Emotion levels over time (figure 5-11), optionally with the behaviour gains below."""
     if not rec.emotion_names:
@@ -902,7 +906,7 @@ def emotions(
     if gains:
         groups.append([f"gain.{n}" for n in rec.behavior_names])
         titles.append("behaviour gains")
-    return timeseries(rec, groups, titles=titles, save=save, title=title)
+    return timeseries(rec, groups, titles=titles, save=save, title=title, axes=axes)
 
 
 def kinematics(
@@ -910,9 +914,10 @@ def kinematics(
     *,
     save: PathLike | None = None,
     title: str | None = None,
+    axes: Sequence[Axes] | None = None,
 ) -> Figure:
     """Kinematic and dynamic variables (figure 5-15): wheel angles, wheel speeds, wheel
-    torques, the body twist and the mechanical power."""
+    torques, the body twist and the mechanical power (five panels; ``axes`` may give them)."""
     wheels = range(1, 5)
     groups: list[str | Sequence[str]] = [
         [f"steer_angle_{i}_rad" for i in wheels],
@@ -923,7 +928,7 @@ def kinematics(
     ]
     titles = ["wheel angles [rad]", "wheel speeds [rad/s]", "wheel torques [N m]",
               "body twist", "power [W]"]
-    return timeseries(rec, groups, titles=titles, save=save, title=title)
+    return timeseries(rec, groups, titles=titles, save=save, title=title, axes=axes)
 
 
 def animate(
