@@ -273,13 +273,6 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
     if ws.len() - 2 > MAX_ITEMS {
         return Err(unsup(kv.line, kv.vcol(), &construct, "too many parameters"));
     }
-    let mut p = Vec::with_capacity(ws.len() - 2);
-    for &(o, w) in &ws[2..] {
-        let v = parse_num(w)
-            .filter(|v| !v.is_nan())
-            .ok_or_else(|| syn(kv.line, kv.at(o), &construct, "a number", w))?;
-        p.push(v);
-    }
     let pc = kv.at(ws[1].0);
     let t = |x: f64| T::from_f64(x);
     // Fixed parameter counts; one more is the height.
@@ -299,6 +292,14 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
             ));
         }
     };
+    // After the class, so that a class with non-numeric parameters (`Function`) is named.
+    let mut p = Vec::with_capacity(ws.len() - 2);
+    for &(o, w) in &ws[2..] {
+        let v = parse_num(w)
+            .filter(|v| !v.is_nan())
+            .ok_or_else(|| syn(kv.line, kv.at(o), &construct, "a number", w))?;
+        p.push(v);
+    }
     let height_ok = |h: f64| -> Result<(), FormatError> {
         if (h - 1.0).abs() == 0.0 {
             Ok(())

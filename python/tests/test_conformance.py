@@ -1,0 +1,290 @@
+"""Conformance of the file readers (braitenberg-fuzzy's `formats`) with pyfuzzylite 8.
+
+Our side is the `fuzzy_file` example of braitenberg-fuzzy (built by this test with cargo), which
+reads `.fis`, `.fll` and `.fcl` files and evaluates CSV rows. pyfuzzylite's side is its
+`FllImporter` (pyfuzzylite 8 imports FLL only, so `.fis` and `.fcl` files are compared with an
+FLL file of the same system: the thesis systems' `.fll` twins, the FLL exports of fuzzylite's
+examples, and hand translations of the hand-written files).
+
+Both engines are evaluated on a grid over every input's range (and 5 % beyond it) and must agree
+within `TOLERANCE` of each output's range. pyfuzzylite defuzzifies Mamdani outputs on
+`RESOLUTION` samples (its highest practical resolution: pyfuzzylite evaluates a grid of a few
+hundred points at 20 000 samples in about two seconds, and the whole module stays a few minutes
+on a shared machine); this crate integrates piecewise-linear sets exactly and samples curved
+sets, at the same resolution here. The sampled centroid of a piecewise-linear set converges as
+1/resolution^2 and the sampled bisector, smallest and largest of maximum as 1/resolution, so at
+20 000 samples the sampling error is below 1e-4 of the range, well inside the 1e-3 tolerance.
+
+Examples that the engine cannot express must fail to load with an error naming the construct.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import json
+import math
+import re
+import subprocess
+from pathlib import Path
+
+import fuzzylite as fl
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+DATA = REPO / "crates" / "fuzzy" / "data"
+EXAMPLES = DATA / "fuzzylite-examples"
+HANDWRITTEN = DATA / "conformance"
+
+RESOLUTION = 20_000
+TOLERANCE = 1e-3
+SAMPLED = r"Centroid|Bisector|SmallestOfMaximum|LargestOfMaximum|MeanOfMaximum"
+
+THESIS = [
+    "two_sensor_example",
+    "obstacle_avoidance",
+    "move_to_goal",
+    "move_to_goal_clear_ahead",
+    "wall_following",
+]
+
+# Examples (paths under EXAMPLES) that the engine cannot express, and what the load error names.
+UNSUPPORTED = {
+    "hybrid/obstacle_avoidance.fll": "RuleBlock cannot be mapped exactly: several rule blocks",
+    "hybrid/tipper.fll": "RuleBlock cannot be mapped exactly: several rule blocks",
+    "mamdani/all_terms.fll": "term class `Concave` cannot be mapped exactly",
+    "mamdani/laundry.fll": "defuzzifier MeanOfMaximum cannot be mapped exactly",
+    "mamdani/simple_dimmer_chained.fll": "term class `Cosine` cannot be mapped exactly",
+    "mamdani/simple_dimmer_inverse.fll": "term class `Cosine` cannot be mapped exactly",
+    "takagi_sugeno/approximation.fll": "`default: nan` with `lock-previous: true`",
+    "takagi_sugeno/matlab/juggler.fll": "invalid universe",
+    "takagi_sugeno/matlab/slcp1.fll": "a variable needs at least one term",
+    "takagi_sugeno/matlab/slcpp1.fll": "a variable needs at least one term",
+    "takagi_sugeno/matlab/sltbu_fl.fll": "a variable needs at least one term",
+    "takagi_sugeno/obstacle_avoidance.fll": "aggregation of Sugeno output `tsSteer`",
+    "takagi_sugeno/octave/sugeno_tip_calculator.fll": "hedge `extremely` in a consequent",
+    "terms/arc.fll": "term class `Arc` cannot be mapped exactly",
+    "terms/binary.fll": "term class `Binary` cannot be mapped exactly",
+    "terms/concave.fll": "term class `Concave` cannot be mapped exactly",
+    "terms/cosine.fll": "term class `Cosine` cannot be mapped exactly",
+    "terms/function.fll": "term class `Function` cannot be mapped exactly",
+    "terms/semi_ellipse.fll": "term class `SemiEllipse` cannot be mapped exactly",
+    "terms/spike.fll": "term class `Spike` cannot be mapped exactly",
+    "tsukamoto/tsukamoto.fll": "term class `Concave` cannot be mapped exactly",
+}
+
+# Examples the engine reads but MATLAB's format cannot hold (no `.fis` is kept), and why.
+NOT_FIS = {
+    "mamdani/octave/investment_portfolio.fll": "conjunction EinsteinProduct",
+    "terms/discrete.fll": "MATLAB has no singleton or point-list membership function",
+}
+
+
+@pytest.fixture(scope="session")
+def fuzzy_file() -> str:
+    """Path of the `fuzzy_file` example binary (built in release mode)."""
+    built = subprocess.run(
+        ["cargo", "build", "--release", "-q", "-p", "braitenberg-fuzzy", "--example",
+         "fuzzy_file", "--message-format=json"],
+        cwd=REPO, capture_output=True, text=True, check=True,
+    )
+    for line in built.stdout.splitlines():
+        msg = json.loads(line)
+        if (msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "fuzzy_file"
+                and msg.get("executable")):
+            return str(msg["executable"])
+    raise AssertionError("cargo did not report the fuzzy_file executable")
+
+
+def high_resolution_fll(text: str) -> str:
+    """FLL text with every sampling defuzzifier at RESOLUTION samples."""
+    return re.sub(rf"(defuzzifier: (?:{SAMPLED}))(?: \d+)?", rf"\1 {RESOLUTION}", text)
+
+
+def high_resolution_fis(text: str) -> str:
+    """FIS text whose curved sets this crate samples at RESOLUTION points."""
+    text = re.sub(r"(?m)^%braitenberg-fuzzy: Resolution=\d+\r?\n", "", text)
+    return re.sub(r"(?m)^\[System\]\r?$", f"[System]\n%braitenberg-fuzzy: Resolution={RESOLUTION}",
+                  text, count=1)
+
+
+def grid(engine: fl.Engine) -> list[tuple[float, ...]]:
+    """Points over every input's range and 5 % beyond: a full grid for up to three inputs,
+    400 seeded uniform points for more."""
+    n = len(engine.input_variables)
+    bounds = []
+    for v in engine.input_variables:
+        lo, hi = float(v.minimum), float(v.maximum)
+        bounds.append((lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo)))
+    if n > 3:
+        rng = np.random.default_rng(20261214)
+        u = rng.random((400, n))
+        return [tuple(lo + (hi - lo) * x for (lo, hi), x in zip(bounds, row)) for row in u]
+    per_axis = {1: 101, 2: 21, 3: 8}[n]
+    axes = [[lo + (hi - lo) * i / (per_axis - 1) for i in range(per_axis)] for lo, hi in bounds]
+    return list(itertools.product(*axes))
+
+
+def theirs(engine: fl.Engine, rows: list[tuple[float, ...]]) -> np.ndarray:
+    """pyfuzzylite's outputs (rows x outputs), NaN where it has no value."""
+    out = np.empty((len(rows), len(engine.output_variables)))
+    chunk = 64  # bounds the memory of the vectorised sampling (chunk x RESOLUTION)
+    for start in range(0, len(rows), chunk):
+        block = np.array(rows[start:start + chunk], dtype=float)
+        for k, v in enumerate(engine.input_variables):
+            v.value = block[:, k]
+        engine.process()
+        for k, o in enumerate(engine.output_variables):
+            out[start:start + len(block), k] = np.broadcast_to(o.value, len(block))
+    return out
+
+
+def ours(fuzzy_file: str, path: Path, names: list[str], rows: list[tuple[float, ...]],
+         tmp_path: Path) -> tuple[list[str], np.ndarray]:
+    """This crate's outputs for the file (header of outputs, rows x outputs; NaN = no value)."""
+    grid_csv = tmp_path / "grid.csv"
+    with grid_csv.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(names)
+        w.writerows([repr(x) for x in r] for r in rows)
+    done = subprocess.run([fuzzy_file, "eval", str(path), "--csv", str(grid_csv)],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, f"{path.name}: {done.stderr}"
+    table = list(csv.reader(io.StringIO(done.stdout)))
+    header = table[0][len(names):]
+    values = np.array([[float(c) if c else math.nan for c in line[len(names):]]
+                       for line in table[1:]])
+    assert values.shape == (len(rows), len(header))
+    return header, values
+
+
+def deviation(fuzzy_file: str, path: Path, peer_fll: Path, tmp_path: Path) -> float:
+    """Largest |ours - theirs| / output range over the grid; NaN must match NaN."""
+    peer = peer_of(peer_fll)
+    rows = grid(peer)
+    names = [v.name for v in peer.input_variables]
+    header, mine = ours(fuzzy_file, path, names, rows, tmp_path)
+    assert header == [o.name for o in peer.output_variables]
+    expected = reference(peer_fll, peer, rows)
+    worst = 0.0
+    for k, o in enumerate(peer.output_variables):
+        span = float(o.maximum) - float(o.minimum)
+        a, b = expected[:, k], mine[:, k]
+        missing = np.isnan(a) != np.isnan(b)
+        assert not missing.any(), (
+            f"{path.name} `{o.name}`: a value on one side only at "
+            f"{[rows[i] for i in np.flatnonzero(missing)[:3]]}: {a[missing][:3]} vs {b[missing][:3]}")
+        both = ~np.isnan(a)
+        if both.any():
+            worst = max(worst, float(np.max(np.abs(a[both] - b[both]))) / span)
+    return worst
+
+
+def peer_of(fll: Path) -> fl.Engine:
+    return fl.FllImporter().from_string(high_resolution_fll(fll.read_text()))
+
+
+_REFERENCE: dict[Path, np.ndarray] = {}
+
+
+def reference(peer_fll: Path, peer: fl.Engine, rows: list[tuple[float, ...]]) -> np.ndarray:
+    """pyfuzzylite's outputs on the grid, computed once per FLL file."""
+    if peer_fll not in _REFERENCE:
+        _REFERENCE[peer_fll] = theirs(peer, rows)
+    return _REFERENCE[peer_fll]
+
+
+def high_resolution_copy(path: Path, tmp_path: Path) -> Path:
+    """A copy of the file for this crate, curved sets sampled at RESOLUTION."""
+    text = path.read_text()
+    if path.suffix == ".fll":
+        text = high_resolution_fll(text)
+    elif path.suffix == ".fis":
+        text = high_resolution_fis(text)
+    out = tmp_path / path.name
+    out.write_text(text)
+    return out
+
+
+def check(fuzzy_file: str, ours_path: Path, peer_fll: Path, tmp_path: Path) -> float:
+    dev = deviation(fuzzy_file, high_resolution_copy(ours_path, tmp_path), peer_fll, tmp_path)
+    print(f"{ours_path.relative_to(DATA)}: max deviation {dev:.2e} of the output range")
+    assert dev <= TOLERANCE, f"{ours_path.name}: {dev:.3e} of the output range"
+    return dev
+
+
+@pytest.mark.parametrize("name", THESIS)
+@pytest.mark.parametrize("ext", ["fll", "fis", "fcl"])
+def test_thesis_files_match_pyfuzzylite(fuzzy_file, tmp_path, name, ext):
+    check(fuzzy_file, DATA / "thesis" / f"{name}.{ext}", DATA / "thesis" / f"{name}.fll", tmp_path)
+
+
+def example_files() -> list[str]:
+    return sorted(str(p.relative_to(EXAMPLES)) for p in EXAMPLES.rglob("*.fll"))
+
+
+def test_every_shipped_example_is_kept():
+    """The kept exports are pyfuzzylite 8's whole examples package (61 engines)."""
+    kept = example_files()
+    assert len(kept) == 61
+    assert set(UNSUPPORTED) | set(NOT_FIS) <= set(kept)
+    for rel in kept:
+        fis = (EXAMPLES / rel).with_suffix(".fis")
+        assert fis.exists() == (rel not in UNSUPPORTED and rel not in NOT_FIS), rel
+
+
+@pytest.mark.parametrize("rel", [r for r in example_files() if r not in UNSUPPORTED])
+def test_fuzzylite_examples_match_pyfuzzylite(fuzzy_file, tmp_path, rel):
+    fll = EXAMPLES / rel
+    check(fuzzy_file, fll, fll, tmp_path)
+    fis = fll.with_suffix(".fis")
+    if fis.exists():
+        check(fuzzy_file, fis, fll, tmp_path)
+
+
+@pytest.mark.parametrize("rel", sorted(UNSUPPORTED))
+def test_inexpressible_examples_name_the_construct(fuzzy_file, rel):
+    done = subprocess.run([fuzzy_file, "eval", str(EXAMPLES / rel)], capture_output=True,
+                          text=True)
+    assert done.returncode != 0
+    assert UNSUPPORTED[rel] in done.stderr, done.stderr
+
+
+@pytest.mark.parametrize("rel", sorted(NOT_FIS))
+def test_examples_matlab_cannot_hold_name_the_construct(fuzzy_file, tmp_path, rel):
+    done = subprocess.run([fuzzy_file, "convert", str(EXAMPLES / rel), str(tmp_path / "x.fis")],
+                          capture_output=True, text=True)
+    assert done.returncode != 0
+    assert NOT_FIS[rel] in done.stderr, done.stderr
+
+
+HANDWRITTEN_FILES = ["tipper_writefis.fis", "heater_oldstyle.fis", "sugeno_linear.fis",
+                     "tipper_cogs.fcl", "ventilation.fcl"]
+
+# Hand translations this crate does not read, and why: FCL's COGS with ACCU MAX is pyfuzzylite
+# 8's WeightedAverage with Maximum aggregation (activations of one term merged), which the
+# engine's weighted defuzzifiers do not do (they read the FCL singletons as a Mamdani set).
+TWIN_UNREADABLE = {"tipper_cogs.fll": "aggregation of Sugeno output `tip` cannot be mapped"}
+
+
+@pytest.mark.parametrize("name", HANDWRITTEN_FILES)
+def test_handwritten_files_match_pyfuzzylite(fuzzy_file, tmp_path, name):
+    path = HANDWRITTEN / name
+    twin = path.with_suffix(".fll")
+    check(fuzzy_file, path, twin, tmp_path)
+    if twin.name in TWIN_UNREADABLE:
+        done = subprocess.run([fuzzy_file, "eval", str(twin)], capture_output=True, text=True)
+        assert done.returncode != 0
+        assert TWIN_UNREADABLE[twin.name] in done.stderr, done.stderr
+    else:
+        # The hand translation is itself read the same way by this crate.
+        check(fuzzy_file, twin, twin, tmp_path)
+
+
+def test_handwritten_fis_styles_are_both_present():
+    old = (HANDWRITTEN / "heater_oldstyle.fis").read_bytes()
+    new = (HANDWRITTEN / "tipper_writefis.fis").read_text()
+    assert b"\r\n" in old and b"\nVersion=" not in old and b"[-10,40]" in old
+    assert "\nVersion=2.0\n" in new and "\r" not in new
