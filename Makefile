@@ -10,9 +10,8 @@ OUT    ?= out
 .PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench clean
 
 demo: python-build
-	cargo run --release -q -p braitenberg-fuzzy --example thesis_systems
-	cargo run --release -q -p braitenberg-sim --example thesis_runs -- scenarios --out $(OUT)/thesis
-	@echo "recordings (CSV) and summaries (JSON) of every thesis scenario are in $(OUT)/thesis/"
+	$(VPY) -m braitenberg thesis --out $(OUT)/thesis
+	@echo "open $(OUT)/thesis/report.html (or report.md): every thesis experiment, its figures and numbers"
 
 test: rust-lint rust-test nostd python-test
 
