@@ -549,14 +549,21 @@ impl Raise {
         }
     }
 
-    /// A scenario dict that does not deserialize: `ScenarioError` (kind `"parse"`, `field` the
-    /// path of the offending value).
+    /// A scenario dict that does not deserialize: `ScenarioError` (kind `"invalid_field"` with
+    /// `field` the path of the offending value, or `"parse"` when there is no path).
     pub(crate) fn scenario_parse(field: Option<&str>, message: impl Into<String>) -> Self {
         Self {
             class: Class::Scenario,
-            kind: "parse",
+            kind: if field.is_some() {
+                "invalid_field"
+            } else {
+                "parse"
+            },
             message: message.into(),
-            attrs: vec![("field", field.map_or(Attr::None, s)), ("format", s("dict"))],
+            attrs: vec![
+                ("field", field.map_or(Attr::None, s)),
+                ("format", s("dict")),
+            ],
         }
     }
 

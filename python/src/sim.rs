@@ -8,6 +8,7 @@
 use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
+use braitenberg_sim::SimError;
 use braitenberg_sim::batch;
 use braitenberg_sim::collision::FootprintSpec;
 use braitenberg_sim::recording::{EndReason, Event, Recording};
@@ -16,7 +17,6 @@ use braitenberg_sim::scenario::{RingChoice, Scenario};
 use braitenberg_sim::simulation::{Simulation, StepOutcome};
 use braitenberg_sim::sonar::{SonarReading, SonarRingSpec};
 use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
-use braitenberg_sim::SimError;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
@@ -44,12 +44,35 @@ fn pythonize_err(py: Python<'_>, what: &str, e: &pythonize::PythonizeError) -> P
     sim_argument_err(py, None, format!("cannot convert {what}: {e}"))
 }
 
+/// A serde value as plain Python data: dicts, lists (fixed-size arrays too, which pythonize
+/// makes tuples), numbers, strings, None.
 fn to_py<'py, T: serde::Serialize + ?Sized>(
     py: Python<'py>,
     what: &str,
     value: &T,
 ) -> PyResult<Bound<'py, PyAny>> {
-    pythonize(py, value).map_err(|e| pythonize_err(py, what, &e))
+    let obj = pythonize(py, value).map_err(|e| pythonize_err(py, what, &e))?;
+    tuples_to_lists(obj)
+}
+
+fn tuples_to_lists(obj: Bound<'_, PyAny>) -> PyResult<Bound<'_, PyAny>> {
+    if let Ok(t) = obj.cast::<PyTuple>() {
+        let items = t
+            .iter()
+            .map(tuples_to_lists)
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(PyList::new(obj.py(), items)?.into_any());
+    }
+    if let Ok(l) = obj.cast::<PyList>() {
+        for i in 0..l.len() {
+            l.set_item(i, tuples_to_lists(l.get_item(i)?)?)?;
+        }
+    } else if let Ok(d) = obj.cast::<PyDict>() {
+        for (k, v) in d.iter() {
+            d.set_item(k, tuples_to_lists(v)?)?;
+        }
+    }
+    Ok(obj)
 }
 
 /// The path (`robot.start.x_m`, `behaviors[1].gain`) of the first NaN or infinite float in a
@@ -302,7 +325,7 @@ impl PyScenario {
     ///         infinite number (``"invalid_field"``, ``field`` its path).
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let inner = Scenario::load(&path).map_err(|e| sim_err(py, &e))?;
+        let inner = Scenario::load(path).map_err(|e| sim_err(py, &e))?;
         Ok(Self { inner })
     }
 
@@ -321,8 +344,8 @@ impl PyScenario {
     /// A scenario from a dict of the same structure as the TOML file.
     ///
     /// Raises:
-    ///     ScenarioError: an unknown or missing key or a wrong type (``kind == "parse"``,
-    ///         ``field`` its path), a NaN or infinite number (``"invalid_field"``).
+    ///     ScenarioError: an unknown or missing key, a wrong type, a NaN or infinite number
+    ///         (``kind == "invalid_field"``, ``field`` its path).
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
         refuse_non_finite(py, d, "")?;
@@ -390,11 +413,12 @@ impl PyScenario {
                 (Err(e), Some(x)) => {
                     #[allow(clippy::cast_possible_truncation)]
                     let as_int = serde_json::Value::from(x as i64);
-                    batch::with_param(&s, &key, as_int).map_err(|_| {
-                        Raise::sim(&e).with_field(&key, &path).into_pyerr(py)
-                    })?
+                    batch::with_param(&s, &key, as_int)
+                        .map_err(|_| Raise::sim(&e).with_field(&key, &path).into_pyerr(py))?
                 }
-                (Err(e), None) => return Err(Raise::sim(&e).with_field(&key, &path).into_pyerr(py)),
+                (Err(e), None) => {
+                    return Err(Raise::sim(&e).with_field(&key, &path).into_pyerr(py));
+                }
             };
         }
         s.validate().map_err(|e| sim_err(py, &e))?;
@@ -516,7 +540,7 @@ fn run_batch_raw<'py>(
     threads: Option<usize>,
     keep_recordings: bool,
 ) -> PyResult<Bound<'py, PyList>> {
-    let list: Vec<Scenario> = scenarios.iter().map(|s| s.inner.clone()).collect();
+    let list: Vec<Scenario> = scenarios.into_iter().map(|s| s.inner.clone()).collect();
     let results = py
         .detach(|| match threads {
             None => Ok(batch::run_all(&list)),
@@ -642,8 +666,8 @@ impl PySimulation {
 impl PySimulation {
     #[new]
     #[pyo3(signature = (scenario, record = true))]
-    fn new(py: Python<'_>, scenario: PyRef<'_, PyScenario>, record: bool) -> PyResult<Self> {
-        let s = scenario.inner.clone();
+    fn new(py: Python<'_>, scenario: &Bound<'_, PyScenario>, record: bool) -> PyResult<Self> {
+        let s = scenario.get().inner.clone();
         let mut sim = s.build().map_err(|e| sim_err(py, &e))?;
         sim.set_record(record);
         let start = s.robot.start.posture().map_err(|e| sim_err(py, &e))?;
@@ -721,7 +745,13 @@ impl PySimulation {
     /// Raises:
     ///     ScenarioError: a NaN/infinite value, or the footprint would overlap an object
     ///         (``kind == "start_in_collision"``).
-    fn set_posture(&mut self, py: Python<'_>, x_m: f64, y_m: f64, heading_rad: f64) -> PyResult<()> {
+    fn set_posture(
+        &mut self,
+        py: Python<'_>,
+        x_m: f64,
+        y_m: f64,
+        heading_rad: f64,
+    ) -> PyResult<()> {
         let p = Posture::new(x_m, y_m, heading_rad);
         self.sim().set_posture(p).map_err(|e| sim_err(py, &e))?;
         self.start = p;
@@ -758,7 +788,9 @@ impl PySimulation {
     ///     ScenarioError: an unknown behaviour, a NaN/infinite gain, or emotions that own the
     ///         gains.
     fn set_gain(&mut self, py: Python<'_>, name: &str, value: f64) -> PyResult<()> {
-        self.sim().set_gain(name, value).map_err(|e| sim_err(py, &e))
+        self.sim()
+            .set_gain(name, value)
+            .map_err(|e| sim_err(py, &e))
     }
 
     /// Each behaviour's gain (of the last tick; the initial gains before the first).

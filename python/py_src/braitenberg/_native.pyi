@@ -23,6 +23,10 @@ __all__ = [
     "Posture",
     "RobotError",
     "RobotValueError",
+    "Scenario",
+    "ScenarioError",
+    "Simulation",
+    "SimulationError",
     "TickRecord",
     "DefinitionError",
     "FuzzyError",
@@ -38,6 +42,7 @@ __all__ = [
     "move_to_goal_clear_ahead",
     "obstacle_avoidance",
     "printed_even_distribution",
+    "run_batch_raw",
     "two_sensor_example",
     "wall_following",
     "wrap_angle",
@@ -78,6 +83,17 @@ class RobotError(BraitenbergError):
 
 class RobotValueError(RobotError, ValueError):
     """A value the robot model refuses (configuration, NaN/out-of-range input, time step)."""
+
+class ScenarioError(BraitenbergError, ValueError):
+    """A scenario, or a value given to a simulation, that the simulator refuses."""
+
+    kind: str
+    field: str | None
+
+class SimulationError(BraitenbergError):
+    """A simulation that cannot go on (the drive refused a command)."""
+
+    kind: str
 
 _Rules = Sequence[str | Mapping[str, Any]]
 
@@ -646,3 +662,106 @@ class CarLike:
         """An independent copy."""
     def __copy__(self) -> CarLike: ...
     def __deepcopy__(self, memo: Any, /) -> CarLike: ...
+
+# Simulator (wrapped by braitenberg.sim)
+
+_Format = Literal["toml", "json", "yaml", "yml"] | str
+
+@final
+class Scenario:
+    """A simulation scenario (immutable); wrapped by ``braitenberg.sim.Scenario``."""
+
+    @staticmethod
+    def load(path: str) -> Scenario:
+        """Reads a scenario file (``.toml``, ``.json``, ``.yaml``/``.yml``)."""
+    @staticmethod
+    def from_str(text: str, format: _Format = "toml") -> Scenario:
+        """Parses scenario text."""
+    @staticmethod
+    def from_dict(d: Mapping[str, Any]) -> Scenario:
+        """A scenario from a dict of the TOML structure."""
+    def to_dict(self) -> dict[str, Any]:
+        """The scenario as a dict."""
+    def to_string(self, format: _Format = "toml") -> str:
+        """The scenario as text."""
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
+        """A new, validated scenario with values replaced by path."""
+    def validate(self) -> None:
+        """Checks everything by building the simulation."""
+    @property
+    def name(self) -> str:
+        """The scenario's name."""
+    @property
+    def description(self) -> str:
+        """The scenario's description."""
+    @property
+    def dt_s(self) -> float:
+        """The fixed step [s]."""
+    @property
+    def duration_s(self) -> float:
+        """The time limit [s]."""
+    @property
+    def seed(self) -> int:
+        """The seed."""
+    @property
+    def footprint_radius_m(self) -> float:
+        """Radius of the disc that holds the footprint [m]."""
+    def world_geometry(self) -> dict[str, Any]:
+        """The world for drawing."""
+    def sensor_layout(self) -> dict[str, list[dict[str, Any]]]:
+        """The sonars in the body frame."""
+    def run_raw(self) -> dict[str, Any]:
+        """Runs the scenario; the raw recording dict."""
+    def __eq__(self, other: object, /) -> bool: ...
+    def __ne__(self, other: object, /) -> bool: ...
+
+def run_batch_raw(
+    scenarios: Sequence[Scenario], threads: int | None = None, keep_recordings: bool = True
+) -> list[dict[str, Any]]:
+    """Runs every scenario on Rust threads; raw recording dicts in input order."""
+
+@final
+class Simulation:
+    """A stepwise simulation; wrapped by ``braitenberg.sim.Simulation``."""
+
+    def __new__(cls, scenario: Scenario, record: bool = True) -> Simulation: ...
+    def step(self, n: int = 1) -> str:
+        """``n`` ticks: ``"running"`` or ``"ended"``."""
+    def run_for(self, seconds: float) -> str:
+        """Steps for ``seconds``: ``"running"`` or ``"ended"``."""
+    def run(self) -> str:
+        """Steps to the end; why it ended."""
+    def reset(self) -> None:
+        """Back to t = 0 at the initial posture."""
+    def set_posture(self, x_m: float, y_m: float, heading_rad: float) -> None:
+        """Places the robot (also the posture reset returns to)."""
+    def move_obstacle(self, index: int, x_m: float, y_m: float) -> None:
+        """Moves an obstacle."""
+    def move_goal(self, index: int, x_m: float, y_m: float) -> None:
+        """Moves a goal."""
+    def set_gain(self, name: str, value: float) -> None:
+        """Sets a behaviour's gain."""
+    @property
+    def gains(self) -> list[tuple[str, float]]:
+        """Each behaviour's gain."""
+    @property
+    def time_s(self) -> float:
+        """Simulated time [s]."""
+    @property
+    def ticks(self) -> int:
+        """Ticks done."""
+    @property
+    def posture(self) -> tuple[float, float, float]:
+        """The robot's posture."""
+    @property
+    def ended(self) -> str | None:
+        """Why the run ended, or None."""
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario."""
+    def state(self) -> dict[str, Any]:
+        """A snapshot of the last tick."""
+    def world_geometry(self) -> dict[str, Any]:
+        """The current world for drawing."""
+    def recording_raw(self) -> dict[str, Any]:
+        """A copy of the recording so far (raw dict)."""

@@ -33,6 +33,7 @@ Example::
 from __future__ import annotations
 
 import concurrent.futures
+import importlib
 import itertools
 import json
 import math
@@ -59,6 +60,19 @@ __all__ = [
 ]
 
 _F64 = npt.NDArray[np.float64]
+
+
+def _plain(v: Any) -> Any:
+    """numpy scalars and arrays (also inside dicts and lists) as Python numbers and lists."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, np.generic):
+        return v.item()
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v
 
 
 class Scenario:
@@ -105,10 +119,10 @@ class Scenario:
         """A scenario from a dict of the same structure as the TOML file.
 
         Raises:
-            ScenarioError: an unknown or missing key or a wrong type (``kind == "parse"``,
-                ``field`` its path), a NaN or infinite number (``"invalid_field"``).
+            ScenarioError: an unknown or missing key, a wrong type, a NaN or infinite number
+                (``kind == "invalid_field"``, ``field`` its path).
         """
-        return cls(_native.Scenario.from_dict(dict(d)))
+        return cls(_native.Scenario.from_dict(_plain(dict(d))))
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a dict (the structure of the TOML file, defaults filled in)."""
@@ -130,7 +144,7 @@ class Scenario:
             ScenarioError: a path through a non-table or past the end of a list, a value of
                 the wrong type, or a scenario that no longer validates; ``field`` names it.
         """
-        return Scenario(self._native.with_overrides(dict(overrides)))
+        return Scenario(self._native.with_overrides(_plain(dict(overrides))))
 
     def validate(self) -> None:
         """Checks everything by building the simulation.
@@ -368,12 +382,7 @@ class Recording:
         Raises:
             ImportError: pandas is not installed.
         """
-        try:
-            import pandas as pd
-        except ImportError as e:
-            raise ImportError(
-                "Recording.to_pandas() needs pandas: pip install pandas"
-            ) from e
+        pd = _optional("pandas", "Recording.to_pandas()")
         return pd.DataFrame(self._signals, copy=False)
 
     def _meta(self) -> dict[str, Any]:
@@ -421,13 +430,8 @@ class Recording:
                 for row in zip(*(c.tolist() for c in cols)):
                     f.write(",".join(map(repr, row)) + "\n")
         elif ext == ".parquet":
-            try:
-                import pyarrow as pa
-                import pyarrow.parquet as pq
-            except ImportError as e:
-                raise ImportError(
-                    "Recording.save(*.parquet) needs pyarrow: pip install pyarrow"
-                ) from e
+            pa = _optional("pyarrow", "Recording.save(*.parquet)")
+            pq = _optional("pyarrow.parquet", "Recording.save(*.parquet)")
             table = pa.table(self._signals)
             meta = {
                 b"braitenberg.meta": json.dumps(self._meta()).encode(),
@@ -460,8 +464,7 @@ class Recording:
                 text = str(z["__scenario__"]) if "__scenario__" in z.files else ""
                 signals = {n: z[f"signal:{n}"] for n in meta["names"]}
         elif ext == ".parquet":
-            import pyarrow.parquet as pq
-
+            pq = _optional("pyarrow.parquet", "Recording.load(*.parquet)")
             table = pq.read_table(p)
             md = table.schema.metadata or {}
             if b"braitenberg.meta" not in md:
@@ -480,6 +483,15 @@ class Recording:
         scenario = Scenario.from_str(text, "toml") if text else None
         meta.pop("names")
         return cls(signals, scenario=scenario, **meta)
+
+
+def _optional(module: str, what: str) -> Any:
+    """Imports an optional dependency, or raises an ImportError that says how to get it."""
+    try:
+        return importlib.import_module(module)
+    except ImportError as e:
+        package = module.split(".")[0]
+        raise ImportError(f"{what} needs {package} (pip install {package}): {e}") from e
 
 
 def _json_eq(a: Any, b: Any) -> bool:
@@ -590,10 +602,7 @@ class SweepResult:
         Raises:
             ImportError: pandas is not installed.
         """
-        try:
-            import pandas as pd
-        except ImportError as e:
-            raise ImportError("SweepResult.to_pandas() needs pandas: pip install pandas") from e
+        pd = _optional("pandas", "SweepResult.to_pandas()")
         return pd.DataFrame(self.table())
 
 
@@ -604,7 +613,7 @@ def _grid(grid: Mapping[str, Iterable[Any]]) -> list[dict[str, Any]]:
         values = grid[p]
         if isinstance(values, (str, bytes)) or not isinstance(values, Iterable):
             raise TypeError(f"sweep grid {p!r}: expected a list of values, got {values!r}")
-        vs = [v.item() if isinstance(v, np.generic) else v for v in values]
+        vs = [_plain(v) for v in values]
         if not vs:
             raise ValueError(f"sweep grid {p!r}: no values")
         axes.append(vs)

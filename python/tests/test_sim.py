@@ -1,0 +1,607 @@
+"""braitenberg.sim: scenarios, runs and recordings, stepwise simulation, errors of every kind."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import pickle
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import braitenberg
+from braitenberg import BraitenbergError, ScenarioError, SimulationError, sim
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+
+SMALL = """
+name = "small"
+duration_s = 5.0
+[world]
+arena = { width_m = 10.0, height_m = 10.0 }
+obstacles = [{ kind = "point", at_m = [6.0, 5.2] }, { kind = "circle", center_m = [2.0, 8.0], radius_m = 0.5 }]
+goals = [{ at_m = [8.0, 5.0], reach_radius_m = 0.5 }]
+[robot]
+start = { x_m = 2.0, y_m = 5.0 }
+[[behaviors]]
+type = "avoid_obstacle"
+[[behaviors]]
+type = "move_to_goal"
+"""
+
+
+@pytest.fixture(scope="module")
+def goal_scn() -> sim.Scenario:
+    return sim.Scenario.load(SCENARIOS / "goal_around_obstacle.toml")
+
+
+@pytest.fixture(scope="module")
+def goal_rec(goal_scn) -> sim.Recording:
+    return sim.run(goal_scn)
+
+
+def small() -> sim.Scenario:
+    return sim.Scenario.from_str(SMALL)
+
+
+# --- scenarios ---------------------------------------------------------------------------
+
+
+def test_every_shipped_scenario_loads_validates_and_round_trips():
+    files = sorted(SCENARIOS.glob("*.toml"))
+    assert len(files) >= 8
+    for f in files:
+        s = sim.Scenario.load(f)
+        s.validate()
+        assert s.name == f.stem
+        for fmt in ("toml", "json", "yaml"):
+            assert sim.Scenario.from_str(s.to_string(fmt), fmt) == s, (f, fmt)
+        assert sim.Scenario.from_dict(s.to_dict()) == s
+        assert pickle.loads(pickle.dumps(s)) == s
+
+
+def test_scenario_properties(goal_scn):
+    assert goal_scn.name == "goal_around_obstacle"
+    assert goal_scn.dt_s == 0.01
+    assert goal_scn.duration_s == 60.0
+    assert goal_scn.seed == 0
+    assert goal_scn.footprint_radius_m == 0.35
+    d = goal_scn.to_dict()
+    assert d["world"]["arena"] == {"width_m": 20.0, "height_m": 20.0, "origin_m": [0.0, 0.0]}
+    assert [b["type"] for b in d["behaviors"]] == ["avoid_obstacle", "move_to_goal"]
+    assert "Scenario(name=\"goal_around_obstacle\"" in repr(goal_scn)
+
+
+def test_footprint_radius_of_other_shapes():
+    d = small().to_dict()
+    d["robot"]["footprint"] = {"kind": "rectangle", "length_m": 0.6, "width_m": 0.8}
+    assert sim.Scenario.from_dict(d).footprint_radius_m == pytest.approx(0.5)
+    d["robot"]["footprint"] = {"kind": "polygon", "points_m": [[0.3, 0.4], [-0.1, 0.2], [0.0, -0.2]]}
+    assert sim.Scenario.from_dict(d).footprint_radius_m == pytest.approx(0.5)
+
+
+def test_world_geometry_and_sensor_layout():
+    g = small().world_geometry()
+    assert g["walls"] == [
+        [[0.0, 0.0], [10.0, 0.0]],
+        [[10.0, 0.0], [10.0, 10.0]],
+        [[10.0, 10.0], [0.0, 10.0]],
+        [[0.0, 10.0], [0.0, 0.0]],
+    ]
+    point, circle = g["obstacles"]
+    assert point["kind"] == "point" and point["center"] == [6.0, 5.2] and point["points"] == []
+    assert point["radius"] > 0
+    assert circle == {"kind": "circle", "center": [2.0, 8.0], "radius": 0.5, "points": []}
+    assert g["goals"] == [{"at": [8.0, 5.0], "radius": 0.5}]
+    assert g["targets"] == []
+    assert g["bounds"] == [0.0, 0.0, 10.0, 10.0]
+    layout = small().sensor_layout()
+    names = [s["name"] for s in layout["obstacle"]]
+    assert names == ["left", "mid_left", "front_left", "front_right", "mid_right", "right"]
+    # The thesis ring: 16-degree beams at -46..+46 degrees, left first.
+    assert layout["obstacle"][0]["angle_rad"] == pytest.approx(math.radians(38))
+    assert layout["obstacle"][0]["beam_rad"] == pytest.approx(math.radians(16))
+    assert [s["name"] for s in layout["wall"]] == ["front", "left", "right"]
+    assert layout["wall"][1]["angle_rad"] == pytest.approx(math.pi / 2)
+    assert set(layout["wall"][0]) == {"name", "x_m", "y_m", "angle_rad", "beam_rad", "max_range_m"}
+
+
+def test_polygon_obstacles_and_targets_in_geometry():
+    d = small().to_dict()
+    d["world"]["obstacles"] = [{"kind": "polygon", "points_m": [[4, 1], [6, 1], [6, 3], [4, 3]]}]
+    d["world"]["targets"] = [{"kind": "linear", "start_m": [1.0, 1.0], "velocity_mps": [0.1, 0.0]}]
+    d["world"]["walls"] = [{"kind": "segment", "a_m": [-2.0, 0.0], "b_m": [-2.0, 12.0]}]
+    g = sim.Scenario.from_dict(d).world_geometry()
+    (poly,) = g["obstacles"]
+    assert poly["kind"] == "polygon" and poly["center"] == [5.0, 2.0]
+    assert poly["radius"] == pytest.approx(math.sqrt(2))
+    assert poly["points"] == [[4.0, 1.0], [6.0, 1.0], [6.0, 3.0], [4.0, 3.0]]
+    assert g["targets"][0]["kind"] == "linear" and g["targets"][0]["position"] == [1.0, 1.0]
+    assert len(g["walls"]) == 5
+    assert g["bounds"] == [-2.0, 0.0, 10.0, 12.0]
+
+
+def test_with_overrides_returns_a_new_validated_scenario():
+    base = sim.Scenario.load(SCENARIOS / "goal_loop.toml")
+    s = base.with_overrides(
+        {"gains.avoid_obstacle": 2.0, "seed": 3, "behaviors[1].variant": "clear_ahead",
+         "world.obstacles[0].at_m[1]": 10.3}
+    )
+    d = s.to_dict()
+    assert d["gains"]["avoid_obstacle"] == 2.0
+    assert s.seed == 3 and d["seed"] == 3
+    assert d["behaviors"][1]["variant"] == "clear_ahead"
+    assert d["world"]["obstacles"][0]["at_m"][1] == 10.3
+    assert base.seed == 0 and base.to_dict()["behaviors"][1]["variant"] != "clear_ahead"
+    # A whole float fits an integer field (numpy sweeps).
+    assert base.with_overrides({"seed": 7.0}).seed == 7
+    assert base.with_overrides({"seed": np.int64(5)}).seed == 5
+
+
+@pytest.mark.parametrize(
+    ("overrides", "field", "words"),
+    [
+        ({"gains.avoid": 2.0}, "gains.avoid", "unknown behaviour"),
+        ({"behaviors[9].variant": "x"}, "behaviors[9].variant", "past the end"),
+        ({"seed.x": 1}, "seed.x", "non-table"),
+        ({"dt_s": "fast"}, "dt_s", "invalid type"),
+        ({"dt_s": 0.0}, "dt_s", "> 0"),
+        ({"dt_s": -0.01}, "dt_s", "> 0"),
+        ({"duration_s": float("nan")}, "duration_s", "finite"),
+        ({"robot.start.x_m": float("inf")}, "robot.start.x_m", "finite"),
+        ({"world.obstacles[0].at_m": [6.0, float("nan")]}, "world.obstacles[0].at_m[1]", "finite"),
+        ({"behaviors[1].variant": "sideways"}, "behaviors[1].variant", "unknown variant"),
+    ],
+)
+def test_bad_overrides_name_the_path(overrides, field, words):
+    with pytest.raises(ScenarioError) as e:
+        small().with_overrides(overrides)
+    assert e.value.field == field, str(e.value)
+    assert field in str(e.value) and words in str(e.value)
+    assert isinstance(e.value, ValueError) and isinstance(e.value, BraitenbergError)
+
+
+def test_robot_inside_an_obstacle_is_refused():
+    with pytest.raises(ScenarioError) as e:
+        small().with_overrides({"robot.start.x_m": 6.0, "robot.start.y_m": 5.2})
+    assert e.value.kind == "start_in_collision"
+    assert e.value.field == "robot.start"
+    assert e.value.object == "world.obstacles[0]"
+    assert (e.value.x_m, e.value.y_m) == (6.0, 5.2)
+    with pytest.raises(ScenarioError, match="overlaps walls"):
+        sim.Scenario.from_str(SMALL.replace("x_m = 2.0", "x_m = 0.1")).validate()
+
+
+def test_file_and_format_errors(tmp_path):
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.load(tmp_path / "missing.toml")
+    assert e.value.kind == "io" and "missing.toml" in str(e.value) and e.value.path.endswith("missing.toml")
+    (tmp_path / "s.txt").write_text(SMALL)
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.load(tmp_path / "s.txt")
+    assert e.value.kind == "unknown_format" and ".toml" in str(e.value)
+    (tmp_path / "s.toml").write_text(SMALL + "\nbogus = 1\n")
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.load(tmp_path / "s.toml")
+    # "parse", or "invalid_field" naming the key when the parser knows the path.
+    assert e.value.kind in {"parse", "invalid_field"} and "bogus" in str(e.value)
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_str("name = ", "toml")
+    assert e.value.kind == "parse" and e.value.format == "TOML" and "line 1" in str(e.value)
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_str(SMALL, "xml")
+    assert e.value.kind == "invalid_argument" and e.value.field == "format"
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_str(SMALL.replace("y_m = 5.0", "y_m = nan"))
+    assert e.value.kind == "invalid_field" and e.value.field == "robot.start.y_m"
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_str("{}", "json")
+    assert e.value.kind in {"parse", "invalid_field"} and "missing field `world`" in str(e.value)
+    with pytest.raises(TypeError):
+        sim.Scenario.from_str(3)  # type: ignore[arg-type]
+
+
+def test_dict_errors_name_the_path():
+    d = small().to_dict()
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_dict({**d, "colour": "red"})
+    assert e.value.kind == "invalid_field" and "unknown field `colour`" in str(e.value)
+    bad = copy.deepcopy(d)
+    bad["robot"]["start"]["x_m"] = "left"
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_dict(bad)
+    assert e.value.field == "robot.start.x_m"
+    bad = copy.deepcopy(d)
+    bad["world"]["obstacles"][1]["radius_m"] = float("nan")
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_dict(bad)
+    assert e.value.field == "world.obstacles[1].radius_m" and "finite" in str(e.value)
+    bad = copy.deepcopy(d)
+    bad["gains"] = {"wall_folowing": 1.0}
+    s = sim.Scenario.from_dict(bad)  # parses; building names the gain
+    with pytest.raises(ScenarioError) as e:
+        s.validate()
+    assert e.value.field == "gains.wall_folowing"
+    with pytest.raises(ScenarioError) as e:
+        sim.run(s)
+    assert e.value.field == "gains.wall_folowing"
+
+
+# --- runs and recordings -----------------------------------------------------------------
+
+
+def test_goal_around_obstacle_reaches_the_goal(goal_rec):
+    # As tests/end_to_end.rs fig_3_13 asserts: the goal is reached round the obstacle,
+    # without collision, in under 30 s, keeping more than 0.1 m from the obstacle.
+    s = goal_rec.summary
+    assert goal_rec.end == "goals_reached" == s["end"]
+    assert s["goals_reached"] == 1
+    assert s["collisions"] == 0 and s["first_collision_s"] is None
+    assert 0 < s["first_goal_s"] < 30.0
+    assert s["min_obstacle_clearance_m"] > 0.1
+    assert s["ticks"] == len(goal_rec)
+    assert s["duration_s"] == pytest.approx(goal_rec.t[-1])
+    (event,) = goal_rec.events
+    assert event == {"t_s": s["first_goal_s"], "kind": "goal_reached", "goal": 0, "at_m": [17.0, 10.0]}
+    # The robot ends within the reach radius of the goal, having gone round the obstacle.
+    x, y = goal_rec["x_m"], goal_rec["y_m"]
+    assert math.hypot(x[-1] - 17.0, y[-1] - 10.0) <= 0.5
+    assert np.max(np.abs(y - 10.0)) > 0.2
+    assert s["final_posture"]["x_m"] == x[-1]
+    assert s["distance_m"] == pytest.approx(np.sum(np.hypot(np.diff(x), np.diff(y))))
+
+
+def test_recording_arrays(goal_rec, goal_scn):
+    n = len(goal_rec)
+    assert n > 100
+    assert goal_rec.names[:4] == ["t_s", "x_m", "y_m", "heading_rad"]
+    for name in goal_rec.names:
+        a = goal_rec[name]
+        assert a.dtype == np.float64 and a.shape == (n,), name
+    assert set(goal_rec.signals) == set(goal_rec.names) and len(goal_rec.names) == len(set(goal_rec.names))
+    assert goal_rec.t is goal_rec["t_s"]
+    np.testing.assert_allclose(goal_rec.t, (np.arange(n) + 1) * 0.01)
+    assert goal_rec.dt_s == 0.01
+    assert goal_rec.behavior_names == ["avoid_obstacle", "move_to_goal"]
+    assert goal_rec.emotion_names == []
+    assert goal_rec.obstacle_sonar_names == ["left", "mid_left", "front_left", "front_right", "mid_right", "right"]
+    assert goal_rec.wall_sonar_names == ["front", "left", "right"]
+    for s in goal_rec.obstacle_sonar_names:
+        assert f"sonar.{s}_m" in goal_rec
+    assert np.all(goal_rec["gain.move_to_goal"] == 1.0)
+    # Avoid-obstacle commands a steer angle only: NaN marks the speed it leaves alone.
+    assert np.all(np.isnan(goal_rec["raw.avoid_obstacle.speed_mps"]))
+    assert goal_rec.scenario == goal_scn
+    with pytest.raises(KeyError, match="no signal 'x'"):
+        goal_rec["x"]
+    assert "Recording('goal_around_obstacle'" in repr(goal_rec)
+
+
+def test_repeated_runs_are_bit_identical(goal_scn, goal_rec):
+    again = goal_scn.run()
+    assert again == goal_rec
+    for name in goal_rec.names:
+        assert again[name].tobytes() == goal_rec[name].tobytes()
+    other = sim.run(goal_scn.with_overrides({"world.obstacles[0].at_m[1]": 10.3}))
+    assert other != goal_rec
+
+
+def test_run_batch_equals_sequential_runs():
+    base = sim.Scenario.load(SCENARIOS / "wander_gain.toml").with_overrides({"duration_s": 8.0})
+    scns = [base.with_overrides({"seed": k}) for k in range(4)]
+    seq = [sim.run(s) for s in scns]
+    for threads in (None, 1, 3):
+        batch = sim.run_batch(scns, threads=threads)
+        assert len(batch) == 4
+        for a, b in zip(batch, seq):
+            assert a == b
+            assert a.scenario == b.scenario
+    # Different seeds give different wanders.
+    assert seq[0] != seq[1]
+    assert sim.run_batch([]) == []
+
+
+def test_run_batch_errors_name_the_run():
+    good = small()
+    bad = sim.Scenario.from_dict({**good.to_dict(), "gains": {"nope": 1.0}})
+    with pytest.raises(ScenarioError) as e:
+        sim.run_batch([good, bad])
+    assert e.value.index == 1 and "scenarios[1]" in str(e.value) and e.value.field == "gains.nope"
+    with pytest.raises(ScenarioError) as e:
+        sim.run_batch([good], threads=0)
+    assert e.value.field == "threads"
+    with pytest.raises(TypeError):
+        sim.run_batch(["scenarios/goal_loop.toml"])  # type: ignore[list-item]
+
+
+def test_recording_pickles(goal_rec):
+    back = pickle.loads(pickle.dumps(goal_rec))
+    assert back == goal_rec
+    assert back.scenario == goal_rec.scenario
+    assert back.summary == goal_rec.summary and back.events == goal_rec.events
+
+
+def test_npz_round_trip(goal_rec, tmp_path):
+    p = tmp_path / "run.npz"
+    goal_rec.save(p)
+    back = sim.Recording.load(p)
+    assert back == goal_rec
+    assert back.names == goal_rec.names
+    assert back.events == goal_rec.events and back.summary == goal_rec.summary
+    assert back.end == "goals_reached" and back.dt_s == 0.01
+    assert back.scenario == goal_rec.scenario
+    assert back.behavior_names == goal_rec.behavior_names
+    assert back.obstacle_sonar_names == goal_rec.obstacle_sonar_names
+    # Infinite clearances and NaN survive.
+    assert np.isnan(back["raw.avoid_obstacle.speed_mps"]).all()
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    with pytest.raises(ValueError, match="not a braitenberg recording"):
+        sim.Recording.load(tmp_path / "other.npz")
+
+
+def test_infinite_values_survive_npz(tmp_path):
+    rec = sim.run(sim.Scenario.from_str(SMALL.replace(
+        'obstacles = [{ kind = "point", at_m = [6.0, 5.2] }, { kind = "circle", center_m = [2.0, 8.0], radius_m = 0.5 }]',
+        "obstacles = []")).with_overrides({"duration_s": 0.5}))
+    assert rec.summary["min_obstacle_clearance_m"] == math.inf
+    assert np.all(np.isinf(rec["obstacle_clearance_m"]))
+    rec.save(tmp_path / "r.npz")
+    back = sim.Recording.load(tmp_path / "r.npz")
+    assert back.summary["min_obstacle_clearance_m"] == math.inf
+    assert back == rec
+
+
+def test_csv_and_parquet(goal_rec, tmp_path):
+    goal_rec.save(tmp_path / "run.csv")
+    lines = (tmp_path / "run.csv").read_text().splitlines()
+    assert lines[0].split(",") == goal_rec.names
+    assert len(lines) == len(goal_rec) + 1
+    table = np.genfromtxt(tmp_path / "run.csv", delimiter=",", skip_header=1)
+    assert table.shape == (len(goal_rec), len(goal_rec.names))
+    # Shortest round-trip numbers: every value comes back exactly.
+    for i, name in enumerate(goal_rec.names):
+        np.testing.assert_array_equal(table[:, i], goal_rec[name])
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:  # missing, or built for another numpy: a clear ImportError
+        with pytest.raises(ImportError, match="pip install pyarrow"):
+            goal_rec.save(tmp_path / "run.parquet")
+    else:
+        goal_rec.save(tmp_path / "run.parquet")
+        back = sim.Recording.load(tmp_path / "run.parquet")
+        assert back == goal_rec and back.scenario == goal_rec.scenario
+    with pytest.raises(ValueError, match="unknown recording format"):
+        goal_rec.save(tmp_path / "run.xlsx")
+    with pytest.raises(ValueError, match=".npz or .parquet"):
+        sim.Recording.load(tmp_path / "run.csv")
+
+
+def test_to_pandas(goal_rec, monkeypatch):
+    pd = pytest.importorskip("pandas")
+    df = goal_rec.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    assert list(df.columns) == goal_rec.names and len(df) == len(goal_rec)
+    np.testing.assert_array_equal(df["x_m"].to_numpy(), goal_rec["x_m"])
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_pandas(name, *args, **kwargs):
+        if name == "pandas" or name.startswith("pandas."):
+            raise ImportError("No module named 'pandas'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.delitem(__import__("sys").modules, "pandas")
+    monkeypatch.setattr(builtins, "__import__", no_pandas)
+    with pytest.raises(ImportError, match="pip install pandas"):
+        goal_rec.to_pandas()
+
+
+def test_recording_constructor_checks_shapes():
+    with pytest.raises(ValueError, match="t_s"):
+        sim.Recording({"x_m": np.zeros(3)})
+    with pytest.raises(ValueError, match="length 3"):
+        sim.Recording({"t_s": np.zeros(3), "x_m": np.zeros(2)})
+
+
+# --- stepwise ---------------------------------------------------------------------------
+
+
+def test_step_count_time_and_recording():
+    s = sim.Simulation(small())
+    assert s.ticks == 0 and s.time_s == 0.0 and s.ended is None
+    assert s.posture == (2.0, 5.0, 0.0)
+    assert s.step() == "running"
+    assert s.step(9) == "running"
+    assert s.ticks == 10 and s.time_s == pytest.approx(0.1)
+    assert s.run_for(0.25) == "running"
+    assert s.ticks == 35
+    rec = s.recording()
+    assert len(rec) == 35
+    np.testing.assert_allclose(rec.t, (np.arange(35) + 1) * 0.01)
+    assert rec.end == "running"
+    assert s.posture[0] > 2.0
+    # Stepping reproduces the one-call run bit for bit.
+    whole = sim.run(small())
+    assert s.run() == whole.end
+    assert s.ended == whole.end
+    assert s.recording() == whole
+    assert s.step() == "ended" and s.ticks == len(whole)
+    assert s.scenario == small()
+    assert "Simulation(scenario=\"small\"" in repr(s)
+
+
+def test_run_for_refuses_bad_durations():
+    s = sim.Simulation(small())
+    for bad in (float("nan"), float("inf"), -1.0):
+        with pytest.raises(ScenarioError) as e:
+            s.run_for(bad)
+        assert e.value.field == "seconds"
+    assert s.ticks == 0
+    with pytest.raises(OverflowError):
+        s.step(-1)
+
+
+def test_set_posture_is_applied_and_reset_returns_to_it():
+    s = sim.Simulation(small())
+    s.step(20)
+    s.set_posture(3.0, 3.0, 1.0)
+    assert s.posture == (3.0, 3.0, 1.0)
+    s.step()
+    rec = s.recording()
+    # The next tick starts from the new posture: it moved by at most one tick's travel.
+    assert math.hypot(rec["x_m"][-1] - 3.0, rec["y_m"][-1] - 3.0) < 0.02
+    s.reset()
+    assert s.ticks == 0 and s.time_s == 0.0 and s.posture == (3.0, 3.0, 1.0)
+    assert len(s.recording()) == 0
+    with pytest.raises(ScenarioError) as e:
+        s.set_posture(6.0, 5.2, 0.0)
+    assert e.value.kind == "start_in_collision" and e.value.object == "world.obstacles[0]"
+    with pytest.raises(ScenarioError):
+        s.set_posture(float("nan"), 1.0, 0.0)
+    assert s.posture == (3.0, 3.0, 1.0)
+
+
+def test_set_gain_changes_the_recorded_gain_column():
+    s = sim.Simulation(small())
+    assert s.gains == {"avoid_obstacle": 1.0, "move_to_goal": 1.0}
+    s.step(5)
+    s.set_gain("avoid_obstacle", 2.5)
+    assert s.gains["avoid_obstacle"] == 2.5
+    s.step(5)
+    g = s.recording()["gain.avoid_obstacle"]
+    np.testing.assert_array_equal(g, [1.0] * 5 + [2.5] * 5)
+    raw = s.recording()["raw.avoid_obstacle.steer_rad"]
+    gained = s.recording()["gained.avoid_obstacle.steer_rad"]
+    np.testing.assert_allclose(gained[5:], 2.5 * raw[5:])
+    for bad in ("nope", "gain.avoid_obstacle"):
+        with pytest.raises(ScenarioError) as e:
+            s.set_gain(bad, 1.0)
+        assert e.value.field == "gains" and bad in str(e.value)
+    with pytest.raises(ScenarioError, match="finite"):
+        s.set_gain("avoid_obstacle", float("nan"))
+
+
+def test_emotions_own_their_gains():
+    s = sim.Simulation(sim.Scenario.load(SCENARIOS / "emotions.toml"))
+    with pytest.raises(ScenarioError, match="only fixed gains"):
+        s.set_gain("move_to_goal", 1.0)
+    s.step(10)
+    st = s.state()
+    assert set(st["emotions"]) == set(s.recording().emotion_names) and st["emotions"]
+
+
+def test_move_obstacle_and_goal():
+    s = sim.Simulation(small())
+    s.move_obstacle(1, 8.0, 8.0)
+    s.move_goal(0, 7.0, 2.0)
+    g = s.world_geometry()
+    assert g["obstacles"][1]["center"] == [8.0, 8.0]
+    assert g["goals"][0]["at"] == [7.0, 2.0]
+    assert small().world_geometry()["obstacles"][1]["center"] == [2.0, 8.0]
+    s.step()
+    assert s.state()["goal"] == [7.0, 2.0]
+    assert s.recording()["goal_distance_m"][-1] == pytest.approx(
+        math.hypot(7.0 - s.posture[0], 2.0 - s.posture[1])
+    )
+    for call, kind in ((s.move_obstacle, "obstacle"), (s.move_goal, "goal")):
+        with pytest.raises(ScenarioError) as e:
+            call(5, 1.0, 1.0)
+        assert e.value.kind == "no_such_object" and e.value.index == 5
+        assert e.value.field == f"world.{kind}s[5]"
+        with pytest.raises(ScenarioError) as e:
+            call(-1, 1.0, 1.0)
+        assert e.value.field == "index"
+        with pytest.raises(ScenarioError, match="finite"):
+            call(0, float("nan"), 1.0)
+
+
+def test_state_snapshot():
+    s = sim.Simulation(small())
+    s.step(30)
+    st = s.state()
+    assert st["t_s"] == pytest.approx(0.3) and st["ticks"] == 30
+    assert st["posture"] == s.posture
+    assert len(st["steer_angles_rad"]) == 4 and len(st["wheel_speeds_radps"]) == 4
+    rec = s.recording()
+    assert st["wheel_speeds_radps"][0] == rec["wheel_speed_1_radps"][-1]
+    names = [o["name"] for o in st["obstacle_sonars"]]
+    assert names == rec.obstacle_sonar_names
+    for o in st["obstacle_sonars"]:
+        assert o["range_m"] == rec[f"sonar.{o['name']}_m"][-1]
+        assert (o["x_m"], o["y_m"]) == pytest.approx(st["posture"][:2])
+    left = st["obstacle_sonars"][0]
+    assert left["angle_rad"] == pytest.approx(st["posture"][2] + math.radians(38))
+    assert [w["name"] for w in st["wall_sonars"]] == ["front", "left", "right"]
+    assert st["goal_index"] == 0 and st["goal"] == [8.0, 5.0]
+    assert st["gains"] == {"avoid_obstacle": 1.0, "move_to_goal": 1.0}
+    assert st["emotions"] == {}
+    b = st["behaviors"]["move_to_goal"]
+    assert b["raw"]["speed_mps"] == rec["raw.move_to_goal.speed_mps"][-1]
+    assert st["behaviors"]["avoid_obstacle"]["raw"]["speed_mps"] is None
+    assert st["cmd"]["speed_mps"] == rec["cmd.speed_mps"][-1]
+    assert st["events_since_last_state"] == [] and st["ended"] is None
+    json.dumps(st, allow_nan=False)  # JSON-ready for the viewer
+    # Events are reported once (this run hits the point obstacle at about 6 s).
+    s = sim.Simulation(small().with_overrides({"duration_s": 10.0}))
+    s.run()
+    first = s.state()["events_since_last_state"]
+    assert [e["kind"] for e in first] == [e["kind"] for e in s.recording().events] and first
+    assert s.state()["events_since_last_state"] == []
+
+
+def test_record_false_keeps_no_rows():
+    s = sim.Simulation(small(), record=False)
+    s.step(50)
+    assert len(s.recording()) == 0 and s.ticks == 50
+    st = s.state()
+    assert st["behaviors"]["move_to_goal"] == {"raw": None, "gained": None}
+    assert st["cmd"]["speed_mps"] > 0
+
+
+def test_simulation_errors_are_mapped():
+    # A differential drive cannot follow a twist with sideways speed, which the body-twist
+    # steering makes of any steer angle: the run stops with SimulationError (not a
+    # ValueError), naming the drive's refusal.
+    d = small().to_dict()
+    d["robot"]["drive"] = {"kind": "differential"}
+    d["steering"] = "body_twist"
+    d["world"]["goals"] = [{"at_m": [8.0, 8.0], "reach_radius_m": 0.5}]
+    d["world"]["obstacles"] = []
+    d["behaviors"] = [{"type": "move_to_goal"}]
+    scn = sim.Scenario.from_dict(d)
+    with pytest.raises(SimulationError) as e:
+        sim.run(scn)
+    assert e.value.kind == "drive" and e.value.robot_kind == "non_holonomic"
+    assert str(e.value).startswith("drive: ")
+    assert not isinstance(e.value, ValueError)
+    s = sim.Simulation(scn)
+    with pytest.raises(SimulationError):
+        s.step(10)
+    with pytest.raises(SimulationError):
+        sim.run_batch([small(), scn])
+
+
+def test_exceptions_exported():
+    assert braitenberg.ScenarioError is ScenarioError is sim.ScenarioError
+    assert braitenberg.SimulationError is SimulationError is sim.SimulationError
+    assert issubclass(ScenarioError, BraitenbergError) and issubclass(ScenarioError, ValueError)
+    assert issubclass(SimulationError, BraitenbergError) and not issubclass(SimulationError, ValueError)
+    for cls in (ScenarioError, SimulationError):
+        assert cls.__module__ == "braitenberg" and cls.__doc__
+    with pytest.raises(TypeError):
+        sim.run("scenarios/goal_loop.toml")  # type: ignore[arg-type]
+    with pytest.raises(TypeError):
+        sim.Simulation(None)  # type: ignore[arg-type]
+
+
+def test_public_names_have_docstrings():
+    for name in sim.__all__:
+        obj = getattr(sim, name)
+        assert obj.__doc__, name
+        for attr, member in vars(obj).items() if isinstance(obj, type) else []:
+            if not attr.startswith("_") and callable(member) or isinstance(member, property):
+                if not attr.startswith("_"):
+                    assert member.__doc__, f"{name}.{attr}"
