@@ -3,22 +3,26 @@ scikit-fuzzy, side by side, with the ratios.
 
 Run after ``make python-build`` (a release build of the extension)::
 
-    .venv/bin/python python/bench/bench_fuzzy.py [--rows N] [--repeat R] [--quick] [--systems a,b]
+    .venv/bin/python python/bench/bench_fuzzy.py [--rows N] [--repeat R] [--quick] [--systems a,b] [--wall]
 
-Every figure is the median over ``--repeat`` batches of ``timeit``. The peers are built from
+Every figure is the median over ``--repeat`` batches of ``timeit`` on this process's CPU
+time (``time.process_time``: other processes on a shared machine do not inflate it; every
+engine here runs on one thread), or on wall-clock time with ``--wall``. The peers are built from
 ``system.to_dict()`` (see ``python/tests/_peers.py``) at their usual resolutions: pyfuzzylite
 ``Centroid(resolution=1000)`` (its default), scikit-fuzzy universes of 1001 points.
 braitenberg computes the centroid exactly (no sampling), so the engines agree to the peers'
 sampling error, which is printed with the figures.
 
 - per call: one row evaluated from Python (braitenberg ``evaluate_values(tuple)``,
-  pyfuzzylite ``engine.process()`` on a one-row matrix, scikit-fuzzy ``compute()``);
+  pyfuzzylite ``engine.process()`` on a one-row matrix, scikit-fuzzy ``compute()``), the
+  mean over the same 20 rows for each engine;
 - per row: a batch divided by its rows (braitenberg ``evaluate_array`` on ``--rows`` rows with
   the GIL released, pyfuzzylite's vectorised ``engine.input_values = matrix;
   engine.process()`` on 2 000 rows; scikit-fuzzy has no batch, its per-row figure is its
   per-call one).
 
-The issue's targets are checked at the end: per row at least 200x faster than pyfuzzylite's
+Each round times every engine back to back and the ratios are the medians of the rounds'
+ratios. The issue's targets are checked at the end: per row at least 200x faster than pyfuzzylite's
 vectorised engine, and a Python call overhead under 1 us (the per-call time of a minimal
 one-rule system, whose engine work is a few tens of nanoseconds).
 """
@@ -28,6 +32,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+import time
 import timeit
 from collections.abc import Callable
 from pathlib import Path
@@ -49,6 +54,9 @@ SYSTEMS = (
     "two_sensor_example",
 )
 
+#: Rows every per-call figure is averaged over.
+CALL_ROWS = 20
+
 #: The issue's targets.
 ROW_RATIO_TARGET = 200.0
 CALL_OVERHEAD_TARGET_S = 1e-6
@@ -65,9 +73,20 @@ def minimal_system() -> FuzzySystem:
     )
 
 
+#: The clock: this process's CPU time (other processes on a shared machine do not count),
+#: or wall time with ``--wall``.
+TIMER: Callable[[], float] = time.process_time
+
+
+def timed(fn: Callable[[], object], number: int = 1) -> float:
+    """Seconds for ``number`` calls of ``fn`` on :data:`TIMER`."""
+    return timeit.timeit(fn, number=number, timer=TIMER)
+
+
 def median_seconds(fn: Callable[[], object], number: int, repeat: int) -> float:
     """Median time of one call of ``fn`` over ``repeat`` batches of ``number`` calls."""
-    return statistics.median(timeit.repeat(fn, number=max(1, number), repeat=repeat)) / max(1, number)
+    number = max(1, number)
+    return statistics.median(timeit.repeat(fn, number=number, repeat=repeat, timer=TIMER)) / number
 
 
 def fmt(seconds: float) -> str:
@@ -88,26 +107,47 @@ def random_inputs(system: FuzzySystem, rows: int, seed: int) -> np.ndarray:
 
 
 def bench_system(name: str, rows: int, repeat: int, scale: int) -> dict[str, float]:
-    """The figures of one thesis system (seconds), and the peers' largest deviation."""
+    """The figures of one thesis system (seconds, medians over ``repeat`` rounds), the
+    ratios (medians of each round's ratio: a round times every engine back to back, so a
+    change of load hits both sides of a ratio alike) and the peers' largest deviation."""
     system: FuzzySystem = getattr(thesis, name)()
     batch = random_inputs(system, rows, seed=1)
-    row = batch[0].copy()
-    values = tuple(float(v) for v in row)
-    n_call = 200_000 // scale
-
-    ours_call = median_seconds(lambda: system.evaluate_values(values), n_call, repeat)
-    ours_row = median_seconds(lambda: system.evaluate_array(batch), 1, repeat) / rows
+    # Per call: the mean over the same CALL_ROWS rows for every engine (a peer's cost depends
+    # on how many rules fire).
+    sample = batch[:CALL_ROWS].copy()
+    tuples = [tuple(float(v) for v in r) for r in sample]
+    singles = [sample[i : i + 1] for i in range(CALL_ROWS)]
+    evaluate_values, evaluate_array = system.evaluate_values, system.evaluate_array
 
     desc = system.to_dict()
     engine = fuzzylite_engine(desc, resolution=1000)
     fl_rows = max(1, 2_000 // scale)
     fl_batch = batch[:fl_rows]
-    fl_row = median_seconds(lambda: fuzzylite_evaluate(engine, fl_batch), 1, repeat) / fl_rows
-    one = batch[:1]
-    fl_call = median_seconds(lambda: fuzzylite_evaluate(engine, one), 200 // scale, repeat)
-
     sk = SkfuzzySystem(desc, points=1001)
-    sk_call = median_seconds(lambda: sk.evaluate(row), 20 // scale, max(3, repeat // 2))
+
+    def ours_calls() -> None:
+        for v in tuples:
+            evaluate_values(v)
+
+    def fl_calls() -> None:
+        for one in singles:
+            fuzzylite_evaluate(engine, one)
+
+    def sk_calls() -> None:
+        for r in sample:
+            sk.evaluate(r)
+
+    n_ours = max(1, 10_000 // scale)
+    samples: dict[str, list[float]] = {k: [] for k in ("ours_call", "ours_row", "fl_call", "fl_row", "sk_call")}
+    for _ in range(repeat):
+        samples["ours_call"].append(timed(ours_calls, n_ours) / (n_ours * CALL_ROWS))
+        samples["ours_row"].append(timed(lambda: evaluate_array(batch)) / rows)
+        samples["fl_row"].append(timed(lambda: fuzzylite_evaluate(engine, fl_batch)) / fl_rows)
+        samples["fl_call"].append(timed(fl_calls) / CALL_ROWS)
+        samples["sk_call"].append(timed(sk_calls) / CALL_ROWS)
+
+    def ratio(peer: str, ours: str) -> float:
+        return statistics.median(p / o for p, o in zip(samples[peer], samples[ours]))
 
     # How far the sampled peers are from the exact centroid, on the first rows.
     check = batch[:50]
@@ -122,17 +162,18 @@ def bench_system(name: str, rows: int, repeat: int, scale: int) -> dict[str, flo
             return float("inf")  # the engines disagree on whether a rule fired
         return float(np.max(np.abs(peer[both] - ours[both]))) if both.any() else 0.0
 
-    return {
-        "inputs": len(system.inputs),
-        "rules": len(system.rules),
-        "ours_call": ours_call,
-        "ours_row": ours_row,
-        "fl_call": fl_call,
-        "fl_row": fl_row,
-        "sk_call": sk_call,
-        "fl_dev": deviation(fl_out),
-        "sk_dev": deviation(sk_out),
-    }
+    out = {k: statistics.median(v) for k, v in samples.items()}
+    out.update(
+        inputs=len(system.inputs),
+        rules=len(system.rules),
+        fl_call_ratio=ratio("fl_call", "ours_call"),
+        sk_call_ratio=ratio("sk_call", "ours_call"),
+        fl_row_ratio=ratio("fl_row", "ours_row"),
+        sk_row_ratio=ratio("sk_call", "ours_row"),
+        fl_dev=deviation(fl_out),
+        sk_dev=deviation(sk_out),
+    )
+    return out
 
 
 def binding_overhead(rows: int, repeat: int, scale: int) -> dict[str, float]:
@@ -170,7 +211,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=7, help="timeit repeats (median)")
     parser.add_argument("--quick", action="store_true", help="10x fewer calls (smoke test)")
     parser.add_argument("--systems", default=",".join(SYSTEMS), help="comma-separated subset")
+    parser.add_argument("--wall", action="store_true", help="wall-clock time instead of CPU time")
     args = parser.parse_args(argv)
+    global TIMER
+    TIMER = time.perf_counter if args.wall else time.process_time
     if args.rows < 1 or args.repeat < 1:
         parser.error("--rows and --repeat must be >= 1")
     names = [s.strip() for s in args.systems.split(",") if s.strip()]
@@ -187,15 +231,16 @@ def main(argv: list[str] | None = None) -> int:
     over = binding_overhead(rows, args.repeat, scale)
 
     print(f"braitenberg exact centroid; pyfuzzylite {fuzzylite.__version__} Centroid(1000); "
-          f"scikit-fuzzy {skfuzzy.__version__} at 1001 points. Medians of {args.repeat} repeats.")
+          f"scikit-fuzzy {skfuzzy.__version__} at 1001 points. Medians of {args.repeat} repeats "
+          f"of {'wall-clock' if args.wall else 'CPU'} time.")
     print()
-    print("per call (one row from Python):")
+    print(f"per call (one row from Python, mean over the same {CALL_ROWS} rows for each engine):")
     print(f"  {'system':26s} {'in':>2s} {'rules':>5s} {'braitenberg':>11s} {'pyfuzzylite':>11s} "
           f"{'ratio':>7s} {'scikit-fuzzy':>12s} {'ratio':>7s}")
     for name, r in results.items():
         print(f"  {name:26s} {r['inputs']:2d} {r['rules']:5d} {fmt(r['ours_call']):>11s} "
-              f"{fmt(r['fl_call']):>11s} {r['fl_call'] / r['ours_call']:6.0f}x "
-              f"{fmt(r['sk_call']):>12s} {r['sk_call'] / r['ours_call']:6.0f}x")
+              f"{fmt(r['fl_call']):>11s} {r['fl_call_ratio']:6.0f}x "
+              f"{fmt(r['sk_call']):>12s} {r['sk_call_ratio']:6.0f}x")
     print()
     print(f"per row (batch; braitenberg {rows} rows, GIL released; pyfuzzylite "
           f"{max(1, 2_000 // scale)} rows vectorised; scikit-fuzzy per call):")
@@ -203,17 +248,17 @@ def main(argv: list[str] | None = None) -> int:
           f"{'scikit-fuzzy':>12s} {'ratio':>7s}   max |peer - exact| (fl, sk)")
     for name, r in results.items():
         print(f"  {name:26s} {fmt(r['ours_row']):>11s} {fmt(r['fl_row']):>11s} "
-              f"{r['fl_row'] / r['ours_row']:6.0f}x {fmt(r['sk_call']):>12s} "
-              f"{r['sk_call'] / r['ours_row']:6.0f}x   {r['fl_dev']:.1e}, {r['sk_dev']:.1e}")
+              f"{r['fl_row_ratio']:6.0f}x {fmt(r['sk_call']):>12s} "
+              f"{r['sk_row_ratio']:6.0f}x   {r['fl_dev']:.1e}, {r['sk_dev']:.1e}")
     print()
-    print("braitenberg call overhead (obstacle_avoidance unless noted, per call):")
+    print("braitenberg call overhead (obstacle_avoidance on one row unless noted, per call):")
     for key, t in over.items():
         print(f"  {key:30s} {fmt(t)}")
     overhead = over["minimal: per call"] - over["minimal: per row"]
     print(f"  => Python call overhead of evaluate_values (minimal per call - per row): {fmt(overhead).strip()}")
     print()
-    worst_name, worst = min(results.items(), key=lambda kv: kv[1]["fl_row"] / kv[1]["ours_row"])
-    worst_ratio = worst["fl_row"] / worst["ours_row"]
+    worst_name, worst = min(results.items(), key=lambda kv: kv[1]["fl_row_ratio"])
+    worst_ratio = worst["fl_row_ratio"]
     ok_row = worst_ratio >= ROW_RATIO_TARGET
     ok_call = overhead < CALL_OVERHEAD_TARGET_S
     print(f"targets: per row >= {ROW_RATIO_TARGET:.0f}x pyfuzzylite vectorised: lowest "
