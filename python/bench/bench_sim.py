@@ -3,7 +3,7 @@
 Run after ``make python-build`` with IR-SIM installed (``python/requirements-bench.txt``)::
 
     .venv/bin/pip install -r python/requirements-bench.txt
-    .venv/bin/python python/bench/bench_sim.py [--steps N] [--repeat R] [--quick]
+    .venv/bin/python python/bench/bench_sim.py [--steps N] [--repeat R] [--quick] [--wall]
 
 The world, built for both simulators from the numbers below: a 20 m x 20 m walled arena, ten
 discs of radius 0.5 m, one robot of footprint radius 0.35 m starting at (2, 2) heading 45
@@ -13,7 +13,9 @@ The discs stand off the diagonal, so both robots drive ``--steps`` steps (defaul
 without reaching the goal or touching anything; the script checks this, and that both
 sensors read the same ranges at the start.
 
-Each robot steers itself to the goal: braitenberg's thesis robot (4-wheel steering, inverse
+Times are this process's CPU time (``time.process_time``; both simulators step on one
+thread, and other processes on a shared machine then do not count), or wall-clock time with
+``--wall``. Each robot steers itself to the goal: braitenberg's thesis robot (4-wheel steering, inverse
 kinematics, torques) with the fuzzy move-to-goal behaviour and the adder's head-on turn;
 IR-SIM's differential-drive robot with its ``dash`` behaviour. IR-SIM runs headless (no
 figure). Figures are medians over ``--repeat`` runs, each on a freshly built world (building
@@ -37,6 +39,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -140,6 +143,11 @@ def irsim_world() -> dict[str, Any]:
     }
 
 
+#: The clock: this process's CPU time (other processes on a shared machine do not count;
+#: both simulators step on one thread), or wall time with ``--wall``.
+TIMER: Callable[[], float] = time.process_time
+
+
 def median_rate(samples: list[float]) -> float:
     """Median of steps-per-second samples."""
     return statistics.median(samples)
@@ -154,21 +162,21 @@ def bench_braitenberg(steps: int, repeat: int) -> dict[str, Any]:
     end = None
     for _ in range(repeat):
         s = sim.Simulation(scenario)
-        t = time.perf_counter()
+        t = TIMER()
         s.step(steps)
-        rates["step(n)"].append(steps / (time.perf_counter() - t))
+        rates["step(n)"].append(steps / (TIMER() - t))
         end = s.ended, s.posture
 
         s = sim.Simulation(scenario)
         step = s.step
-        t = time.perf_counter()
+        t = TIMER()
         for _ in range(steps):
             step()
-        rates["step() loop"].append(steps / (time.perf_counter() - t))
+        rates["step() loop"].append(steps / (TIMER() - t))
 
-        t = time.perf_counter()
+        t = TIMER()
         rec = sim.run(scenario)
-        rates["run()"].append(len(rec) / (time.perf_counter() - t))
+        rates["run()"].append(len(rec) / (TIMER() - t))
     if len(rec) != steps:
         raise RuntimeError(f"braitenberg: the run made {len(rec)} steps, not {steps} (end: {rec.end})")
     if rec.summary["collisions"] or rec.summary["goals_reached"]:
@@ -195,10 +203,10 @@ def bench_irsim(steps: int, repeat: int) -> dict[str, Any]:
         robot = env.robot
         scan = np.array(robot.get_lidar_scan()["ranges"], dtype=float) if hasattr(robot, "get_lidar_scan") else None
         step = env.step
-        t = time.perf_counter()
+        t = TIMER()
         for _ in range(steps):
             step()
-        rates.append(steps / (time.perf_counter() - t))
+        rates.append(steps / (TIMER() - t))
         state = np.asarray(robot.state).ravel()
         if robot.collision or robot.arrive:
             raise RuntimeError(f"IR-SIM: the robot collided or arrived (state {state.tolist()})")
@@ -214,7 +222,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=200, help="steps per run (<= 300: 15 s)")
     parser.add_argument("--repeat", type=int, default=7, help="runs (median)")
     parser.add_argument("--quick", action="store_true", help="3 runs of 100 steps (smoke test)")
+    parser.add_argument("--wall", action="store_true", help="wall-clock time instead of CPU time")
     args = parser.parse_args(argv)
+    global TIMER
+    TIMER = time.perf_counter if args.wall else time.process_time
     if args.quick:
         args.steps, args.repeat = 100, 3
     if not 1 <= args.steps <= 300 or args.repeat < 1:
@@ -230,7 +241,8 @@ def main(argv: list[str] | None = None) -> int:
     peer = bench_irsim(args.steps, args.repeat)
     print(f"world: {ARENA_M:g} m arena, {len(OBSTACLES)} discs r {OBSTACLE_RADIUS_M} m, robot r {ROBOT_RADIUS_M} m, "
           f"{RAYS} rays over {SPREAD_DEG:g} deg to {RANGE_M:g} m, dt {DT_S} s, {args.steps} steps; "
-          f"medians of {10 * args.repeat} runs (braitenberg) and {args.repeat} (IR-SIM)")
+          f"medians of {10 * args.repeat} runs (braitenberg) and {args.repeat} (IR-SIM), "
+          f"{'wall-clock' if args.wall else 'CPU'} time")
     if peer["scan"] is not None:
         diff = float(np.max(np.abs(ours["scan"] - peer["scan"])))
         print(f"start scan, largest difference between the two sensors: {diff:.2e} m")
