@@ -27,8 +27,12 @@ def test_hierarchy():
     assert issubclass(ParseError, DefinitionError)
     assert issubclass(NoRuleFiredError, FuzzyError)
     assert not issubclass(NoRuleFiredError, ValueError)
+    assert issubclass(braitenberg.ScenarioError, BraitenbergError)
+    assert issubclass(braitenberg.ScenarioError, ValueError)
+    assert issubclass(braitenberg.SimulationError, BraitenbergError)
+    assert not issubclass(braitenberg.SimulationError, ValueError)
     for cls in (BraitenbergError, FuzzyError, DefinitionError, ParseError, InputError,
-                NoRuleFiredError):
+                NoRuleFiredError, braitenberg.ScenarioError, braitenberg.SimulationError):
         assert cls.__module__ == "braitenberg"
         assert cls.__doc__
 

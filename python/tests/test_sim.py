@@ -601,7 +601,18 @@ def test_public_names_have_docstrings():
     for name in sim.__all__:
         obj = getattr(sim, name)
         assert obj.__doc__, name
-        for attr, member in vars(obj).items() if isinstance(obj, type) else []:
-            if not attr.startswith("_") and callable(member) or isinstance(member, property):
-                if not attr.startswith("_"):
-                    assert member.__doc__, f"{name}.{attr}"
+        if not isinstance(obj, type) or issubclass(obj, BaseException):
+            continue
+        for attr, member in vars(obj).items():
+            if attr.startswith("_") or not (callable(member) or isinstance(member, (property, classmethod))):
+                continue
+            assert getattr(member, "__doc__", None), f"{name}.{attr}"
+
+
+def test_errors_pickle_with_their_attributes():
+    # Executors (processes, Dask) send a failed task's exception back pickled.
+    with pytest.raises(ScenarioError) as e:
+        small().with_overrides({"gains.avoid": 1.0})
+    back = pickle.loads(pickle.dumps(e.value))
+    assert type(back) is ScenarioError
+    assert (back.kind, back.field, str(back)) == (e.value.kind, e.value.field, str(e.value))
