@@ -1,4 +1,5 @@
-"""Compare this crate's evaluation of FLL files with pyfuzzylite's.
+"""Compare this crate's evaluation of FLL files with pyfuzzylite's (by hand; the automated
+check, with the files in this directory, is python/tests/test_conformance.py).
 
     cargo build -p braitenberg-fuzzy --example fuzzy_file
     pip install pyfuzzylite==8.0.6

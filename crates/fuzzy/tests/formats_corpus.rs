@@ -1,0 +1,104 @@
+//! Replays the fuzzing corpus without fuzzing: every file under `fuzz/corpus/` and
+//! `fuzz/artifacts/` (inputs that once crashed a reader, kept after the fix), and every shipped
+//! file under `data/`, goes through all three readers with the fuzz targets' checks (no panic,
+//! well-formed errors, and a round trip through every writer that reads back to the same
+//! definition and the same outputs).
+#![cfg(feature = "std")]
+#![allow(unreachable_pub, clippy::missing_panics_doc)]
+
+use std::path::{Path, PathBuf};
+
+#[path = "../fuzz/src/lib.rs"]
+mod check;
+
+fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            files_under(&path, out);
+        } else {
+            out.push(path);
+        }
+    }
+}
+
+fn crate_dir(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Replays every file under `dir`; returns (files, files that some reader accepts).
+fn replay(dir: &str) -> (usize, usize) {
+    let mut files = Vec::new();
+    let mut accepted = 0;
+    files_under(&crate_dir(dir), &mut files);
+    files.sort();
+    for path in &files {
+        let data = std::fs::read(path).unwrap();
+        let text = String::from_utf8_lossy(&data);
+        if check::FORMATS.iter().any(|f| f.read(&text).is_ok()) {
+            accepted += 1;
+        }
+        for format in check::FORMATS {
+            let outcome = std::panic::catch_unwind(|| check::check(format, &data));
+            assert!(
+                outcome.is_ok(),
+                "{} through the {} reader failed (message above)",
+                path.display(),
+                check::name(format)
+            );
+        }
+    }
+    eprintln!(
+        "{dir}: {} files, {accepted} read by some reader",
+        files.len()
+    );
+    (files.len(), accepted)
+}
+
+/// Every committed corpus file of every target, through every reader.
+#[test]
+fn fuzz_corpus_replays_through_every_reader() {
+    let (n, accepted) = replay("fuzz/corpus");
+    // The three targets' minimised corpora are committed (a few hundred files each), and many
+    // of them are valid systems, so the round trips run too.
+    assert!(n >= 300, "only {n} corpus files under fuzz/corpus");
+    assert!(accepted >= 50, "only {accepted} of {n} corpus files read");
+}
+
+/// Every input that once crashed a fuzz target, through every reader.
+#[test]
+fn fixed_crashes_stay_fixed() {
+    let (n, _) = replay("fuzz/artifacts");
+    assert!(
+        n >= 1,
+        "the fixed crash inputs are committed under fuzz/artifacts"
+    );
+}
+
+/// The shipped files (thesis systems, examples, fuzzylite's examples) pass the same checks.
+#[test]
+fn shipped_files_pass_the_fuzz_checks() {
+    let (n, accepted) = replay("data");
+    assert!(n >= 100, "only {n} files under data/");
+    assert!(
+        accepted >= 80,
+        "only {accepted} of {n} files under data/ read"
+    );
+}
+
+/// Crash found by the `fis` target (`artifacts/fis/crash-1298c341...`): a section header after
+/// non-ASCII text gave a column counted in bytes, past the end of the line. Columns count
+/// characters.
+#[test]
+fn fis_columns_count_characters_not_bytes() {
+    use braitenberg_fuzzy::formats::fis;
+    let e = fis::read("[S[\u{fffd}\u{fffd}\u{fffd}[Input1]]").unwrap_err();
+    assert_eq!((e.line, e.column), (1, 15), "{e}");
+    let e = fis::read("[System]\nName='\u{e9}\u{e9}' x\n").unwrap_err();
+    assert_eq!(e.line, 2, "{e}");
+    let e = fis::read("\u{3000}[System] x").unwrap_err();
+    assert_eq!((e.line, e.column), (1, 10), "{e}");
+}
