@@ -2,11 +2,14 @@
 //!
 //! `SYSTEM` is one of the benchmark's cases (`benches/fuzzy_engine.rs`, same inputs): `avoid`
 //! (the default; obstacle avoidance with its third sonar swept over [1, 2) m), `avoid_bench`
-//! (the bench's fixed input), `far` (all sonars clear), `goal`, `clear`, `wall`, `two`, `dense`
+//! (the bench's fixed input), `avoid32` (that in f32 on a `FixedScratch`), `far` (all sonars
+//! clear), `goal`, `clear`, `wall`, `two`, `dense`
 //! (4 inputs, 7 terms, 2401 rules; third input swept). Instructions per evaluation: run with
 //! `N` and with `0` under callgrind and divide the difference by `N`.
 #![allow(clippy::print_stdout, clippy::unwrap_used)]
-use braitenberg_fuzzy::{FuzzySystem, MembershipFunction as Mf, Scratch, SystemBuilder, thesis};
+use braitenberg_fuzzy::{
+    FixedScratch, FuzzySystem, MembershipFunction as Mf, Scratch, SystemBuilder, thesis,
+};
 
 /// The benchmark's 4-input, 7-term, 2401-rule system.
 fn dense() -> FuzzySystem<'static, f64> {
@@ -53,6 +56,21 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
     let which = std::env::args().nth(2).unwrap_or_else(|| "avoid".into());
+    if which == "avoid32" {
+        // The bench's f32 case: the bench input on a `FixedScratch`.
+        let system = thesis::obstacle_avoidance::<f32>().unwrap();
+        let mut scratch = FixedScratch::<f32, 96, 32, 8, 1>::new();
+        let (mut out, mut acc) = ([0.0f32], 0.0f32);
+        for _ in 0..n {
+            let inputs = [6.0, 2.0, 1.6, 4.5, 9.0, 10.0];
+            system
+                .evaluate(core::hint::black_box(&inputs), &mut scratch, &mut out)
+                .unwrap();
+            acc += out[0];
+        }
+        println!("{acc}");
+        return;
+    }
     let system = match which.as_str() {
         "dense" => dense(),
         "goal" => thesis::move_to_goal::<f64>().unwrap(),

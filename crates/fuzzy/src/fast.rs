@@ -948,7 +948,7 @@ fn two_clipped<T: Real, V: FnMut(T, T, T, T) -> bool>(
 }
 
 /// Any number of clipped or scaled pieces on one cut.
-#[inline(never)]
+#[inline]
 fn many<T: Real, V: FnMut(T, T, T, T) -> bool>(
     xa: T,
     xb: T,
