@@ -14,6 +14,12 @@ on a shared machine); this crate integrates piecewise-linear sets exactly and sa
 sets, at the same resolution here. The sampled centroid of a piecewise-linear set converges as
 1/resolution^2 and the sampled bisector, smallest and largest of maximum as 1/resolution, so at
 20 000 samples the sampling error is below 1e-4 of the range, well inside the 1e-3 tolerance.
+Measured (pyfuzzylite 8.0.6, 2026-12-14): every file agrees within 5e-5 of the range; the
+largest deviations are the sampled bisector (`heater_oldstyle`, 5.0e-5) and largest of maximum
+(`ventilation`, 4.2e-5), which pyfuzzylite can only place on its sample grid (range / 20 000);
+sampled centroids of piecewise-linear sets differ from the exact ones by at most 2.3e-8 of the
+range (`terms/trapezoid`), and Sugeno outputs by rounding only (< 1e-13). No case exceeds the
+tolerance, so none needs a further explanation.
 
 Examples that the engine cannot express must fail to load with an error naming the construct.
 """
