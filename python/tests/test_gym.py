@@ -39,12 +39,28 @@ def rollout(env, seed, actions):
     return np.array(observations), np.array(rewards), flags
 
 
-def test_registered_and_passes_the_checker_without_warnings():
-    env = gymnasium.make(bgym.ENV_ID)
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {},
+        {"normalize_observation": False},
+        {"scenario": str(SCENARIOS / "goal_around_obstacle.toml")},
+        {
+            "sensors": {"fan": {"count": 16, "spread_deg": 180, "beam_width_deg": 0, "rays_per_beam": 1}},
+            "obstacles": 10,
+            "arena_m": (20.0, 20.0),
+        },
+    ],
+    ids=["default", "metres", "scenario_file", "16_rays"],
+)
+def test_registered_and_passes_the_checker_without_warnings(kwargs):
+    env = gymnasium.make(bgym.ENV_ID, **kwargs)
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # any checker warning fails the test
         check_env(env.unwrapped)
     env.close()
+    if kwargs:
+        return
     rendered = gymnasium.make(bgym.ENV_ID, render_mode="rgb_array", obstacles=3)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
