@@ -7,7 +7,7 @@ VPY    := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 OUT    ?= out
 
-.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench clean
+.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench bench-python clean
 
 demo: python-build
 	$(VPY) -m braitenberg thesis --out $(OUT)/thesis
@@ -50,6 +50,12 @@ python-test: python-build browser
 
 bench:
 	cargo bench
+
+# Python benchmarks against pyfuzzylite, scikit-fuzzy and IR-SIM (python/bench/README.md).
+bench-python: python-build
+	$(VPY) -m pip install --quiet -r python/requirements-bench.txt
+	$(VPY) python/bench/bench_fuzzy.py
+	$(VPY) python/bench/bench_sim.py
 
 clean:
 	cargo clean
