@@ -146,22 +146,27 @@ fn fig_3_14_loop_not_reproduced() {
     assert_eq!(run.summary.collisions, 0);
 }
 
+/// Fraction of the run 0.2..1.5 m from a wall.
+fn in_wall_band(r: &RunOutput) -> f64 {
+    let wall = signal(r, "wall_clearance_m");
+    wall.iter().filter(|&&d| (0.2..=1.5).contains(&d)).count() as f64 / wall.len() as f64
+}
+
 /// Item 4 — Figure 3-19: wall following + wander + head-on at constant speed follows the walls.
-/// Over six wander seeds the wall clearance stays within 0.2..1.5 m for at least 80 % of
-/// the run in five of six seeds (and over half of it in all), and the robot travels round
-/// at least two corners in most. Corners are where it fails: with the wall on the left at a
-/// "far" 1.4 m and a wall ahead, table 3-3 gives only about -0.1 rad (keep, go-left and
-/// hard-right cancel), so the robot may scrape along the wall ahead for a while.
+/// Over six wander seeds the wall clearance stays within 0.2..1.5 m for at least 90 % of the
+/// run in every seed, without touching a wall, and the robot travels round at least two
+/// corners (more than 45 m in 120 s). This is table 3-3 with its hard turns whole
+/// (`hard_turns = "whole"`, the default for wall following): with the fuzzy crate's cut
+/// steer universe (`"cut"`) the robot scrapes along the wall ahead at some corners (left wall
+/// "far", wall ahead: keep, go-left and a half hard-right cancel), which the second half of
+/// the test shows.
 #[test]
 fn fig_3_19_wall_following_keeps_to_the_walls() {
     let base = load("wall_following");
-    let runs = ok(batch::seeds(&base, &[0, 1, 2, 3, 4, 5]));
-    let mut good = 0;
-    let mut round = 0;
+    let seeds = [0, 1, 2, 3, 4, 5];
+    let runs = ok(batch::seeds(&base, &seeds));
     for r in &runs {
-        let wall = signal(r, "wall_clearance_m");
-        let in_band =
-            wall.iter().filter(|&&d| (0.2..=1.5).contains(&d)).count() as f64 / wall.len() as f64;
+        let in_band = in_wall_band(r);
         eprintln!(
             "fig 3-19, {}: {:.1} % of ticks 0.2..1.5 m from a wall, mean {:.2} m, {:.1} m travelled, {} wall contacts",
             r.name,
@@ -170,12 +175,19 @@ fn fig_3_19_wall_following_keeps_to_the_walls() {
             r.summary.distance_m,
             r.summary.collisions
         );
-        assert!(in_band > 0.5, "{}: in band {in_band}", r.name);
-        good += usize::from(in_band >= 0.8);
-        round += usize::from(r.summary.distance_m > 45.0);
+        assert!(in_band >= 0.9, "{}: in band {in_band}", r.name);
+        assert_eq!(r.summary.collisions, 0, "{}", r.name);
+        assert!(r.summary.distance_m > 45.0, "{}", r.name);
     }
-    assert!(good >= 5, "{good} of 6 seeds in band");
-    assert!(round >= 5, "{round} of 6 seeds round two corners");
+    let cut = batch::with_param(&base, "behaviors.0.hard_turns", serde_json::json!("cut")).unwrap();
+    let cut_runs = ok(batch::seeds(&cut, &seeds));
+    let contacts: Vec<usize> = cut_runs.iter().map(|r| r.summary.collisions).collect();
+    let bands: Vec<f64> = cut_runs.iter().map(|r| 100.0 * in_wall_band(r)).collect();
+    eprintln!("fig 3-19, cut hard turns: wall contacts {contacts:?}, in band {bands:.1?} %");
+    assert!(
+        contacts.iter().filter(|&&c| c > 0).count() >= 3,
+        "{contacts:?}"
+    );
 }
 
 /// Item 5 — Figure 5-8: wall gain 0 to 2.5 in 5 runs; the time spent following the wall (within
@@ -207,8 +219,8 @@ fn fig_5_8_wall_gain_raises_time_at_the_wall() {
 }
 
 /// Item 6 — Figures 5-9, 5-10: wander gain 0.4 takes the robot further from the walls than 0.2
-/// (mean wall distance), averaged over ten seeds and in at least seven of them. The effect is
-/// small (about 0.58 against 0.62 m): wall following pulls the robot back up to 2.5 m out.
+/// (mean wall distance), averaged over ten seeds and in at least eight of them: about 0.72 m
+/// at 0.2 against 1.43 m at 0.4, wander steering over the whole +-pi/2 (see the scenario).
 #[test]
 fn fig_5_9_5_10_wander_gain_leaves_the_walls() {
     let base = load("wander_gain");
@@ -227,8 +239,8 @@ fn fig_5_9_5_10_wander_gain_leaves_the_walls() {
         mean(&m_lo),
         mean(&m_hi)
     );
-    assert!(mean(&m_hi) > mean(&m_lo));
-    assert!(wins >= 7, "{wins}");
+    assert!(mean(&m_hi) > mean(&m_lo) + 0.3);
+    assert!(wins >= 8, "{wins}");
 }
 
 /// Item 7 — Section 5.4.2: an obstacle outside the -46..+46 degree cover is hit from the side; the

@@ -1672,3 +1672,69 @@ mod invariants {
         }
     }
 }
+
+#[test]
+fn wall_following_hard_turns_switch() {
+    use braitenberg_sim::behavior::Perception;
+    use braitenberg_sim::behaviors::{BehaviorSpec, FuzzyBehaviorSpec, HardTurns, WallFollowing};
+    // A corner: wall 1.66 m on the left, 0.36 m ahead, nothing right.
+    let corner = [0.36, 1.66, 10.0];
+    let cut = WallFollowing::thesis().steer_for(corner).unwrap();
+    let whole = WallFollowing::thesis_whole_hard_turns()
+        .steer_for(corner)
+        .unwrap();
+    assert!(cut.abs() < 0.05, "{cut}");
+    assert!(whole < -0.2, "{whole}");
+    // Off the corner the two agree in sign and are close.
+    for r in [[10.0, 0.3, 10.0], [10.0, 1.0, 10.0], [10.0, 10.0, 0.4]] {
+        let a = WallFollowing::thesis().steer_for(r).unwrap();
+        let b = WallFollowing::thesis_whole_hard_turns()
+            .steer_for(r)
+            .unwrap();
+        assert!(a * b >= 0.0 && (a - b).abs() < 0.15, "{r:?}: {a} {b}");
+    }
+    // The spec: whole by default, `cut` gives the fuzzy crate's system back.
+    let spec = |hard_turns| {
+        BehaviorSpec::WallFollowing(FuzzyBehaviorSpec {
+            hard_turns,
+            ..FuzzyBehaviorSpec::default()
+        })
+    };
+    let steer = |b: &mut Box<dyn braitenberg_sim::Behavior>| {
+        let readings = corner.map(|r| braitenberg_sim::SonarReading {
+            range_m: r,
+            ..braitenberg_sim::SonarReading::default()
+        });
+        let p = Perception {
+            t_s: 0.0,
+            dt_s: 0.01,
+            posture: braitenberg_sim::robot::Posture::default(),
+            speed_mps: 0.5,
+            obstacle_sonars: &[],
+            wall_sonars: &readings,
+            goal: None,
+            nearest_obstacle_body_m: None,
+            previous_steer_rad: 0.0,
+        };
+        b.respond(&p).steer_rad.unwrap()
+    };
+    assert_eq!(steer(&mut spec(None).build().unwrap()), whole);
+    assert_eq!(
+        steer(&mut spec(Some(HardTurns::Whole)).build().unwrap()),
+        whole
+    );
+    assert_eq!(steer(&mut spec(Some(HardTurns::Cut)).build().unwrap()), cut);
+    // Only for the built-in system.
+    let own = BehaviorSpec::WallFollowing(FuzzyBehaviorSpec {
+        system: Some(WallFollowing::thesis().system().clone()),
+        hard_turns: Some(HardTurns::Cut),
+        ..FuzzyBehaviorSpec::default()
+    });
+    let Err(e) = own.build() else {
+        panic!("hard_turns with an own system should be refused")
+    };
+    assert!(
+        matches!(&e, braitenberg_sim::SimError::InvalidField { field, .. } if field == "wall_following.hard_turns"),
+        "{e}"
+    );
+}

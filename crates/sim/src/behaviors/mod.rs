@@ -59,7 +59,7 @@ pub use head_on::HeadOn;
 pub use move_to_goal::MoveToGoal;
 pub use potential::{ObstacleSource, PotentialAvoidObstacle, PotentialMoveToGoal};
 pub use track::Track;
-pub use wall_following::WallFollowing;
+pub use wall_following::{WHOLE_HARD_TURNS_RAD, WallFollowing};
 pub use wander::{Wander, WanderParams};
 
 use crate::behavior::Behavior;
@@ -81,6 +81,39 @@ pub struct FuzzyBehaviorSpec {
     /// A fuzzy system file (`.toml`, `.json`, `.yaml`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub system_file: Option<PathBuf>,
+    /// How the built-in thesis system treats its hard turns (only without `system` and
+    /// `system_file`). Absent: [`HardTurns::Whole`] for wall following (robust at corners),
+    /// [`HardTurns::Cut`] for avoid obstacle.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hard_turns: Option<HardTurns>,
+}
+
+/// The steer universe of a built-in thesis steer system (the membership figures are lost;
+/// see [`WallFollowing`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HardTurns {
+    /// The fuzzy crate's system as it is: universe `[-pi/2, pi/2]`, which cuts the hard-turn
+    /// triangles (peaks at `±pi/2`) in half.
+    Cut,
+    /// Universe `[-3pi/4, 3pi/4]`: the hard turns count whole in the centroid
+    /// ([`WHOLE_HARD_TURNS_RAD`]).
+    Whole,
+}
+
+/// The system of a fuzzy behaviour spec; `hard_turns` only goes with the built-in one.
+fn resolve_fuzzy(
+    behavior: &str,
+    s: &FuzzyBehaviorSpec,
+) -> Result<Option<FuzzySystem<'static, f64>>, SimError> {
+    let system = resolve_system(behavior, s.system.as_ref(), s.system_file.as_ref())?;
+    if system.is_some() && s.hard_turns.is_some() {
+        return Err(SimError::field(
+            format!("{behavior}.hard_turns"),
+            "applies to the built-in thesis system only (remove it, or `system`/`system_file`)",
+        ));
+    }
+    Ok(system)
 }
 
 /// Which thesis move-to-goal system to use when no system is given.
@@ -422,16 +455,26 @@ impl BehaviorSpec {
         let f = |field: &str| format!("{t}.{field}");
         Ok(match self {
             Self::AvoidObstacle(s) => {
-                let b = match resolve_system(t, s.system.as_ref(), s.system_file.as_ref())? {
+                let b = match resolve_fuzzy(t, s)? {
                     Some(sys) => AvoidObstacle::new(sys)?,
-                    None => AvoidObstacle::thesis(),
+                    None => match s.hard_turns.unwrap_or(HardTurns::Cut) {
+                        HardTurns::Cut => AvoidObstacle::thesis(),
+                        HardTurns::Whole => {
+                            AvoidObstacle::new(wall_following::with_whole_hard_turns(
+                                AvoidObstacle::thesis().system().clone(),
+                            ))?
+                        }
+                    },
                 };
                 Box::new(b.with_name(name))
             }
             Self::WallFollowing(s) => {
-                let b = match resolve_system(t, s.system.as_ref(), s.system_file.as_ref())? {
+                let b = match resolve_fuzzy(t, s)? {
                     Some(sys) => WallFollowing::new(sys)?,
-                    None => WallFollowing::thesis(),
+                    None => match s.hard_turns.unwrap_or(HardTurns::Whole) {
+                        HardTurns::Cut => WallFollowing::thesis(),
+                        HardTurns::Whole => WallFollowing::thesis_whole_hard_turns(),
+                    },
                 };
                 Box::new(b.with_name(name))
             }
