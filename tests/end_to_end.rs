@@ -131,10 +131,28 @@ fn fig_3_14_3_16_narrow_ahead_fails_clear_ahead_reaches() {
     }
 }
 
-/// The loop itself (figure 3-14: no collision, no goal, time runs out) does not appear with
-/// these behaviours: in a search over 297 random obstacle/goal/start-heading/avoid-gain
-/// configurations in the 20 m arena (90 s each), no narrow-"ahead" run timed out: 284 reached
-/// the goal and 13 hit the obstacle. Run with `--ignored` to see it fail.
+/// The loop itself (figure 3-14: no collision, no goal, time runs out) is **not reproduced**.
+/// `cargo run --release -p braitenberg-sim --example loop_search -- 3000 1` runs this
+/// scenario (collisions not stopping the run) over random obstacle offsets (±0.5 m), goals
+/// 0.8..6 m behind the obstacle (±0.8 rad), starts 3..8 m before it (±20 degrees), head-on
+/// gains 0.3..8 /s, avoid gains 1..3.5, goal speed scales 0.5..1.5 and both avoid hard-turn
+/// readings: of 3000 runs 2645 reach the goal cleanly, 54 touch the obstacle and still reach
+/// it, 301 stay stuck against it, and **0** time out without touching it. Earlier searches
+/// with avoid membership functions stretched 1.5..3 times (sensing from further away, 2000
+/// runs) and with a car-like drive instead of the 4-wheel-steered one (1500 runs) found no
+/// loop either.
+///
+/// Why, as far as the numbers show: (1) with the obstacle in view, table 3-1's five "far ->
+/// ahead" rules dilute the hard turn of the sixth sonar, so avoid steers about -0.47 rad at
+/// 1 m while the narrow move-to-goal, saturated once the bearing passes 0.3 rad, steers
+/// +0.48 rad: the two cancel and the robot drives on into the obstacle (the collision at
+/// 10 s); (2) once the obstacle leaves the +-46 degree cone, the 4-wheel-steered robot does
+/// not turn its body back towards the goal (which would bring the obstacle back into view,
+/// the thesis's "detect obstacle - move away - move to the goal" cycle) but crabs: its
+/// wheels point up to 1.05 rad off the body axis at once, so it moves towards the goal
+/// sideways, into its blind side, and touches the obstacle there (section 5.4.2's blind
+/// spot) or slips past it. A bigger avoid gain lets it pass and reach the goal. Run with
+/// `--ignored` to see this test fail.
 #[test]
 #[ignore = "not reproduced: the narrow-ahead robot hits the obstacle instead of looping"]
 fn fig_3_14_loop_not_reproduced() {
