@@ -5,7 +5,8 @@
 //! └── BraitenbergError
 //!     └── FuzzyError                      (also: internal errors such as a too-small scratch)
 //!         ├── DefinitionError(ValueError) a system description that `FuzzySystem::new` refuses
-//!         │   └── ParseError              rule text that does not parse (`column`)
+//!         │   └── ParseError              rule text or a .fis/.fll/.fcl file that does not
+//!         │                               parse (`line`, `column`)
 //!         ├── InputError(ValueError)      an input value or argument an evaluation refuses
 //!         └── NoRuleFiredError            no rule fired for an output whose policy is "error"
 //!     └── RobotError                      a `braitenberg_robot::RobotError` the robot model
@@ -28,6 +29,7 @@
 //! sees it) and the variant's fields as attributes (`variable`, `term`, `rule`, `column`, ...).
 
 use braitenberg_fuzzy::FuzzyError as CoreError;
+use braitenberg_fuzzy::formats::{ErrorKind, FormatError};
 use braitenberg_robot::RobotError as RobotCore;
 use braitenberg_sim::SimError;
 use pyo3::create_exception;
@@ -156,8 +158,9 @@ fn value_errors(py: Python<'_>) -> PyResult<&ValueErrors> {
             py,
             "ParseError",
             &PyTuple::new(py, [definition.bind(py)])?,
-            "Rule text that does not parse (attributes `column`, `expected`, `found`, and `rule` \
-             and `text` when raised while building a system).",
+            "Rule text, or a .fis/.fll/.fcl file or text, that does not parse (attributes \
+             `column`, `expected`, `found`; `rule` and `text` when raised while building a \
+             system; `format`, `line`, `construct` and `path` (None for text) for files).",
         )?;
         let input = new_class(
             py,
@@ -659,6 +662,58 @@ impl Raise {
             message: error.to_string(),
             attrs,
         }
+    }
+
+    /// A `.fis`/`.fll`/`.fcl` reader or writer error. Reading: syntax and unsupported
+    /// constructs are `ParseError` (attributes `format`, `line`, `column`, `construct`,
+    /// `expected`, `found`, `path`); a definition the engine refuses is the class of its
+    /// [`CoreError`] with `format`, `line` and `path` added. Writing: a construct the format
+    /// cannot express is `DefinitionError` (kind `"unsupported"`). `path` (None for text) is
+    /// at the start of the message.
+    pub(crate) fn format(error: &FormatError, path: Option<&str>, writing: bool) -> Self {
+        let mut raise = match &error.kind {
+            ErrorKind::Definition(e) => {
+                let mut r = Self::fuzzy(e);
+                r.message = error.to_string();
+                r
+            }
+            ErrorKind::Syntax => Self {
+                class: Class::Parse,
+                kind: "syntax",
+                message: error.to_string(),
+                attrs: vec![("expected", s(&error.expected)), ("found", s(&error.found))],
+            },
+            // `Io` (only from the crate's own file functions, which the bindings do not
+            // call) and variants added later: an unsupported construct.
+            _ => Self {
+                class: if writing {
+                    Class::Definition
+                } else {
+                    Class::Parse
+                },
+                kind: "unsupported",
+                message: error.to_string(),
+                attrs: vec![
+                    ("reason", s(&error.expected)),
+                    ("expected", s(&error.expected)),
+                    ("found", s(&error.found)),
+                ],
+            },
+        };
+        // A rule-text error inside a file keeps the column within its rule.
+        if !raise.attrs.iter().any(|(k, _)| *k == "column") {
+            raise.attrs.push(("column", Attr::Int(error.column)));
+        }
+        raise.attrs.push(("format", s(error.format)));
+        raise.attrs.push(("line", Attr::Int(error.line)));
+        raise.attrs.push(("construct", s(&error.construct)));
+        raise
+            .attrs
+            .push(("path", path.map_or(Attr::None, |p| Attr::Str(p.to_owned()))));
+        if let Some(p) = path {
+            raise.message = format!("{p}: {}", raise.message);
+        }
+        raise
     }
 
     /// Adds an attribute (replacing one of the same name).

@@ -4,6 +4,7 @@
 //! by `pythonize` through the core crate's own `serde` derives, so the format is the crate's;
 //! the only addition is that rules may be given as text (parsed by the crate's `parse_rule`).
 
+use braitenberg_fuzzy::formats::{self, ErrorKind, Format, FormatError};
 use braitenberg_fuzzy::{
     DEFAULT_RESOLUTION, Definition, FuzzyError as CoreError, FuzzySystem, InputVariable, Operators,
     OutputVariable, Rule, SNorm, Scratch, Seq, TNorm, Text, format_rule, parse_rule, thesis,
@@ -11,10 +12,12 @@ use braitenberg_fuzzy::{
 use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods, PyUntypedArrayMethods,
 };
+use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple};
 use pythonize::{depythonize, pythonize};
 use serde::de::DeserializeOwned;
+use std::path::{Path, PathBuf};
 
 use crate::errors::{Raise, argument_err, description_err, fuzzy_err};
 
@@ -22,7 +25,9 @@ use crate::errors::{Raise, argument_err, description_err, fuzzy_err};
 ///
 /// Build one with :meth:`FuzzySystem.build` (keyword arguments and the term classes of
 /// :mod:`braitenberg.fuzzy`), :meth:`FuzzySystem.from_dict` / :meth:`FuzzySystem.from_json`
-/// (a description), or take a thesis system from :mod:`braitenberg.fuzzy.thesis`.
+/// (a description), read one with :meth:`FuzzySystem.load` / :meth:`FuzzySystem.from_string`
+/// (``.fis``, ``.fll``, ``.fcl``), or take a thesis system from
+/// :mod:`braitenberg.fuzzy.thesis`.
 ///
 /// The system keeps the working memory of its last evaluation, which
 /// :meth:`firing_strengths` and :meth:`aggregated_set` read and outputs whose no-rule-fired
@@ -616,6 +621,104 @@ impl PyFuzzySystem {
             .extract()
     }
 
+    /// Reads a system from a file, in the format its extension names: ``.fis`` (MATLAB Fuzzy
+    /// Logic Toolbox), ``.fll`` (fuzzylite) or ``.fcl`` (IEC 61131-7), case-insensitive.
+    ///
+    /// Raises:
+    ///     FileNotFoundError, OSError: the file cannot be read (``filename`` is the path).
+    ///     InputError: the extension is none of the three.
+    ///     ParseError: the text does not parse, or uses a construct the engine cannot
+    ///         express exactly (``line``, ``column``, ``format``, ``construct`` and ``path``
+    ///         are attributes; the message starts with the path).
+    ///     DefinitionError: the file parses but the engine refuses the system.
+    #[classmethod]
+    #[allow(clippy::needless_pass_by_value)] // pyo3 extracts `os.PathLike` / str as an owned path
+    fn load(cls: &Bound<'_, pyo3::types::PyType>, path: PathBuf) -> PyResult<Self> {
+        let py = cls.py();
+        let shown = path.display().to_string();
+        let format = format_of_path(py, &path)?;
+        let too_big = |len: u64| {
+            let e = FormatError {
+                kind: ErrorKind::Unsupported,
+                format: format_name(format),
+                line: 0,
+                column: 0,
+                construct: "input".to_owned(),
+                expected: format!(
+                    "{len} bytes is over the limit of {} bytes",
+                    formats::MAX_INPUT_BYTES
+                ),
+                found: String::new(),
+            };
+            Raise::format(&e, Some(&shown), false).into_pyerr(py)
+        };
+        let meta = std::fs::metadata(&path).map_err(|e| os_error(&e, &shown))?;
+        if meta.len() > formats::MAX_INPUT_BYTES as u64 {
+            return Err(too_big(meta.len()));
+        }
+        let bytes = std::fs::read(&path).map_err(|e| os_error(&e, &shown))?;
+        let text = formats::text_of(format_name(format), &bytes)
+            .map_err(|e| Raise::format(&e, Some(&shown), false).into_pyerr(py))?;
+        let def = format
+            .read(text)
+            .map_err(|e| Raise::format(&e, Some(&shown), false).into_pyerr(py))?;
+        FuzzySystem::new(def)
+            .map(|system| Self::wrap(py, system))
+            .map_err(|e| Raise::fuzzy(&e).within(&shown).into_pyerr(py))
+    }
+
+    /// Writes the system to a file, in the format its extension names (``.fis``, ``.fll`` or
+    /// ``.fcl``); :meth:`load` reads it back to an equal system.
+    ///
+    /// Raises:
+    ///     InputError: the extension is none of the three.
+    ///     DefinitionError: the format cannot express a construct of this system exactly
+    ///         (kind ``"unsupported"``, ``construct`` names it; e.g. a curved term in FCL).
+    ///     FileNotFoundError, OSError: the file cannot be written.
+    #[allow(clippy::needless_pass_by_value)] // pyo3 extracts `os.PathLike` / str as an owned path
+    fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        let shown = path.display().to_string();
+        let format = format_of_path(py, &path)?;
+        let text = format
+            .write(self.system.definition())
+            .map_err(|e| Raise::format(&e, Some(&shown), true).into_pyerr(py))?;
+        std::fs::write(&path, text).map_err(|e| os_error(&e, &shown))
+    }
+
+    /// Reads a system from text in ``format``: ``"fis"``, ``"fll"`` or ``"fcl"``.
+    ///
+    /// Raises:
+    ///     InputError: an unknown format name.
+    ///     ParseError: the text does not parse (``line`` and ``column`` are 1-based;
+    ///         ``path`` is None).
+    ///     DefinitionError: the text parses but the engine refuses the system.
+    #[classmethod]
+    fn from_string(
+        cls: &Bound<'_, pyo3::types::PyType>,
+        text: &str,
+        format: &str,
+    ) -> PyResult<Self> {
+        let py = cls.py();
+        let format = format_named(py, format)?;
+        let def = format
+            .read(text)
+            .map_err(|e| Raise::format(&e, None, false).into_pyerr(py))?;
+        Self::checked(py, def)
+    }
+
+    /// The system as text in ``format``: ``"fis"``, ``"fll"`` or ``"fcl"`` (what :meth:`save`
+    /// writes to a file).
+    ///
+    /// Raises:
+    ///     InputError: an unknown format name.
+    ///     DefinitionError: the format cannot express a construct of this system exactly.
+    #[pyo3(name = "to_string")]
+    fn to_text(&self, py: Python<'_>, format: &str) -> PyResult<String> {
+        format_named(py, format)?
+            .write(self.system.definition())
+            .map_err(|e| Raise::format(&e, None, true).into_pyerr(py))
+    }
+
     /// Evaluates the system and returns ``{output name: value}``.
     ///
     /// Inputs by name (``evaluate(left=8.0, right=20.0)`` or ``evaluate({"left": 8.0, ...})``)
@@ -895,6 +998,63 @@ impl PyFuzzySystem {
             names(self.system.outputs().iter().map(|v| &*v.name).collect()),
             self.system.rules().len()
         )
+    }
+}
+
+const FORMAT_NAMES: &str = "\"fis\" (MATLAB), \"fll\" (fuzzylite) or \"fcl\" (IEC 61131-7)";
+
+fn format_name(format: Format) -> &'static str {
+    match format {
+        Format::Fis => "fis",
+        Format::Fll => "fll",
+        Format::Fcl => "fcl",
+    }
+}
+
+/// `"fis"`, `".FLL"`, ... -> the format.
+fn format_named(py: Python<'_>, name: &str) -> PyResult<Format> {
+    let bare = name.strip_prefix('.').unwrap_or(name).to_ascii_lowercase();
+    match bare.as_str() {
+        "fis" => Ok(Format::Fis),
+        "fll" => Ok(Format::Fll),
+        "fcl" => Ok(Format::Fcl),
+        _ => Err(argument_err(
+            py,
+            format!("unknown fuzzy file format {name:?}; use {FORMAT_NAMES}"),
+        )),
+    }
+}
+
+/// The format a path's extension names.
+fn format_of_path(py: Python<'_>, path: &Path) -> PyResult<Format> {
+    Format::from_path(path).ok_or_else(|| {
+        let ext = path.extension().map_or_else(
+            || "no extension".to_owned(),
+            |e| format!(".{}", e.to_string_lossy()),
+        );
+        argument_err(
+            py,
+            format!(
+                "{}: unknown fuzzy file type ({ext}); use the extension .fis, .fll or .fcl",
+                path.display()
+            ),
+        )
+    })
+}
+
+/// An I/O error -> `OSError(errno, strerror, path)`, which Python turns into the subclass of
+/// the errno (`FileNotFoundError`, `PermissionError`, `IsADirectoryError`, ...).
+fn os_error(e: &std::io::Error, path: &str) -> PyErr {
+    match e.raw_os_error() {
+        Some(code) => {
+            let text = e.to_string();
+            let strerror = text
+                .strip_suffix(&format!(" (os error {code})"))
+                .unwrap_or(&text)
+                .to_owned();
+            PyOSError::new_err((code, strerror, path.to_owned()))
+        }
+        None => PyOSError::new_err(format!("{path}: {e}")),
     }
 }
 

@@ -143,21 +143,23 @@ fn ring_names(ring: &RingChoice, field: &str) -> Vec<String> {
 
 /// A recording as the raw dict `braitenberg.sim.Recording` is made from: `names`, `columns`
 /// (float64 arrays, one per name), `events`, `summary`, `end` and the name lists.
+///
+/// The recording is consumed: each column's buffer becomes its numpy array's memory.
 fn recording_dict<'py>(
     py: Python<'py>,
-    rec: &Recording,
+    rec: Recording,
     scenario: &Scenario,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("names", rec.names())?;
-    let columns = PyList::empty(py);
-    for c in rec.columns() {
-        columns.append(PyArray1::from_slice(py, c))?;
-    }
-    d.set_item("columns", columns)?;
-    summary_into(py, &d, rec)?;
+    summary_into(py, &d, &rec)?;
     d.set_item("behavior_names", rec.behavior_names())?;
     d.set_item("emotion_names", rec.emotion_names())?;
+    let columns = PyList::empty(py);
+    for c in rec.into_columns() {
+        columns.append(PyArray1::from_vec(py, c))?;
+    }
+    d.set_item("columns", columns)?;
     d.set_item(
         "obstacle_sonar_names",
         ring_names(&scenario.sensors.obstacle, "sensors.obstacle"),
@@ -511,7 +513,7 @@ impl PyScenario {
         let out = py
             .detach(|| batch::run_scenario(&self.inner))
             .map_err(|e| sim_err(py, &e))?;
-        recording_dict(py, &out.recording, &self.inner)
+        recording_dict(py, out.recording, &self.inner)
     }
 
     fn __repr__(&self) -> String {
@@ -556,7 +558,7 @@ fn run_batch_raw<'py>(
                 .into_pyerr(py)
         })?;
         if keep_recordings {
-            out.append(recording_dict(py, &run.recording, s)?)?;
+            out.append(recording_dict(py, run.recording, s)?)?;
         } else {
             let d = PyDict::new(py);
             summary_into(py, &d, &run.recording)?;
@@ -595,11 +597,6 @@ fn reading_dicts<'py>(
         list.append(d)?;
     }
     Ok(list)
-}
-
-/// NaN (the recording's "commands nothing") -> None.
-fn opt(v: f64) -> Option<f64> {
-    (!v.is_nan()).then_some(v)
 }
 
 /// A simulation of a scenario, stepped by the caller (the viewer, the gym environment).
@@ -901,19 +898,20 @@ impl PySimulation {
         }
         d.set_item("emotions", emotions)?;
         let behaviors = PyDict::new(py);
-        for b in rec.behavior_names() {
+        let ticked = sim.ticks() > 0;
+        for ((b, raw), gained) in rec
+            .behavior_names()
+            .iter()
+            .zip(control.responses())
+            .zip(control.gained())
+        {
             let stages = PyDict::new(py);
-            for stage in ["raw", "gained"] {
-                let values = PyDict::new(py);
-                let mut any = false;
-                for c in ["speed_mps", "steer_rad", "yaw_rate_radps"] {
-                    let v = rec
-                        .signal(&format!("{stage}.{b}.{c}"))
-                        .and_then(|s| s.last().copied());
-                    any |= v.is_some();
-                    values.set_item(c, v.and_then(opt))?;
-                }
-                if any {
+            for (stage, m) in [("raw", raw), ("gained", gained)] {
+                if ticked {
+                    let values = PyDict::new(py);
+                    values.set_item("speed_mps", m.speed_mps)?;
+                    values.set_item("steer_rad", m.steer_rad)?;
+                    values.set_item("yaw_rate_radps", m.yaw_rate_radps)?;
                     stages.set_item(stage, values)?;
                 } else {
                     stages.set_item(stage, py.None())?;
@@ -953,7 +951,7 @@ impl PySimulation {
     /// A copy of what was recorded so far, as the raw recording dict.
     fn recording_raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.sim_ref();
-        recording_dict(py, sim.recording(), &self.scenario)
+        recording_dict(py, sim.recording().clone(), &self.scenario)
     }
 
     fn __repr__(&self) -> String {
@@ -977,10 +975,56 @@ fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> 
     })
 }
 
+/// The repository's `scenarios/*.toml` files, built into the module so that an installed
+/// package (which has no checkout beside it) can run the thesis report.
+const SCENARIO_FILES: [(&str, &str); 8] = [
+    (
+        "avoid_gain.toml",
+        include_str!("../../scenarios/avoid_gain.toml"),
+    ),
+    (
+        "blind_spot.toml",
+        include_str!("../../scenarios/blind_spot.toml"),
+    ),
+    (
+        "emotions.toml",
+        include_str!("../../scenarios/emotions.toml"),
+    ),
+    (
+        "goal_around_obstacle.toml",
+        include_str!("../../scenarios/goal_around_obstacle.toml"),
+    ),
+    (
+        "goal_loop.toml",
+        include_str!("../../scenarios/goal_loop.toml"),
+    ),
+    (
+        "wall_following.toml",
+        include_str!("../../scenarios/wall_following.toml"),
+    ),
+    (
+        "wall_gain.toml",
+        include_str!("../../scenarios/wall_gain.toml"),
+    ),
+    (
+        "wander_gain.toml",
+        include_str!("../../scenarios/wander_gain.toml"),
+    ),
+];
+
+/// The scenario files of the repository's ``scenarios/`` folder as they were when this
+/// module was built: ``{file name: TOML text}`` (``"avoid_gain.toml"``, ...). The thesis
+/// report uses them when no ``scenarios/`` folder is given or found.
+#[pyfunction]
+fn builtin_scenarios() -> std::collections::BTreeMap<&'static str, &'static str> {
+    SCENARIO_FILES.into_iter().collect()
+}
+
 /// Adds the simulator's classes and functions to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScenario>()?;
     m.add_class::<PySimulation>()?;
     m.add_function(wrap_pyfunction!(run_batch_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(builtin_scenarios, m)?)?;
     Ok(())
 }

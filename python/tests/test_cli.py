@@ -84,6 +84,16 @@ def test_fuzzy_eval_gives_the_thesis_value() -> None:
     assert float(value) == thesis.two_sensor_example().evaluate(left=8, right=20)["steer"]
 
 
+def test_fuzzy_eval_reads_the_thesis_fis_file() -> None:
+    fis = Path(__file__).resolve().parents[2] / "crates/fuzzy/data/thesis/two_sensor_example.fis"
+    p = bt("fuzzy", "eval", str(fis), "--input", "left=8", "--input", "right=20")
+    assert p.returncode == 0, p.stderr
+    name, _, value = p.stdout.strip().partition(" = ")
+    assert name == "steer" and float(value) == pytest.approx(-0.8686, abs=5e-4)
+    assert float(value) == pytest.approx(
+        thesis.two_sensor_example().evaluate(left=8, right=20)["steer"], abs=1e-9)
+
+
 def test_fuzzy_eval_csv_file_and_stdin(tmp_path: Path) -> None:
     path = tmp_path / "sys.json"
     system = thesis.move_to_goal()
@@ -138,15 +148,31 @@ def test_fuzzy_convert(tmp_path: Path) -> None:
     assert back == thesis.wall_following()
     fis = tmp_path / "wall.fis"
     p = bt("fuzzy", "convert", str(tmp_path / "wall.json"), str(fis))
-    if hasattr(FuzzySystem, "load"):
-        assert p.returncode == 0, p.stderr
-        p = bt("fuzzy", "eval", str(fis), "--input", "front=3", "--input", "left=0.8",
-               "--input", "right=10")
-        assert p.returncode == 0, p.stderr
-        want = thesis.wall_following().evaluate(front=3, left=0.8, right=10)["steer"]
-        assert float(p.stdout.split(" = ")[1]) == pytest.approx(want, abs=1e-9)
-    else:
-        assert_clean_error(p, "cannot write .fis files")
+    assert p.returncode == 0, p.stderr
+    assert fis.read_text().startswith("[System]\nName='wall_following'")
+    p = bt("fuzzy", "eval", str(fis), "--input", "front=3", "--input", "left=0.8",
+           "--input", "right=10")
+    assert p.returncode == 0, p.stderr
+    want = thesis.wall_following().evaluate(front=3, left=0.8, right=10)["wallsteer"]
+    assert float(p.stdout.split(" = ")[1]) == pytest.approx(want, abs=1e-9)
+    # .fis -> .fll -> .fis, and .fis -> .fcl -> .fll: the same system all the way round.
+    for src, dst in (("wall.fis", "wall.fll"), ("wall.fll", "back.fis"),
+                     ("wall.fis", "wall.fcl"), ("wall.fcl", "back.fll")):
+        p = bt("fuzzy", "convert", str(tmp_path / src), str(tmp_path / dst))
+        assert p.returncode == 0, (src, dst, p.stderr)
+    x = np.array([[3.0, 0.8, 10.0], [0.5, 2.0, 0.3], [9.0, 9.0, 9.0]])
+    want = thesis.wall_following().evaluate_array(x)
+    for name in ("back.fis", "back.fll"):
+        back = FuzzySystem.load(tmp_path / name)
+        np.testing.assert_allclose(back.evaluate_array(x), want, rtol=0, atol=1e-9)
+    # FCL's point-list terms have no MATLAB shape: a clean error naming the term.
+    assert_clean_error(bt("fuzzy", "convert", str(tmp_path / "wall.fcl"),
+                          str(tmp_path / "x.fis")), "x.fis", "cannot be mapped exactly")
+    assert not (tmp_path / "x.fis").exists()
+    bad = tmp_path / "bad.fll"
+    bad.write_text("Engine: x\nInputVariable: a\n  range: 0 zero\n")
+    assert_clean_error(bt("fuzzy", "convert", str(bad), str(tmp_path / "x.fis")),
+                       "bad.fll", "line 3")
     assert_clean_error(bt("fuzzy", "convert", "thesis:wall_following",
                           str(tmp_path / "no" / "x.json")), "does not exist")
 

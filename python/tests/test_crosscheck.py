@@ -143,7 +143,9 @@ def test_random_mamdani_systems_match_pyfuzzylite():
         system = random_system(rng, index)
         x = sample_inputs(system, 100, rng)
         ours = system.evaluate_array(x)
-        peer = fuzzylite_evaluate(fuzzylite_engine(description(system)), x)
+        # 20 000 centroid samples put the peer's discretisation error (about 5e-5 of the
+        # output range) 20 times under the tolerance, at a fifth of the default's cost.
+        peer = fuzzylite_evaluate(fuzzylite_engine(description(system), 20_000), x)
         # No rule fired exactly where the peer says so.
         np.testing.assert_array_equal(np.isnan(peer), ours == NO_RULE)
         assert_agree(ours, peer, tolerances(system), x)

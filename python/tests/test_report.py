@@ -9,6 +9,7 @@ import json
 import re
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +69,9 @@ def test_files_exist(out: Path) -> None:
     assert len(ids) == len(set(ids)) == 45
     for i in ids:
         assert (out / "runs" / f"{i}.npz").is_file(), i
+    # The replays are compressed (and still load: see the tests below).
+    with zipfile.ZipFile(out / "runs" / f"{ids[0]}.npz") as z:
+        assert {m.compress_type for m in z.infolist()} == {zipfile.ZIP_DEFLATED}
     pngs = list((out / "figures").glob("*.png"))
     assert len(pngs) == sum(th._FIGURE_COUNT.values())
     for p in pngs:
@@ -229,3 +233,37 @@ def test_report_writer(tmp_path: Path) -> None:
     assert r.counts()["reproduced"] == 1
     with pytest.raises(ValueError, match="verdict 'great'"):
         rp.Experiment("y", "t", "r", "a", "b", "great")
+
+
+def test_builtin_scenarios_are_the_repository_files() -> None:
+    from braitenberg import _native
+
+    files = _native.builtin_scenarios()
+    assert set(files) == {p.name for p in (REPO / "scenarios").glob("*.toml")}
+    for name, text in files.items():
+        assert text == (REPO / "scenarios" / name).read_text(encoding="utf-8"), (
+            f"scenarios/{name} changed since the extension was built: make python-build")
+        assert sim.Scenario.from_str(text, "toml") == sim.Scenario.load(REPO / "scenarios" / name)
+
+
+def test_installed_package_falls_back_to_builtin_scenarios(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # As installed: no ./scenarios and no checkout beside the package.
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("BRAITENBERG_SCENARIOS", raising=False)
+    monkeypatch.setattr(th, "__file__", str(tmp_path / "site" / "braitenberg" / "thesis.py"))
+    assert th.find_scenarios(builtin=True) is None
+    with pytest.raises(FileNotFoundError, match="cannot find the thesis scenario files"):
+        th.find_scenarios()
+    # A folder the user names must exist: no silent fallback.
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        th.find_scenarios(tmp_path / "nowhere", builtin=True)
+    monkeypatch.setenv("BRAITENBERG_SCENARIOS", str(tmp_path / "nowhere"))
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        th.find_scenarios(builtin=True)
+    # The repository's folder is still preferred when it is there.
+    monkeypatch.delenv("BRAITENBERG_SCENARIOS")
+    monkeypatch.chdir(REPO)
+    assert th.find_scenarios(builtin=True) == Path("scenarios")
+

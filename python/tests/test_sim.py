@@ -341,6 +341,19 @@ def test_npz_round_trip(goal_rec, tmp_path):
         sim.Recording.load(tmp_path / "other.npz")
 
 
+def test_compressed_npz_is_smaller_and_loads_the_same(goal_rec, tmp_path):
+    plain, packed = tmp_path / "plain.npz", tmp_path / "packed.npz"
+    goal_rec.save(plain)
+    goal_rec.save(packed, compress=True)
+    assert packed.stat().st_size < 0.75 * plain.stat().st_size
+    back = sim.Recording.load(packed)
+    assert back == goal_rec and back.events == goal_rec.events
+    assert back.scenario == goal_rec.scenario
+    with pytest.raises(ValueError, match="compress=True is for .npz"):
+        goal_rec.save(tmp_path / "r.csv", compress=True)
+    assert not (tmp_path / "r.csv").exists()
+
+
 def test_infinite_values_survive_npz(tmp_path):
     rec = sim.run(sim.Scenario.from_str(SMALL.replace(
         'obstacles = [{ kind = "point", at_m = [6.0, 5.2] }, { kind = "circle", center_m = [2.0, 8.0], radius_m = 0.5 }]',
@@ -557,8 +570,17 @@ def test_record_false_keeps_no_rows():
     s.step(50)
     assert len(s.recording()) == 0 and s.ticks == 50
     st = s.state()
-    assert st["behaviors"]["move_to_goal"] == {"raw": None, "gained": None}
+    # The last tick's responses come from the control stack, not the (empty) recording.
+    b = st["behaviors"]["move_to_goal"]
+    assert b["raw"]["speed_mps"] > 0 and b["gained"] == b["raw"]  # gain 1
+    assert st["behaviors"]["avoid_obstacle"]["raw"]["speed_mps"] is None
     assert st["cmd"]["speed_mps"] > 0
+    # It matches what a recording run shows at the same tick.
+    r = sim.Simulation(small())
+    r.step(50)
+    assert r.state()["behaviors"] == st["behaviors"]
+    s.reset()
+    assert s.state()["behaviors"]["move_to_goal"] == {"raw": None, "gained": None}
 
 
 def test_simulation_errors_are_mapped():

@@ -27,11 +27,17 @@ def run(cache: Path, *args: str) -> subprocess.CompletedProcess[str]:
     )
 
 
-def test_stubtest_native_module(tmp_path):
-    r = run(tmp_path, "mypy.stubtest", "braitenberg._native")
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One mypy cache for both runs: the second reuses what the first parsed (numpy's stubs)."""
+    return tmp_path_factory.mktemp("mypy")
+
+
+def test_stubtest_native_module(cache: Path) -> None:
+    r = run(cache, "mypy.stubtest", "braitenberg._native")
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_package_type_checks(tmp_path):
-    r = run(tmp_path, "mypy", str(PACKAGE))
+def test_package_type_checks(cache: Path) -> None:
+    r = run(cache, "mypy", str(PACKAGE))
     assert r.returncode == 0, r.stdout + r.stderr

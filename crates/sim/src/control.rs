@@ -397,6 +397,18 @@ impl ControlStack {
         &self.emotions
     }
 
+    /// Each behaviour's raw (un-gained) response of the last tick, in registration order
+    /// ([`MotionCommand::NONE`] before the first tick and after [`ControlStack::reset`]).
+    pub fn responses(&self) -> &[MotionCommand] {
+        &self.responses
+    }
+
+    /// Each behaviour's gained response of the last tick, in registration order
+    /// ([`MotionCommand::NONE`] before the first tick and after [`ControlStack::reset`]).
+    pub fn gained(&self) -> &[MotionCommand] {
+        &self.gained
+    }
+
     /// The last coordinated command.
     pub fn previous(&self) -> Coordinated {
         self.previous
@@ -469,6 +481,8 @@ mod tests {
         let out = s.tick(perception(), TickEvents::default());
         assert_eq!(out.gained[0].steer_rad, Some(0.2));
         assert_eq!(out.coordinated.steer_rad, 0.2);
+        assert_eq!(s.responses()[0].steer_rad, Some(0.1));
+        assert_eq!(s.gained()[0].steer_rad, Some(0.2));
         let out = s.tick(perception(), TickEvents::default());
         assert!((out.coordinated.steer_rad - 0.4).abs() < 1e-15);
         s.set_gain(0, 0.0).unwrap();
@@ -478,6 +492,8 @@ mod tests {
         assert!(s.set_gain(0, f64::NAN).is_err());
         s.reset();
         assert_eq!(s.previous(), Coordinated::default());
+        assert_eq!(s.responses(), &[MotionCommand::NONE]);
+        assert_eq!(s.gained(), &[MotionCommand::NONE]);
         // A live gain survives a reset (the viewer's slider keeps its place).
         assert_eq!(s.gains(), &[0.0]);
     }

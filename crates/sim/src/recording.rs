@@ -376,6 +376,13 @@ impl Recording {
         &self.columns
     }
 
+    /// Every column, in [`Recording::names`] order, moved out of the recording (for callers
+    /// that hand the buffers on without copying them, such as the Python bindings).
+    #[must_use]
+    pub fn into_columns(self) -> Vec<Vec<f64>> {
+        self.columns
+    }
+
     /// Number of ticks recorded.
     pub fn len(&self) -> usize {
         self.columns[col::T].len()
@@ -594,5 +601,10 @@ mod tests {
         assert_eq!(s.emotion_activations["hunger"], 1);
         assert!(r.summary_json().contains("\"emotion_switch\""));
         assert!(r.bit_identical(&r.clone()));
+        let x = r.signal("x_m").unwrap().to_vec();
+        let names = r.names().to_vec();
+        let columns = r.into_columns();
+        assert_eq!(columns.len(), names.len());
+        assert_eq!(columns[names.iter().position(|n| n == "x_m").unwrap()], x);
     }
 }

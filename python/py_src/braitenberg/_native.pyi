@@ -1,5 +1,6 @@
 """Type stubs of the native module ``braitenberg._native`` (built from ``python/src``)."""
 
+import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal, final
 
@@ -35,6 +36,7 @@ __all__ = [
     "NoRuleFiredError",
     "ParseError",
     "__version__",
+    "builtin_scenarios",
     "distribute_torque",
     "integrate_arc",
     "integrate_rk4",
@@ -62,11 +64,16 @@ class DefinitionError(FuzzyError, ValueError):
     """A system description the engine refuses."""
 
 class ParseError(DefinitionError):
-    """Rule text that does not parse."""
+    """Rule text, or a .fis/.fll/.fcl file or text, that does not parse."""
 
     column: int
     expected: str
     found: str
+    # set for .fis/.fll/.fcl text (FuzzySystem.load / from_string)
+    line: int
+    format: str
+    construct: str
+    path: str | None
 
 class InputError(FuzzyError, ValueError):
     """An input value or argument an evaluation refuses."""
@@ -122,6 +129,16 @@ class FuzzySystem:
     @classmethod
     def from_json(cls, text: str) -> FuzzySystem:
         """Builds a system from JSON text (as :meth:`to_json` writes it)."""
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> FuzzySystem:
+        """Reads a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension)."""
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Writes a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension)."""
+    @classmethod
+    def from_string(cls, text: str, format: str) -> FuzzySystem:
+        """Reads a system from text in ``format`` (``"fis"``, ``"fll"`` or ``"fcl"``)."""
+    def to_string(self, format: str) -> str:
+        """The system as text in ``format`` (``"fis"``, ``"fll"`` or ``"fcl"``)."""
     def to_dict(self, rule_format: Literal["text", "postfix"] = "text") -> dict[str, Any]:
         """The description of this system."""
     def to_json(
@@ -719,6 +736,9 @@ def run_batch_raw(
     scenarios: Sequence[Scenario], threads: int | None = None, keep_recordings: bool = True
 ) -> list[dict[str, Any]]:
     """Runs every scenario on Rust threads; raw recording dicts in input order."""
+
+def builtin_scenarios() -> dict[str, str]:
+    """The repository's scenario files built into the module: ``{file name: TOML text}``."""
 
 @final
 class Simulation:

@@ -531,8 +531,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", required=True, metavar="DIR", help="folder for the report")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--scenarios", metavar="DIR",
-                   help="folder of the thesis scenario files (default: ./scenarios, or the "
-                        "repository's)")
+                   help="folder of the thesis scenario files (default: ./scenarios, the "
+                        "repository's, or the copies built into the package)")
     t.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
     t.set_defaults(func=_thesis)
 

@@ -8,10 +8,12 @@ path.
 
 matplotlib is an optional dependency (``pip install braitenberg[plot]``); it is imported on
 the first call. Without a display (no ``DISPLAY``/``WAYLAND_DISPLAY``, no ``MPLBACKEND``)
-the non-interactive Agg backend is selected. While :mod:`matplotlib.pyplot` is not imported,
-new figures are plain :class:`~matplotlib.figure.Figure` objects that pyplot does not keep
-alive; once it is imported they are made with :func:`matplotlib.pyplot.figure`, so
-``plt.show()`` shows them.
+the non-interactive Agg backend is selected. New figures are plain
+:class:`~matplotlib.figure.Figure` objects on an Agg canvas, never registered with
+:mod:`matplotlib.pyplot`, so a loop that draws many pictures keeps no figure alive after the
+caller drops it (and pyplot's "more than 20 figures" warning never comes from here). A
+notebook displays the returned figure inline; to show one in a pyplot window, draw into
+pyplot's axes: ``fig, ax = plt.subplots(); plot.world(rec, ax=ax); plt.show()``.
 
 Fuzzy systems (any :class:`~braitenberg.fuzzy.FuzzySystem`):
 
@@ -95,12 +97,8 @@ def _mpl() -> Any:
 
 
 def _new_figure(figsize: tuple[float, float]) -> Figure:
-    """A new figure: pyplot's when pyplot is in use, else a free-standing Agg figure."""
+    """A new free-standing figure on an Agg canvas (not registered with pyplot)."""
     _mpl()
-    if "matplotlib.pyplot" in sys.modules:
-        import matplotlib.pyplot as plt
-
-        return plt.figure(figsize=figsize)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -1004,8 +1002,4 @@ def animate(
 
     anim = FuncAnimation(fig, draw, frames=list(frames), blit=False, repeat=False)
     anim.save(str(out), writer=writer, dpi=dpi)
-    if "matplotlib.pyplot" in sys.modules:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
     return out

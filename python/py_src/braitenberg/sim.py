@@ -398,22 +398,31 @@ class Recording:
             "dt_s": self.dt_s,
         }
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str], *, compress: bool = False) -> None:
         """Writes the recording; the format by extension.
 
         - ``.npz``: everything (signals, events, summary, names, the scenario's TOML text);
-          :meth:`load` reads it back exactly.
+          :meth:`load` reads it back exactly. ``compress=True`` deflates it
+          (:func:`numpy.savez_compressed`: about half the size for the thesis runs, whose
+          signals are mostly noisy floats; zlib runs without the GIL, so other threads go on
+          meanwhile).
         - ``.csv``: the signals, a header of names, one row per tick (shortest round-trip
           numbers, ``nan`` / ``inf``).
         - ``.parquet``: the signals (needs pyarrow); events, summary and scenario in the
           file's metadata.
 
+        ``.parquet`` files are always compressed (pyarrow's default codec); ``compress=True``
+        with ``.csv`` is a ValueError (compress the file afterwards, or use ``.npz``).
+
         Raises:
-            ValueError: another extension.
+            ValueError: another extension, or ``compress=True`` for ``.csv``.
             ImportError: ``.parquet`` without pyarrow.
         """
         p = os.fspath(path)
         ext = os.path.splitext(p)[1].lower()
+        if compress and ext == ".csv":
+            raise ValueError(f"{p}: compress=True is for .npz (and .parquet, which is always "
+                             "compressed); a .csv file is written as plain text")
         if ext == ".npz":
             arrays: dict[str, Any] = {f"signal:{k}": v for k, v in self._signals.items()}
             arrays["__meta__"] = np.array(json.dumps(self._meta()))
@@ -421,7 +430,7 @@ class Recording:
                 "" if self.scenario is None else self.scenario.to_string("toml")
             )
             with open(p, "wb") as f:
-                np.savez(f, **arrays)
+                (np.savez_compressed if compress else np.savez)(f, **arrays)
         elif ext == ".csv":
             names = self.names
             cols = [self._signals[n] for n in names]
@@ -797,9 +806,9 @@ class Simulation:
         "y_m", "angle_rad" (world), "beam_rad", "max_range_m"}]``), ``goal_index`` and
         ``goal`` (position; None without goals), ``gains``, ``emotions``, ``behaviors``
         (``{name: {"raw": {...}, "gained": {...}}}``, components None where the behaviour
-        commands nothing; ``"raw"``/``"gained"`` None before the first tick or with
-        ``record=False``), ``cmd`` (the coordinated command), ``events_since_last_state``
-        and ``ended``. Every number is finite (JSON-ready) except infinite sonar ranges.
+        commands nothing; ``"raw"``/``"gained"`` None before the first tick and after
+        :meth:`reset`; the same with ``record=False``), ``cmd`` (the coordinated command),
+        ``events_since_last_state`` and ``ended``. Every number is finite (JSON-ready) except infinite sonar ranges.
         """
         return self._native.state()
 

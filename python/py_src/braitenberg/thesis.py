@@ -1,22 +1,25 @@
 """The main job: every experiment of the thesis, run, measured, drawn and reported.
 
 ``braitenberg thesis --out DIR`` (or :func:`run_thesis`) runs the scenarios of
-``scenarios/`` with their variants (avoid gain 0/2/3.5; goal round an obstacle; narrow
-against clear "ahead"; wall following over six seeds; wall gain 0..2.5 in five runs; wander
-gain 0.2 against 0.4 over ten seeds; the thesis ring against a wide ring; the emotion run
-over six seeds), evaluates the thesis's fuzzy systems, draws every figure, and writes into
-``DIR``:
+``scenarios/`` (the repository's folder, or the copies built into the extension module when
+the package is installed without one) with their variants (avoid gain 0/2/3.5; goal round
+an obstacle; narrow against clear "ahead"; wall following over six seeds; wall gain 0..2.5
+in five runs; wander gain 0.2 against 0.4 over ten seeds; the thesis ring against a wide
+ring; the emotion run over six seeds), evaluates the thesis's fuzzy systems, draws every
+figure, and writes into ``DIR``:
 
 - ``report.md`` and ``report.html`` (self-contained: images embedded): per experiment what
   the thesis says, what we measured and a verdict, with the pictures and replay commands;
 - ``figures/*.png``;
-- ``runs/*.npz``: every run, loadable with :meth:`braitenberg.sim.Recording.load` and
-  replayable with ``braitenberg view --replay DIR/runs/NAME.npz``;
+- ``runs/*.npz``: every run (compressed), loadable with
+  :meth:`braitenberg.sim.Recording.load` and replayable with
+  ``braitenberg view --replay DIR/runs/NAME.npz``;
 - ``results.json``: every run's summary and every measured number of the report.
 
 All runs go to :func:`braitenberg.sim.run_batch` at once (Rust threads, without the GIL)
-while the fuzzy figures are drawn. Progress goes to stderr: a bar on a terminal, one line per
-step otherwise, nothing with ``quiet=True``.
+while the fuzzy figures are drawn; the compressed replays are written on threads while the
+other figures are drawn. Progress goes to stderr: a bar on a terminal, one line per step
+otherwise, nothing with ``quiet=True``.
 """
 
 from __future__ import annotations
@@ -30,10 +33,11 @@ import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, Literal, overload
 
 import numpy as np
 
+from braitenberg import _native
 from braitenberg import report as rp
 
 __all__ = [
@@ -44,6 +48,9 @@ __all__ = [
     "find_scenarios",
     "run_thesis",
 ]
+
+#: Threads that compress the replays while the figures are drawn.
+_SAVE_THREADS = max(1, min(4, os.cpu_count() or 1))
 
 _THESIS_REF = "Şirin (2005), Behavior-based fuzzy control for a mobile robot"
 
@@ -134,10 +141,25 @@ EXPERIMENTS = (
 )
 
 
-def find_scenarios(explicit: Path | None = None) -> Path:
+@overload
+def find_scenarios(explicit: Path | None = None, *, builtin: Literal[False] = False) -> Path: ...
+@overload
+def find_scenarios(explicit: Path | None = None, *, builtin: bool) -> Path | None: ...
+def find_scenarios(explicit: Path | None = None, *, builtin: bool = False) -> Path | None:
     """The folder of the thesis scenario files: ``explicit``, else ``$BRAITENBERG_SCENARIOS``,
-    else ``./scenarios``, else the repository's ``scenarios/`` next to this package."""
+    else ``./scenarios``, else the repository's ``scenarios/`` next to this package.
+
+    With ``builtin=True``, when neither ``explicit`` nor the environment variable names a
+    folder and none is found, returns None: the caller uses the copies built into the
+    extension module (``braitenberg._native.builtin_scenarios()``), as an installed package
+    with no checkout beside it does.
+
+    Raises:
+        FileNotFoundError: the folder named (or, without ``builtin``, every candidate) lacks
+            a scenario file the report needs.
+    """
     candidates: list[Path] = []
+    named = explicit is not None or bool(os.environ.get("BRAITENBERG_SCENARIOS"))
     if explicit is not None:
         candidates.append(Path(explicit))
     elif os.environ.get("BRAITENBERG_SCENARIOS"):
@@ -149,6 +171,8 @@ def find_scenarios(explicit: Path | None = None) -> Path:
     for c in candidates:
         if c.is_dir() and all((c / n).is_file() for n in needed):
             return c
+    if builtin and not named and needed <= set(_native.builtin_scenarios()):
+        return None
     where = ", ".join(repr(str(c)) for c in candidates)
     raise FileNotFoundError(
         f"cannot find the thesis scenario files ({', '.join(sorted(needed))}) in {where}; "
@@ -634,7 +658,8 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
 
     started = time.perf_counter()
     out = Path(out)
-    scen_dir = find_scenarios(Path(scenarios) if scenarios is not None else None)
+    scen_dir = find_scenarios(Path(scenarios) if scenarios is not None else None,
+                              builtin=True)
     figs_dir, runs_dir = out / "figures", out / "runs"
     for d in (out, figs_dir, runs_dir):
         d.mkdir(parents=True, exist_ok=True)
@@ -643,8 +668,10 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     progress = Progress(total_steps, quiet=quiet, stream=stream)
 
     bases: dict[str, Any] = {}
+    builtin = _native.builtin_scenarios() if scen_dir is None else {}
     for name in sorted({r.scenario for r in runs}):
-        bases[name] = sim.Scenario.load(str(scen_dir / name))
+        bases[name] = (sim.Scenario.from_str(builtin[name], "toml") if scen_dir is None
+                       else sim.Scenario.load(str(scen_dir / name)))
     scenario_list = [bases[r.scenario].with_overrides(dict(r.overrides)) if r.overrides
                      else bases[r.scenario] for r in runs]
     progress.step(f"loaded {len(bases)} scenario files, {len(runs)} runs")
@@ -667,11 +694,16 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
                   f"({sum(int(r.summary['ticks']) for r in recordings)} ticks)")
     recs = {r.id: rec for r, rec in zip(runs, recordings)}
     by_id = {r.id: r for r in runs}
-    for r, rec in zip(runs, recordings):
-        rec.save(str(runs_dir / f"{r.id}.npz"))
-        progress.step(f"saved runs/{r.id}.npz")
-    ctx = _Ctx(out, recs, by_id, measured, draw)
-    experiments = [fuzzy] + [_BUILDERS[k](ctx) for k in EXPERIMENTS if k != "fuzzy_systems"]
+    # Compressed replays (zlib runs without the GIL) are written while the figures are drawn.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=_SAVE_THREADS) as savers:
+        saves = [(r.id, savers.submit(rec.save, runs_dir / f"{r.id}.npz", compress=True))
+                 for r, rec in zip(runs, recordings)]
+        ctx = _Ctx(out, recs, by_id, measured, draw)
+        experiments = [fuzzy] + [_BUILDERS[k](ctx) for k in EXPERIMENTS
+                                 if k != "fuzzy_systems"]
+        for run_id, done in saves:
+            done.result()
+            progress.step(f"saved runs/{run_id}.npz")
 
     wall = time.perf_counter() - started
     counts = dict.fromkeys(rp.VERDICTS, 0)
