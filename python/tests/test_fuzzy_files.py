@@ -116,6 +116,18 @@ def test_parse_errors_of_fll_and_fcl() -> None:
     assert e.value.format == "fis"
 
 
+def test_unsupported_construct_when_reading() -> None:
+    text = thesis.two_sensor_example().to_string("fis")
+    lines = text.splitlines()
+    k = lines.index("DefuzzMethod='centroid'")
+    lines[k] = "DefuzzMethod='xyz'"
+    with pytest.raises(ParseError) as e:
+        FuzzySystem.from_string("\n".join(lines), "fis")
+    assert e.value.kind == "unsupported" and e.value.construct == "DefuzzMethod 'xyz'"
+    assert (e.value.line, e.value.column) == (k + 1, len("DefuzzMethod=") + 1)
+    assert "centroid" in e.value.reason and e.value.expected == e.value.reason
+
+
 def test_binary_input_is_a_parse_error(tmp_path: Path) -> None:
     path = tmp_path / "bin.fll"
     path.write_bytes(b"Engine: x\n\xff\xfe\x00")
