@@ -5,6 +5,9 @@
 //!
 //! - `tick/simulation_step`: one full tick (sense, behave, gain, coordinate, steer, drive,
 //!   collision and goal checks), recording off.
+//! - `tick/simulation_step_cut_hard_turns`: the same with wall following on the fuzzy crate's
+//!   table 3-3 system as it is (`hard_turns = "cut"`), the baseline of the default
+//!   (`"whole"`).
 //! - `tick/control_stack`: behaviours + gains + coordination + steering alone.
 //! - `run/thesis_150s`: a 150 s run at 10 ms (15 000 ticks) with full recording.
 //! - `batch/8x150s/{1,2}_threads`: eight such runs on 1 and 2 threads.
@@ -14,6 +17,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use braitenberg_sim::batch;
+use braitenberg_sim::behaviors::{BehaviorSpec, HardTurns};
 use braitenberg_sim::control::TickEvents;
 use braitenberg_sim::scenario::Scenario;
 use braitenberg_sim::{Perception, SonarReading};
@@ -29,6 +33,17 @@ fn tick(c: &mut Criterion) {
     let mut sim = thesis().build().expect("build");
     sim.set_record(false);
     g.bench_function("simulation_step", |b| {
+        b.iter(|| black_box(sim.step().expect("step")));
+    });
+    let mut cut = thesis();
+    for b in &mut cut.behaviors {
+        if let BehaviorSpec::WallFollowing(w) = b {
+            w.hard_turns = Some(HardTurns::Cut);
+        }
+    }
+    let mut sim = cut.build().expect("build");
+    sim.set_record(false);
+    g.bench_function("simulation_step_cut_hard_turns", |b| {
         b.iter(|| black_box(sim.step().expect("step")));
     });
 
