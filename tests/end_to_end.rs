@@ -139,8 +139,9 @@ fn fig_3_14_3_16_narrow_ahead_fails_clear_ahead_reaches() {
 /// readings: of 3000 runs 2645 reach the goal cleanly, 54 touch the obstacle and still reach
 /// it, 301 stay stuck against it, and **0** time out without touching it. Earlier searches
 /// with avoid membership functions stretched 1.5..3 times (sensing from further away, 2000
-/// runs) and with a car-like drive instead of the 4-wheel-steered one (1500 runs) found no
-/// loop either.
+/// runs), with a car-like drive instead of the 4-wheel-steered one (1500 runs) and with the
+/// steer limited to 0.4, 0.6 or 0.78 rad so that the robot never moves outside its sonar
+/// cone (2400 runs) found no loop either.
 ///
 /// Why, as far as the numbers show: (1) with the obstacle in view, table 3-1's five "far ->
 /// ahead" rules dilute the hard turn of the sixth sonar, so avoid steers about -0.47 rad at
