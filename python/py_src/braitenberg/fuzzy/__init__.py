@@ -7,6 +7,13 @@ engine's own serde format (``{"type": "triangle", "left": 0, "peak": 0, "right":
 ``FuzzySystem.build(...)``, ``FuzzySystem.from_dict(system.to_dict())`` and
 ``FuzzySystem.from_json(...)`` all go through the same Rust code.
 
+Files: ``FuzzySystem.load("x.fis")`` / ``system.save("x.fll")`` read and write MATLAB
+``.fis``, fuzzylite ``.fll`` and IEC 61131-7 ``.fcl`` (format by extension), and
+``FuzzySystem.from_string(text, "fcl")`` / ``system.to_string("fis")`` the same text in
+memory. A file that does not parse raises :class:`ParseError` with ``line``, ``column`` and
+``path``; a construct a format cannot express exactly is an error, never an approximation.
+The thesis systems ship as files under ``crates/fuzzy/data/thesis/``.
+
 Example::
 
     from braitenberg.fuzzy import FuzzySystem, Variable, Triangle
