@@ -102,3 +102,22 @@ fn fis_columns_count_characters_not_bytes() {
     let e = fis::read("\u{3000}[System] x").unwrap_err();
     assert_eq!((e.line, e.column), (1, 10), "{e}");
 }
+
+/// Crash found by the `fis` target (`artifacts/fis/crash-ea133362...`): a MATLAB system name with
+/// leading tabs (`Name='\t\ttipper'`) was written to FLL as `Engine: \t\ttipper`, which reads
+/// back as `tipper`. The FLL writer now refuses names it cannot keep.
+#[test]
+fn fll_writer_refuses_names_it_would_trim() {
+    use braitenberg_fuzzy::formats::{ErrorKind, fis, fll};
+    let text = std::fs::read_to_string(crate_dir("data/examples/tipper.fis")).unwrap();
+    for name in ["\t\ttipper", "tipper ", " tipper"] {
+        let def = fis::read(&text.replace("Name='tipper'", &format!("Name='{name}'"))).unwrap();
+        assert_eq!(&*def.name, name);
+        let e = fll::write(&def).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+        assert!(e.to_string().contains("system name"), "{e}");
+    }
+    let def = fis::read(&text.replace("Name='tipper'", "Name='the tipper'")).unwrap();
+    let back = fll::read(&fll::write(&def).unwrap()).unwrap();
+    assert_eq!(&*back.name, "the tipper");
+}

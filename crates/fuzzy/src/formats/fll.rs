@@ -1385,10 +1385,11 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
     use core::fmt::Write;
     crate::system::FuzzySystem::new(def.clone())
         .map_err(|e| FormatError::definition(F, 0, "system", e))?;
-    if def.name.contains('\n') || def.name.contains('#') {
+    // The reader trims the value of `Engine:` and ends it at `#` or the end of the line.
+    if def.name.contains('\n') || def.name.contains('#') || def.name.trim() != &*def.name {
         return Err(wunsup(
             "system name".into(),
-            "a line break or `#` in the name",
+            "a line break, `#`, or white space at the start or end of the name",
         ));
     }
     let mamdani = def.outputs.iter().any(|o| !o.defuzzifier.is_sugeno());
