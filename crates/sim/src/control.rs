@@ -310,6 +310,44 @@ impl ControlStack {
         }
     }
 
+    /// Steering only, for a command that an outside agent chose in place of the behaviours,
+    /// the motivation and the coordinator (a learning policy, a replay): `c` becomes the
+    /// stack's previous coordinated command (head-on reads its steer on the next behaviour
+    /// tick) and the [`Steering`] strategy turns it into the drive command. The behaviours,
+    /// gains and emotions are left as they were. Allocation-free.
+    ///
+    /// ```
+    /// use braitenberg_sim::behavior::Coordinated;
+    /// use braitenberg_sim::control::{ControlStack, Steering};
+    /// # use braitenberg_sim::behavior::{Behavior, Coordinator, MotionCommand, Perception};
+    /// # use braitenberg_sim::motivation::FixedGains;
+    /// # struct Idle;
+    /// # impl Behavior for Idle {
+    /// #     fn name(&self) -> &str { "idle" }
+    /// #     fn respond(&mut self, _: &Perception<'_>) -> MotionCommand { MotionCommand::NONE }
+    /// # }
+    /// # struct Zero;
+    /// # impl Coordinator for Zero {
+    /// #     fn name(&self) -> &str { "zero" }
+    /// #     fn coordinate(&mut self, _: &Perception<'_>, _: &[MotionCommand], _: &[f64]) -> Coordinated {
+    /// #         Coordinated::default()
+    /// #     }
+    /// # }
+    /// let mut stack = ControlStack::with_fixed_gains(
+    ///     vec![Box::new(Idle)], Box::new(Zero), FixedGains::new(vec![1.0]), Steering::BodyTwist,
+    /// )?;
+    /// let c = Coordinated { speed_mps: 0.5, steer_rad: 0.2, yaw_rate_radps: 0.1 };
+    /// let drive = stack.external(c);
+    /// assert_eq!(drive, Steering::BodyTwist.command(&c));
+    /// assert_eq!(stack.previous(), c);
+    /// # Ok::<(), braitenberg_sim::SimError>(())
+    /// ```
+    #[inline]
+    pub fn external(&mut self, c: Coordinated) -> DriveCommand {
+        self.previous = c;
+        self.steering.command(&c)
+    }
+
     /// Back to the initial state: every behaviour, the coordinator and the motivation reset.
     pub fn reset(&mut self) {
         for b in &mut self.behaviors {

@@ -40,6 +40,13 @@
 //! # Ok::<(), braitenberg_sim::SimError>(())
 //! ```
 //!
+//! An outside agent (a learning policy, a replay of recorded commands) drives with
+//! [`Simulation::step_command`] instead: the same tick with the control stack's coordinated
+//! output replaced by the agent's command. [`Simulation::sense`] reads the sensors at the
+//! current posture between ticks (what the agent observes); the next tick uses those
+//! readings rather than reading again, so a run observed that way stays bit-identical to one
+//! that is not.
+//!
 //! Nothing allocates per tick after [`Simulation::new`] as long as the recording stays
 //! within its preallocated capacity (the time limit) and fewer than
 //! [`crate::recording::EVENT_CAPACITY`] events happen.
@@ -47,9 +54,9 @@
 use braitenberg_robot::{Drive, FourWheelSteer, Posture, TickRecord};
 use serde::{Deserialize, Serialize};
 
-use crate::behavior::{GoalView, Perception};
+use crate::behavior::{Coordinated, GoalView, MotionCommand, Perception};
 use crate::collision::Footprint;
-use crate::control::{ControlStack, TickEvents};
+use crate::control::{ControlStack, TickEvents, TickOutput};
 use crate::error::SimError;
 use crate::recording::{EndReason, Event, EventKind, Recording, Row};
 use crate::sonar::{SonarReading, SonarRing};
@@ -216,6 +223,10 @@ pub struct Simulation {
     goal_index: usize,
     inside_goal: bool,
     in_contact: bool,
+    sensed: bool,
+    unevaluated_responses: Vec<MotionCommand>,
+    unevaluated_gains: Vec<f64>,
+    unevaluated_emotions: Vec<f64>,
     pending: TickEvents,
     last_drive: TickRecord,
     ended: Option<EndReason>,
@@ -297,6 +308,9 @@ impl Simulation {
             &names(&wall_sonars),
             capacity,
         );
+        let unevaluated_responses = vec![MotionCommand::NONE; behaviors.len()];
+        let unevaluated_gains = vec![f64::NAN; behaviors.len()];
+        let unevaluated_emotions = vec![f64::NAN; control.motivation().emotion_names().len()];
         Ok(Self {
             obstacle_readings: vec![SonarReading::default(); obstacle_sonars.len()],
             wall_readings: vec![SonarReading::default(); wall_sonars.len()],
@@ -315,6 +329,10 @@ impl Simulation {
             goal_index: 0,
             inside_goal: false,
             in_contact: false,
+            sensed: false,
+            unevaluated_responses,
+            unevaluated_gains,
+            unevaluated_emotions,
             pending: TickEvents::default(),
             last_drive: TickRecord::default(),
             ended: None,
@@ -328,6 +346,88 @@ impl Simulation {
     /// [`SimError::Robot`] when the drive refuses the command (a car-like drive asked to move
     /// sideways, say); [`SimError::InvalidField`] when the posture became non-finite.
     pub fn step(&mut self) -> Result<StepOutcome, SimError> {
+        self.advance(None)
+    }
+
+    /// One tick driven by `cmd` instead of the behaviours: sensing, the steering strategy,
+    /// the drive's kinematics, wheel limits and dynamics, collision (stop or slide, one
+    /// [`EventKind::Collision`] per contact episode), goal checks, events and the record run
+    /// exactly as in [`Simulation::step`], with `cmd` in place of the coordinator's output.
+    /// The coordinator's own limits are not applied (the caller chose the command; the drive
+    /// still enforces its wheel limits).
+    ///
+    /// The behaviours, the motivation and the coordinator are not evaluated: their recorded
+    /// columns (`raw.*`, `gained.*`, `gain.*`, emotions) are NaN for this tick, no emotion
+    /// switch happens, and the `cmd.*` columns hold `cmd`. `cmd` becomes the control stack's
+    /// previous command, so behaviour ticks may follow. Replaying the `cmd.*` columns of a
+    /// behaviour-driven run this way gives its postures bit for bit. Does nothing once the
+    /// run has ended (after `cmd` is checked).
+    ///
+    /// ```
+    /// use braitenberg_sim::behavior::Coordinated;
+    /// use braitenberg_sim::scenario::Scenario;
+    /// use braitenberg_sim::WorldFormat;
+    /// let text = r#"
+    /// [world]
+    /// arena = { width_m = 10.0, height_m = 10.0 }
+    /// [robot]
+    /// start = { x_m = 2.0, y_m = 5.0 }
+    /// [[behaviors]]
+    /// type = "move_to_goal"
+    /// "#;
+    /// let mut sim = Scenario::from_str(text, WorldFormat::Toml)?.build()?;
+    /// let cmd = Coordinated { speed_mps: 0.5, steer_rad: 0.0, yaw_rate_radps: 0.0 };
+    /// sim.step_command(cmd)?;
+    /// assert!((sim.posture().x_m - 2.005).abs() < 1e-12);
+    /// let nan = Coordinated { speed_mps: f64::NAN, ..cmd };
+    /// assert!(sim.step_command(nan).unwrap_err().to_string().starts_with("cmd.speed_mps"));
+    /// # Ok::<(), braitenberg_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] (`cmd.speed_mps`, `cmd.steer_rad`, `cmd.yaw_rate_radps`)
+    /// for a non-finite value (nothing happens then); otherwise as [`Simulation::step`].
+    pub fn step_command(&mut self, cmd: Coordinated) -> Result<StepOutcome, SimError> {
+        for (field, v) in [
+            ("cmd.speed_mps", cmd.speed_mps),
+            ("cmd.steer_rad", cmd.steer_rad),
+            ("cmd.yaw_rate_radps", cmd.yaw_rate_radps),
+        ] {
+            if !v.is_finite() {
+                return Err(SimError::field(field, format!("must be finite (got {v})")));
+            }
+        }
+        self.advance(Some(cmd))
+    }
+
+    /// Reads the obstacle sonars and the wall sensors at the current posture now, if they
+    /// have not been read there yet (what an outside agent observes between ticks; the
+    /// readings are then in [`Simulation::obstacle_readings`] and
+    /// [`Simulation::wall_readings`]). The next tick uses these readings instead of reading
+    /// again, so noise streams advance once per tick whether or not anyone looked; calling it
+    /// twice reads once. Moving the robot or an obstacle by hand makes it read again.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] when the posture is not finite.
+    pub fn sense(&mut self) -> Result<(), SimError> {
+        if !self.sensed {
+            let posture = self.drive.posture();
+            self.obstacle_sonars
+                .read(&self.world, &posture, &mut self.obstacle_readings)?;
+            self.wall_sonars
+                .read(&self.world, &posture, &mut self.wall_readings)?;
+            self.sensed = true;
+        }
+        Ok(())
+    }
+
+    /// Whether the footprint touched an object on the last tick (the contact episode that
+    /// [`EventKind::Collision`] marks at its start is still going on).
+    pub fn in_contact(&self) -> bool {
+        self.in_contact
+    }
+
+    fn advance(&mut self, external: Option<Coordinated>) -> Result<StepOutcome, SimError> {
         if let Some(end) = self.ended {
             return Ok(StepOutcome::Ended(end));
         }
@@ -335,29 +435,40 @@ impl Simulation {
         let t_s = self.tick as f64 * dt_s;
         let posture = self.drive.posture();
 
-        // Sense.
-        self.obstacle_sonars
-            .read(&self.world, &posture, &mut self.obstacle_readings)?;
-        self.wall_sonars
-            .read(&self.world, &posture, &mut self.wall_readings)?;
-        let goal = goal_position(&self.world, &self.config, self.goal_index, t_s)
-            .map(|(at, _)| GoalView::from_posture(&posture, at));
-        let tw = self.last_drive.twist;
-        let perception = Perception {
-            t_s,
-            dt_s,
-            posture,
-            speed_mps: libm::hypot(tw.vx_mps, tw.vy_mps),
-            obstacle_sonars: &self.obstacle_readings,
-            wall_sonars: &self.wall_readings,
-            goal,
-            nearest_obstacle_body_m: nearest_obstacle_body(&self.world, &posture),
-            previous_steer_rad: self.control.previous().steer_rad,
-        };
+        // Sense (unless `sense` already read at this posture).
+        self.sense()?;
+        self.sensed = false;
 
-        // Behaviours -> gains -> coordination -> steering.
         let events = core::mem::take(&mut self.pending);
-        let out = self.control.tick(perception, events);
+        let out = if let Some(c) = external {
+            // The agent's command in place of behaviours -> gains -> coordination.
+            TickOutput {
+                responses: &self.unevaluated_responses,
+                gained: &self.unevaluated_responses,
+                gains: &self.unevaluated_gains,
+                emotions: &self.unevaluated_emotions,
+                emotion_switch: None,
+                coordinated: c,
+                drive_command: self.control.external(c),
+            }
+        } else {
+            let goal = goal_position(&self.world, &self.config, self.goal_index, t_s)
+                .map(|(at, _)| GoalView::from_posture(&posture, at));
+            let tw = self.last_drive.twist;
+            let perception = Perception {
+                t_s,
+                dt_s,
+                posture,
+                speed_mps: libm::hypot(tw.vx_mps, tw.vy_mps),
+                obstacle_sonars: &self.obstacle_readings,
+                wall_sonars: &self.wall_readings,
+                goal,
+                nearest_obstacle_body_m: nearest_obstacle_body(&self.world, &posture),
+                previous_steer_rad: self.control.previous().steer_rad,
+            };
+            // Behaviours -> gains -> coordination -> steering.
+            self.control.tick(perception, events)
+        };
 
         // Kinematics and dynamics.
         let record = self.drive.step(&out.drive_command, dt_s)?;
@@ -519,6 +630,7 @@ impl Simulation {
         self.goal_index = 0;
         self.inside_goal = false;
         self.in_contact = false;
+        self.sensed = false;
         self.pending = TickEvents::default();
         self.last_drive = TickRecord::default();
         self.ended = None;
@@ -535,6 +647,7 @@ impl Simulation {
         self.world.check_start(&self.footprint, &posture)?;
         self.drive.set_posture(posture)?;
         self.in_contact = false;
+        self.sensed = false;
         Ok(())
     }
 
@@ -544,6 +657,7 @@ impl Simulation {
     /// As [`World::move_obstacle_to`].
     pub fn move_obstacle(&mut self, index: usize, at_m: [f64; 2]) -> Result<(), SimError> {
         self.world.move_obstacle_to(index, at_m)?;
+        self.sensed = false;
         self.obstacles_world.move_obstacle_to(index, at_m)
     }
 
@@ -1034,6 +1148,235 @@ mod tests {
         assert!(
             n >= 1 && n == entries && n < inside,
             "{n} events, {entries} entries, {inside} ticks inside"
+        );
+    }
+
+    fn cmd(speed_mps: f64, steer_rad: f64, yaw_rate_radps: f64) -> Coordinated {
+        Coordinated {
+            speed_mps,
+            steer_rad,
+            yaw_rate_radps,
+        }
+    }
+
+    #[test]
+    fn a_straight_command_moves_the_robot_by_v_dt() {
+        let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0]);
+        let mut s = sim(spec, SimConfig::default(), Posture::new(5.0, 5.0, 0.0));
+        for k in 1..=10 {
+            assert_eq!(
+                s.step_command(cmd(0.8, 0.0, 0.0)).unwrap(),
+                StepOutcome::Running
+            );
+            let p = s.posture();
+            assert!(
+                (p.x_m - (5.0 + 0.8 * 0.01 * f64::from(k))).abs() < 1e-12,
+                "{p:?}"
+            );
+            assert_eq!((p.y_m, p.heading_rad), (5.0, 0.0));
+        }
+        // Sideways at 90 degrees of steer (the 4-wheel-steered robot can crab).
+        s.step_command(cmd(0.5, core::f64::consts::FRAC_PI_2, 0.0))
+            .unwrap();
+        assert!((s.posture().y_m - 5.005).abs() < 1e-12);
+        let rec = s.recording();
+        assert_eq!(rec.len(), 11);
+        assert_eq!(rec.signal("cmd.speed_mps").unwrap()[0], 0.8);
+        assert_eq!(
+            rec.signal("cmd.steer_rad").unwrap()[10],
+            core::f64::consts::FRAC_PI_2
+        );
+        // The behaviours were not evaluated: their columns are NaN.
+        assert!(rec.signal("gain.seek").unwrap().iter().all(|g| g.is_nan()));
+        assert!(rec.signal("raw.seek.speed_mps").unwrap()[0].is_nan());
+        assert_eq!(
+            s.control().previous(),
+            cmd(0.5, core::f64::consts::FRAC_PI_2, 0.0)
+        );
+        // A behaviour tick may follow (seek: 1 m/s straight on, no goal).
+        s.step().unwrap();
+        assert_eq!(rec_last(&s, "gain.seek"), 1.0);
+        assert_eq!(rec_last(&s, "cmd.speed_mps"), 1.0);
+    }
+
+    fn rec_last(s: &Simulation, name: &str) -> f64 {
+        *s.recording().signal(name).unwrap().last().unwrap()
+    }
+
+    #[test]
+    fn a_non_finite_command_is_refused_naming_the_field() {
+        let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0]);
+        let mut s = sim(spec, SimConfig::default(), Posture::new(5.0, 5.0, 0.0));
+        for (c, field) in [
+            (cmd(f64::NAN, 0.0, 0.0), "cmd.speed_mps"),
+            (cmd(1.0, f64::INFINITY, 0.0), "cmd.steer_rad"),
+            (cmd(1.0, 0.0, f64::NEG_INFINITY), "cmd.yaw_rate_radps"),
+        ] {
+            let e = s.step_command(c).unwrap_err();
+            assert!(
+                matches!(&e, SimError::InvalidField { field: f, .. } if f == field),
+                "{e}"
+            );
+        }
+        assert_eq!(s.ticks(), 0);
+        assert_eq!(s.posture(), Posture::new(5.0, 5.0, 0.0));
+    }
+
+    #[test]
+    fn a_command_into_a_wall_gives_one_collision_event() {
+        let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0]);
+        let mut s = sim(
+            spec.clone(),
+            SimConfig::default(),
+            Posture::new(8.5, 5.0, 0.0),
+        );
+        let mut first_contact = None;
+        for k in 0..300 {
+            s.step_command(cmd(1.0, 0.0, 0.0)).unwrap();
+            if s.in_contact() && first_contact.is_none() {
+                first_contact = Some(k + 1);
+            }
+        }
+        // 1.5 m to the wall minus the 0.35 m footprint at 1 m/s: contact on tick 115 or 116.
+        let k = first_contact.expect("contact");
+        assert!((115..=116).contains(&k), "{k}");
+        let events = s.recording().events();
+        assert_eq!(events.len(), 1);
+        assert!(matches!(
+            events[0].kind,
+            EventKind::Collision { at_m, .. } if (at_m[0] - 10.0).abs() < 1e-9
+        ));
+        // Slid, not through: the robot stays outside the wall.
+        assert!(s.posture().x_m < 10.0 - 0.35 && s.posture().x_m > 9.6);
+        assert!(s.in_contact());
+        // Backing off ends the episode.
+        s.step_command(cmd(-0.5, 0.0, 0.0)).unwrap();
+        assert!(!s.in_contact());
+        // With stop_on_collision the run ends there.
+        let config = SimConfig {
+            stop_on_collision: true,
+            ..SimConfig::default()
+        };
+        let mut s = sim(spec, config, Posture::new(8.5, 5.0, 0.0));
+        let mut outcome = StepOutcome::Running;
+        for _ in 0..300 {
+            outcome = s.step_command(cmd(1.0, 0.0, 0.0)).unwrap();
+            if outcome != StepOutcome::Running {
+                break;
+            }
+        }
+        assert_eq!(outcome, StepOutcome::Ended(EndReason::Collision));
+        assert!((s.time_s() - 1.16).abs() < 0.011, "{}", s.time_s());
+    }
+
+    fn obstacle_course() -> Simulation {
+        let text = r#"
+duration_s = 20.0
+after_goal = "stop"
+[world]
+arena = { width_m = 20.0, height_m = 20.0 }
+obstacles = [{ kind = "point", at_m = [10.0, 10.2] }]
+goals = [{ at_m = [16.0, 10.0], reach_radius_m = 0.5 }]
+[robot]
+start = { x_m = 4.0, y_m = 10.0 }
+[[behaviors]]
+type = "avoid_obstacle"
+[[behaviors]]
+type = "move_to_goal"
+[coordinator]
+type = "adder"
+head_on_gain_per_s = 1.0
+"#;
+        crate::scenario::Scenario::from_str(text, crate::world::WorldFormat::Toml)
+            .unwrap()
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn replaying_a_runs_commands_gives_its_postures_bit_for_bit() {
+        let mut a = obstacle_course();
+        assert_eq!(a.run().unwrap(), EndReason::GoalsReached);
+        let rec = a.take_recording();
+        let col = |n: &str| rec.signal(n).unwrap().to_vec();
+        let (v, st, w) = (
+            col("cmd.speed_mps"),
+            col("cmd.steer_rad"),
+            col("cmd.yaw_rate_radps"),
+        );
+        let (x, y, h) = (col("x_m"), col("y_m"), col("heading_rad"));
+        // It went round the obstacle and turned (head-on), so the replay is not trivial.
+        assert!(w.iter().any(|&r| r.abs() > 0.05));
+        assert!(y.iter().any(|&q| (q - 10.0).abs() > 0.2));
+        let mut b = obstacle_course();
+        let mut end = StepOutcome::Running;
+        for i in 0..v.len() {
+            // Observing between ticks changes nothing.
+            b.sense().unwrap();
+            end = b.step_command(cmd(v[i], st[i], w[i])).unwrap();
+            let p = b.posture();
+            assert_eq!(
+                (p.x_m, p.y_m, p.heading_rad),
+                (x[i], y[i], h[i]),
+                "tick {i}"
+            );
+        }
+        assert_eq!(end, StepOutcome::Ended(EndReason::GoalsReached));
+        let replay = b.recording();
+        assert_eq!(
+            replay.signal("obstacle_clearance_m").unwrap(),
+            rec.signal("obstacle_clearance_m").unwrap()
+        );
+        for n in ["front_left", "front_right", "left"] {
+            let name = format!("sonar.{n}_m");
+            assert_eq!(
+                replay.signal(&name).unwrap(),
+                rec.signal(&name).unwrap(),
+                "{name}"
+            );
+        }
+        assert_eq!(replay.events().len(), rec.events().len());
+        assert_eq!(replay.summary().goals_reached, 1);
+    }
+
+    #[test]
+    fn sensing_between_ticks_reads_the_current_posture_and_changes_no_run() {
+        let mut a = obstacle_course();
+        let mut b = obstacle_course();
+        for _ in 0..300 {
+            a.step().unwrap();
+            b.sense().unwrap();
+            b.sense().unwrap();
+            b.step().unwrap();
+        }
+        assert!(a.recording().bit_identical(b.recording()));
+        // Read at the current posture: what the next tick records.
+        b.sense().unwrap();
+        let now: Vec<f64> = b.obstacle_readings().iter().map(|r| r.range_m).collect();
+        b.step().unwrap();
+        let recorded: Vec<f64> = b
+            .obstacle_sonars()
+            .spec()
+            .sonars
+            .iter()
+            .map(|s| rec_last(&b, &format!("sonar.{}_m", s.name)))
+            .collect();
+        assert_eq!(now, recorded);
+        // Teleporting reads again at the new place: 2 m in front of the wall x = 0.
+        b.set_posture(Posture::new(2.0, 5.0, core::f64::consts::PI))
+            .unwrap();
+        b.sense().unwrap();
+        let front = b
+            .obstacle_sonars()
+            .spec()
+            .sonars
+            .iter()
+            .position(|s| s.name == "front_left")
+            .unwrap();
+        assert!(
+            (b.obstacle_readings()[front].range_m - 2.0).abs() < 1e-9,
+            "{:?}",
+            b.obstacle_readings()[front]
         );
     }
 
