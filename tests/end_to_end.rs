@@ -152,8 +152,27 @@ fn fig_3_14_3_16_narrow_ahead_fails_clear_ahead_reaches() {
 /// the thesis's "detect obstacle - move away - move to the goal" cycle) but crabs: its
 /// wheels point up to 1.05 rad off the body axis at once, so it moves towards the goal
 /// sideways, into its blind side, and touches the obstacle there (section 5.4.2's blind
-/// spot) or slips past it. A bigger avoid gain lets it pass and reach the goal. Run with
-/// `--ignored` to see this test fail.
+/// spot) or slips past it. A bigger avoid gain lets it pass and reach the goal.
+///
+/// Obstacles the robot cannot slip past do not loop either. `cargo run --release -p braitenberg-sim
+/// --example loop_barrier_search -- 1200 6` (and `-- 1200 7`) puts a circle (radius 0.5..2 m), a
+/// bar 2..6 m long (0.2 m thick, tilted -45..45 degrees) or a cup open towards the robot (2..5 m
+/// wide, 1..2.5 m deep) with its edge -0.8..0.8 m off the line, the goal 0.5..3 m behind it, starts
+/// up to 2 m off the line, head-on gains 0.5..8 /s, avoid gains 1..3.5, both hard-turn readings,
+/// goal speed scales 0.5..1.5: of 2400 narrow runs 339 reach the goal cleanly, 2061 touch the
+/// obstacle and **0** time out without contact; **no** run ever comes within 1.5 m of the obstacle
+/// and then gets back beyond 2.5 m (the approach-retreat cycle of the loop), and among the runs
+/// that miss the goal the distance won back after coming within 3 m is 0 m in the median and at
+/// most 0.30 m at the 99th percentile (largest 1.65 m). Two more reasons show here: (3) table 3-1
+/// has no rule for an obstacle seen on both sides, so a bar or circle straight ahead (both front
+/// sonars near) gives steer 0 (the hard-left and hard-right sets cancel) and the robot drives into
+/// it; (4) with max aggregation the avoid steer (hard turns cut) is about 0.44..0.49 rad however
+/// many sonars on one side see the obstacle, and the robot turns away only while the obstacle is
+/// inside the +-46 degree cone, so it never turns far enough to move away from it: the cycle "move
+/// away - move to the goal" becomes a slide along the cone's edge into the obstacle. In the same
+/// worlds the clear-ahead robot reaches the goal cleanly in 469 of the 539 circle runs where the
+/// narrow one touches the circle (the 3-14/3-16 contrast by collision, as in the test above). Run
+/// with `--ignored` to see this test fail.
 #[test]
 #[ignore = "not reproduced: the narrow-ahead robot hits the obstacle instead of looping"]
 fn fig_3_14_loop_not_reproduced() {
