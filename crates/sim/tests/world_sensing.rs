@@ -942,14 +942,20 @@ fn malformed_files_are_parse_errors_naming_the_key() {
         "[[obstacles]]\nkind = \"circle\"\ncenter_m = [1.0, 1.0]\nradius = 1.0\n",
         WorldFormat::Toml,
     );
-    assert!(e.starts_with("obstacles[0].radius: unknown field `radius`"), "{e}");
+    assert!(
+        e.starts_with("obstacles[0].radius: unknown field `radius`"),
+        "{e}"
+    );
     assert!(e.ends_with("(TOML line 1, column 1)"), "{e}");
     // Missing field.
     let e = world_err(
         "obstacles:\n  - kind: circle\n    center_m: [1.0, 1.0]\n",
         WorldFormat::Yaml,
     );
-    assert!(e.starts_with("obstacles[0].radius_m: missing field `radius_m`"), "{e}");
+    assert!(
+        e.starts_with("obstacles[0].radius_m: missing field `radius_m`"),
+        "{e}"
+    );
     // Unknown kind.
     let e = world_err(r#"{"walls": [{"kind": "arc"}]}"#, WorldFormat::Json);
     assert!(e.starts_with("walls[0].kind: unknown variant `arc`"), "{e}");
