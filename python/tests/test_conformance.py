@@ -1,7 +1,8 @@
 """Conformance of the file readers (braitenberg-fuzzy's `formats`) with pyfuzzylite 8.
 
 Our side is the `fuzzy_file` example of braitenberg-fuzzy (built by this test with cargo), which
-reads `.fis`, `.fll` and `.fcl` files and evaluates CSV rows. pyfuzzylite's side is its
+reads `.fis`, `.fll` and `.fcl` files and evaluates CSV rows, and for the thesis and hand-written
+files also the Python bindings (`braitenberg.fuzzy.FuzzySystem.load`). pyfuzzylite's side is its
 `FllImporter` (pyfuzzylite 8 imports FLL only, so `.fis` and `.fcl` files are compared with an
 FLL file of the same system: the thesis systems' `.fll` twins, the FLL exports of fuzzylite's
 examples, and hand translations of the hand-written files).
@@ -181,7 +182,8 @@ def deviation(fuzzy_file: str, path: Path, peer_fll: Path, tmp_path: Path) -> fl
         missing = np.isnan(a) != np.isnan(b)
         assert not missing.any(), (
             f"{path.name} `{o.name}`: a value on one side only at "
-            f"{[rows[i] for i in np.flatnonzero(missing)[:3]]}: {a[missing][:3]} vs {b[missing][:3]}")
+            f"{[rows[i] for i in np.flatnonzero(missing)[:3]]}: "
+            f"{a[missing][:3]} vs {b[missing][:3]}")
         both = ~np.isnan(a)
         if both.any():
             worst = max(worst, float(np.max(np.abs(a[both] - b[both]))) / span)
@@ -294,3 +296,47 @@ def test_handwritten_fis_styles_are_both_present():
     new = (HANDWRITTEN / "tipper_writefis.fis").read_text()
     assert b"\r\n" in old and b"\nVersion=" not in old and b"[-10,40]" in old
     assert "\nVersion=2.0\n" in new and "\r" not in new
+
+
+def bindings_deviation(path: Path, peer_fll: Path) -> float:
+    """As `deviation`, through the Python bindings (`braitenberg.fuzzy.FuzzySystem.load`)."""
+    from braitenberg.fuzzy import FuzzySystem, NoRuleFiredError
+
+    system = FuzzySystem.load(str(path))
+    peer = peer_of(peer_fll)
+    rows = grid(peer)
+    expected = reference(peer_fll, peer, rows)
+    mine = np.empty_like(expected)
+    for i, row in enumerate(rows):
+        try:
+            mine[i] = system.evaluate_values(row)
+        except NoRuleFiredError:
+            mine[i] = math.nan
+    worst = 0.0
+    for k, o in enumerate(peer.output_variables):
+        a, b = expected[:, k], mine[:, k]
+        assert (np.isnan(a) == np.isnan(b)).all(), f"{path.name} `{o.name}`"
+        both = ~np.isnan(a)
+        if both.any():
+            span = float(o.maximum) - float(o.minimum)
+            worst = max(worst, float(np.max(np.abs(a[both] - b[both]))) / span)
+    return worst
+
+
+BINDINGS_CASES = [
+    *((f"thesis/{n}.{e}", f"thesis/{n}.fll") for n in THESIS for e in ("fis", "fcl")),
+    *((f"conformance/{n}", f"conformance/{Path(n).stem}.fll") for n in HANDWRITTEN_FILES),
+]
+
+
+@pytest.mark.parametrize(("rel", "peer"), BINDINGS_CASES)
+def test_python_bindings_load_files_like_pyfuzzylite(tmp_path, rel, peer):
+    dev = bindings_deviation(high_resolution_copy(DATA / rel, tmp_path), DATA / peer)
+    assert dev <= TOLERANCE, f"{rel}: {dev:.3e} of the output range"
+
+
+def test_python_bindings_name_inexpressible_constructs():
+    from braitenberg.fuzzy import FuzzySystem, ParseError
+
+    with pytest.raises(ParseError, match="term class `Concave`"):
+        FuzzySystem.load(str(EXAMPLES / "terms" / "concave.fll"))
