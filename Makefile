@@ -7,7 +7,7 @@ VPY    := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 OUT    ?= out
 
-.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench bench-python clean
+.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean
 
 demo: python-build
 	$(VPY) -m braitenberg thesis --out $(OUT)/thesis
@@ -56,6 +56,14 @@ bench-python: python-build
 	$(VPY) -m pip install --quiet -r python/requirements-bench.txt
 	$(VPY) python/bench/bench_fuzzy.py
 	$(VPY) python/bench/bench_sim.py
+
+# Ten minutes of libFuzzer per format parser (nightly toolchain + `cargo install cargo-fuzz`).
+# `make test` does not fuzz: it replays the committed corpus (crates/fuzzy/tests/formats_corpus.rs).
+FUZZ_SECONDS ?= 600
+fuzz:
+	cd crates/fuzzy/fuzz && for t in fis fll fcl; do \
+		cargo +nightly fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -dict=dict/$$t.dict || exit 1; \
+	done
 
 clean:
 	cargo clean
