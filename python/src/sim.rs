@@ -10,6 +10,7 @@ use std::sync::{Mutex, PoisonError};
 
 use braitenberg_sim::SimError;
 use braitenberg_sim::batch;
+use braitenberg_sim::behavior::Coordinated;
 use braitenberg_sim::collision::FootprintSpec;
 use braitenberg_sim::recording::{EndReason, Event, Recording};
 use braitenberg_sim::robot::Posture;
@@ -19,13 +20,16 @@ use braitenberg_sim::sonar::{SonarReading, SonarRingSpec};
 use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
+use pyo3::types::{PyDict, PyFloat, PyList, PyMapping, PyString, PyTuple};
 use pythonize::{Depythonizer, pythonize};
 
 use crate::errors::{Raise, sim_argument_err, sim_err};
 
 /// Ticks run between two checks for Ctrl-C (each check takes the GIL back briefly).
 const SIGNAL_CHECK_TICKS: u64 = 4096;
+
+/// Up to this many ticks run with the GIL held (cheaper than releasing it).
+const INLINE_TICKS: u64 = 4;
 
 fn format_arg(py: Python<'_>, format: &str) -> PyResult<WorldFormat> {
     match format.to_ascii_lowercase().as_str() {
@@ -625,8 +629,16 @@ impl PySimulation {
         self.sim.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
-    /// Up to `ticks` steps without the GIL (Ctrl-C checked between chunks).
-    fn steps(&mut self, py: Python<'_>, ticks: u64) -> PyResult<StepOutcome> {
+    /// Up to `ticks` steps without the GIL (Ctrl-C checked between chunks), driven by the
+    /// behaviours or, with `command`, by that coordinated command; with `until_contact`,
+    /// none after the first tick that ends in contact.
+    fn steps(
+        &mut self,
+        py: Python<'_>,
+        ticks: u64,
+        command: Option<Coordinated>,
+        until_contact: bool,
+    ) -> PyResult<StepOutcome> {
         let mut left = ticks;
         let mut outcome = match self.sim().ended() {
             Some(e) => return Ok(StepOutcome::Ended(e)),
@@ -636,19 +648,30 @@ impl PySimulation {
             let chunk = left.min(SIGNAL_CHECK_TICKS);
             left -= chunk;
             let sim = self.sim();
-            outcome = py
-                .detach(|| {
-                    let mut o = StepOutcome::Running;
-                    for _ in 0..chunk {
-                        o = sim.step()?;
-                        if matches!(o, StepOutcome::Ended(_)) {
-                            break;
-                        }
+            let mut run = move || {
+                let mut o = StepOutcome::Running;
+                for _ in 0..chunk {
+                    o = match command {
+                        Some(c) => sim.step_command(c)?,
+                        None => sim.step()?,
+                    };
+                    if matches!(o, StepOutcome::Ended(_)) || (until_contact && sim.in_contact()) {
+                        break;
                     }
-                    Ok::<_, SimError>(o)
-                })
-                .map_err(|e| sim_err(py, &e))?;
-            if matches!(outcome, StepOutcome::Ended(_)) {
+                }
+                Ok::<_, SimError>(o)
+            };
+            // A few ticks take less time than releasing and taking back the GIL (an agent
+            // stepping tick by tick).
+            let result = if chunk <= INLINE_TICKS {
+                run()
+            } else {
+                py.detach(run)
+            };
+            outcome = result.map_err(|e| sim_err(py, &e))?;
+            if matches!(outcome, StepOutcome::Ended(_))
+                || (until_contact && self.sim().in_contact())
+            {
                 break;
             }
             if left > 0 {
@@ -678,13 +701,62 @@ impl PySimulation {
     }
 
     /// ``n`` ticks (fewer if the run ends), without the GIL: ``"running"`` or ``"ended"``
-    /// (why: :attr:`ended`).
+    /// (why: :attr:`ended`). With ``command`` (``(speed_mps, steer_rad[, yaw_rate_radps])``
+    /// or a dict of those keys) every tick drives that coordinated command instead of the
+    /// behaviours (``Simulation::step_command`` of the core). With ``until_contact`` no tick
+    /// follows one that ends in contact (:attr:`in_contact`).
     ///
     /// Raises:
+    ///     ScenarioError: a malformed or non-finite command (``field`` names the entry).
     ///     SimulationError: the drive refused a command.
-    #[pyo3(signature = (n = 1))]
-    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<&'static str> {
-        self.steps(py, n).map(outcome_name)
+    #[pyo3(signature = (n = 1, command = None, until_contact = false))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        n: u64,
+        command: Option<&Bound<'_, PyAny>>,
+        until_contact: bool,
+    ) -> PyResult<&'static str> {
+        let command = command
+            .filter(|c| !c.is_none())
+            .map(|c| command_arg(py, c))
+            .transpose()?;
+        self.steps(py, n, command, until_contact).map(outcome_name)
+    }
+
+    /// The obstacle sonar ranges [m] at the current posture, in ring order (read now if not
+    /// read there yet; the next tick uses the same reading).
+    ///
+    /// Raises:
+    ///     ScenarioError: the posture is not finite.
+    fn obstacle_ranges<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let sim = self.sim();
+        sim.sense().map_err(|e| sim_err(py, &e))?;
+        Ok(PyArray1::from_iter(
+            py,
+            sim.obstacle_readings().iter().map(|r| r.range_m),
+        ))
+    }
+
+    /// The wall sensor ranges [m] at the current posture, in ring order (as
+    /// :meth:`obstacle_ranges`).
+    ///
+    /// Raises:
+    ///     ScenarioError: the posture is not finite.
+    fn wall_ranges<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let sim = self.sim();
+        sim.sense().map_err(|e| sim_err(py, &e))?;
+        Ok(PyArray1::from_iter(
+            py,
+            sim.wall_readings().iter().map(|r| r.range_m),
+        ))
+    }
+
+    /// Whether the footprint touched an object on the last tick (a contact episode, marked
+    /// by one ``"collision"`` event at its start, is going on).
+    #[getter]
+    fn in_contact(&self) -> bool {
+        self.sim_ref().in_contact()
     }
 
     /// Steps for ``seconds`` (rounded to whole ticks; the scenario's time limit does not
@@ -704,7 +776,7 @@ impl PySimulation {
         let dt = self.scenario.dt_s;
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let ticks = (seconds / dt).round() as u64;
-        self.steps(py, ticks).map(outcome_name)
+        self.steps(py, ticks, None, false).map(outcome_name)
     }
 
     /// Steps to the scenario's time limit or until the run ends, without the GIL; why it
@@ -963,6 +1035,101 @@ impl PySimulation {
             sim.ended().map(end_name)
         )
     }
+}
+
+/// The fields of a coordinated command, in tuple order.
+const COMMAND_FIELDS: [&str; 3] = ["speed_mps", "steer_rad", "yaw_rate_radps"];
+
+/// A `step(command=...)` argument: `(speed_mps, steer_rad[, yaw_rate_radps])` or a mapping of
+/// those keys (the yaw rate defaults to 0). Finiteness is the core's check.
+fn command_arg(py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Coordinated> {
+    let number = |v: &Bound<'_, PyAny>, field: &str| -> PyResult<f64> {
+        v.extract::<f64>().map_err(|_| {
+            sim_argument_err(
+                py,
+                Some(field),
+                format!(
+                    "{field}: expected a number, got {}",
+                    v.get_type()
+                        .name()
+                        .map_or_else(|_| "?".to_string(), |n| n.to_string())
+                ),
+            )
+        })
+    };
+    let mut values = [f64::NAN, f64::NAN, 0.0];
+    // Tuples and lists first: the Mapping check of other types is an isinstance against
+    // collections.abc.Mapping, slow next to a tick.
+    let sequence = command.cast::<PyTuple>().is_ok() || command.cast::<PyList>().is_ok();
+    let mapping = if sequence {
+        None
+    } else {
+        command.cast::<PyMapping>().ok()
+    };
+    if let Some(m) = mapping {
+        let mut seen = [false; 3];
+        for item in m.items()?.iter() {
+            let (key, value) = item.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>()?;
+            let key_text = key.str()?.to_string();
+            let Some(i) = COMMAND_FIELDS.iter().position(|f| *f == key_text) else {
+                return Err(sim_argument_err(
+                    py,
+                    Some("command"),
+                    format!(
+                        "command: unknown key {key_text:?}; use speed_mps, steer_rad and \
+                         optionally yaw_rate_radps"
+                    ),
+                ));
+            };
+            values[i] = number(&value, &format!("command.{key_text}"))?;
+            seen[i] = true;
+        }
+        for (i, field) in COMMAND_FIELDS.iter().enumerate().take(2) {
+            if !seen[i] {
+                return Err(sim_argument_err(
+                    py,
+                    Some(&format!("command.{field}")),
+                    format!("command.{field}: missing (give speed_mps and steer_rad)"),
+                ));
+            }
+        }
+    } else {
+        let shape_err = |what: String| {
+            sim_argument_err(
+                py,
+                Some("command"),
+                format!(
+                    "command: expected (speed_mps, steer_rad[, yaw_rate_radps]) or a dict of \
+                     those keys, got {what}"
+                ),
+            )
+        };
+        if command.cast::<PyString>().is_ok() {
+            return Err(shape_err("a string".to_string()));
+        }
+        let items: Vec<Bound<'_, PyAny>> = command
+            .try_iter()
+            .map_err(|_| {
+                shape_err(
+                    command
+                        .get_type()
+                        .name()
+                        .map_or_else(|_| "?".to_string(), |n| n.to_string()),
+                )
+            })?
+            .collect::<PyResult<_>>()?;
+        if !(2..=3).contains(&items.len()) {
+            return Err(shape_err(format!("{} values", items.len())));
+        }
+        for (i, v) in items.iter().enumerate() {
+            values[i] = number(v, &format!("command.{}", COMMAND_FIELDS[i]))?;
+        }
+    }
+    Ok(Coordinated {
+        speed_mps: values[0],
+        steer_rad: values[1],
+        yaw_rate_radps: values[2],
+    })
 }
 
 fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> {

@@ -153,6 +153,29 @@ def test_driving_into_a_wall_terminates_with_the_penalty():
     assert -7.0 - 0.11 < r < -7.0
 
 
+def test_the_simulator_drives_senses_and_keeps_time():
+    """Each environment step is frame_skip ticks of the simulator driven by the action's
+    command (no extra sensing tick); the observation is its reading at the posture reached."""
+    env = bgym.NavigateEnv(obstacles=3, frame_skip=10, turn_rate_per_s=0.5)
+    obs, info = env.reset(seed=5)
+    for k in range(1, 6):
+        obs, _, term, trunc, info = env.step(np.array([0.5, 0.4], dtype=np.float32))
+        if term or trunc:
+            break
+        s = env._sim_
+        assert s.ticks == 10 * k and info["t_s"] == pytest.approx(0.1 * k)
+        assert (info["x_m"], info["y_m"]) == s.posture[:2]
+        np.testing.assert_allclose(obs[:6], np.clip(s.obstacle_ranges() / 10.0, 0.0, 1.0), rtol=1e-6)
+        rec_cmd = s.state()["cmd"]
+        assert rec_cmd["speed_mps"] == pytest.approx(0.5)
+        assert rec_cmd["steer_rad"] == pytest.approx(0.4 * math.pi / 2, rel=1e-6)
+        assert rec_cmd["yaw_rate_radps"] == pytest.approx(0.5 * 0.4 * math.pi / 2, rel=1e-6)
+    # The heading turned at the commanded yaw rate for the 0.5 s driven.
+    assert wrap_angle(info["heading_rad"] - env.reset(seed=5)[1]["heading_rad"]) == pytest.approx(
+        0.5 * 0.4 * math.pi / 2 * 0.5, abs=1e-6
+    )
+
+
 def test_same_seed_same_trajectory_and_different_seed_different_world():
     env_a = bgym.NavigateEnv(obstacles=6)
     env_b = bgym.NavigateEnv(obstacles=6)

@@ -477,6 +477,111 @@ def test_set_posture_is_applied_and_reset_returns_to_it():
     assert s.posture == (3.0, 3.0, 1.0)
 
 
+def test_step_with_a_command_drives_instead_of_the_behaviours():
+    s = sim.Simulation(small())
+    assert s.step(10, (0.5, 0.0)) == "running"
+    x, y, heading = s.posture
+    assert x == pytest.approx(2.0 + 10 * 0.5 * 0.01, abs=1e-12) and (y, heading) == (5.0, 0.0)
+    # A dict; the yaw rate turns the heading by yaw * dt per tick.
+    s.step(5, {"speed_mps": 0.0, "steer_rad": 0.0, "yaw_rate_radps": 0.4})
+    assert s.posture[2] == pytest.approx(5 * 0.4 * 0.01, abs=1e-12)
+    assert s.posture[0] == pytest.approx(2.05, abs=1e-12)
+    s.step(1, np.array([0.2, 0.1, 0.0], dtype=np.float32))
+    rec = s.recording()
+    assert len(rec) == 16
+    np.testing.assert_array_equal(rec["cmd.speed_mps"][:10], 0.5)
+    np.testing.assert_array_equal(rec["cmd.yaw_rate_radps"][10:15], 0.4)
+    assert rec["cmd.steer_rad"][15] == pytest.approx(0.1, rel=1e-7)
+    # The behaviours were not evaluated on those ticks.
+    assert np.all(np.isnan(rec["gain.move_to_goal"]))
+    assert np.all(np.isnan(rec["raw.avoid_obstacle.steer_rad"]))
+    # Then the behaviours take over again.
+    s.step(1)
+    assert s.recording()["gain.move_to_goal"][-1] == 1.0
+
+
+def test_replaying_recorded_commands_gives_the_run_bit_for_bit(goal_scn, goal_rec):
+    s = sim.Simulation(goal_scn)
+    cmd = np.column_stack([goal_rec["cmd.speed_mps"], goal_rec["cmd.steer_rad"], goal_rec["cmd.yaw_rate_radps"]])
+    for i, c in enumerate(cmd):
+        s.obstacle_ranges()  # looking between ticks changes nothing
+        s.step(1, c)
+        assert s.posture == (goal_rec["x_m"][i], goal_rec["y_m"][i], goal_rec["heading_rad"][i])
+    assert s.ended == goal_rec.end == "goals_reached"
+    np.testing.assert_array_equal(s.recording()["sonar.front_left_m"], goal_rec["sonar.front_left_m"])
+
+
+def test_obstacle_and_wall_ranges_at_the_current_posture():
+    s = sim.Simulation(small())
+    # 2 m in front of the wall x = 0, facing it: the front pair's inner edge points at it.
+    s.set_posture(2.0, 3.0, math.pi)
+    r = s.obstacle_ranges()
+    assert r.dtype == np.float64 and r.shape == (6,)
+    names = [d["name"] for d in s.scenario.sensor_layout()["obstacle"]]
+    assert r[names.index("front_left")] == pytest.approx(2.0, abs=1e-9)
+    # Cheap and the same as the state() snapshot (which now shows this reading).
+    np.testing.assert_array_equal(r, [d["range_m"] for d in s.state()["obstacle_sonars"]])
+    w = s.wall_ranges()
+    assert w.shape == (len(s.scenario.sensor_layout()["wall"]),)
+    np.testing.assert_array_equal(w, [d["range_m"] for d in s.state()["wall_sonars"]])
+    # The next tick records that reading.
+    s.step(1, (0.0, 0.0))
+    assert s.recording()["sonar.front_left_m"][0] == r[names.index("front_left")]
+
+
+def test_contact_under_a_command_is_the_cores_collision():
+    s = sim.Simulation(small())
+    s.set_posture(8.5, 2.0, 0.0)  # 1.5 m from the wall x = 10
+    ticks = 0
+    while not s.in_contact:
+        s.step(1, (1.0, 0.0))
+        ticks += 1
+        assert ticks < 200
+    assert 115 <= ticks <= 116  # 1.5 m minus the 0.35 m footprint at 1 m/s
+    assert s.posture[0] < 10.0 - 0.35  # slid, not through
+    events = s.state()["events_since_last_state"]
+    assert [e["kind"] for e in events] == ["collision"]
+    s.step(3, (1.0, 0.0))
+    assert s.in_contact and len(s.state()["events_since_last_state"]) == 0
+    s.step(1, (-0.5, 0.0))
+    assert not s.in_contact
+    # until_contact stops after the first tick in contact, in one call.
+    t = sim.Simulation(small())
+    t.set_posture(8.5, 2.0, 0.0)
+    assert t.step(500, (1.0, 0.0), until_contact=True) == "running"
+    assert t.ticks == ticks and t.in_contact
+    rec = s.recording()
+    assert t.posture == (rec["x_m"][ticks - 1], rec["y_m"][ticks - 1], rec["heading_rad"][ticks - 1])
+    # Without a command too (the behaviours drive).
+    u = sim.Simulation(small())
+    u.step(50, until_contact=True)
+    assert u.ticks == 50 and not u.in_contact
+
+
+@pytest.mark.parametrize(
+    ("command", "field", "words"),
+    [
+        ((float("nan"), 0.0), "cmd.speed_mps", "finite"),
+        ((1.0, 0.0, float("inf")), "cmd.yaw_rate_radps", "finite"),
+        ({"speed_mps": 1.0, "steer_rad": float("nan")}, "cmd.steer_rad", "finite"),
+        ((1.0,), "command", "1 values"),
+        ((1.0, 0.0, 0.0, 0.0), "command", "4 values"),
+        ("fast", "command", "a string"),
+        (3.0, "command", "float"),
+        ((1.0, "left"), "command.steer_rad", "expected a number"),
+        ({"speed_mps": 1.0}, "command.steer_rad", "missing"),
+        ({"speed_mps": 1.0, "steer_rad": 0.0, "yaw": 0.0}, "command", 'unknown key "yaw"'),
+    ],
+)
+def test_bad_commands_name_the_field(command, field, words):
+    s = sim.Simulation(small())
+    with pytest.raises(ScenarioError, match=words) as e:
+        s.step(1, command)
+    assert e.value.field == field
+    assert isinstance(e.value, ValueError)
+    assert s.ticks == 0 and s.posture == (2.0, 5.0, 0.0)
+
+
 def test_set_gain_changes_the_recorded_gain_column():
     s = sim.Simulation(small())
     assert s.gains == {"avoid_obstacle": 1.0, "move_to_goal": 1.0}

@@ -745,8 +745,21 @@ class Simulation:
     """A stepwise simulation; wrapped by ``braitenberg.sim.Simulation``."""
 
     def __new__(cls, scenario: Scenario, record: bool = True) -> Simulation: ...
-    def step(self, n: int = 1) -> str:
-        """``n`` ticks: ``"running"`` or ``"ended"``."""
+    def step(
+        self,
+        n: int = 1,
+        command: Sequence[float] | npt.NDArray[Any] | Mapping[str, float] | None = None,
+        until_contact: bool = False,
+    ) -> str:
+        """``n`` ticks (driven by ``command`` if given; stopping at contact with
+        ``until_contact``): ``"running"`` or ``"ended"``."""
+    def obstacle_ranges(self) -> npt.NDArray[np.float64]:
+        """The obstacle sonar ranges at the current posture."""
+    def wall_ranges(self) -> npt.NDArray[np.float64]:
+        """The wall sensor ranges at the current posture."""
+    @property
+    def in_contact(self) -> bool:
+        """Whether the footprint touched an object on the last tick."""
     def run_for(self, seconds: float) -> str:
         """Steps for ``seconds``: ``"running"`` or ``"ended"``."""
     def run(self) -> str:

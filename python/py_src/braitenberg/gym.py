@@ -34,11 +34,14 @@ the drive.
 - **Rendering**: ``render_mode="rgb_array"`` draws the world, the sonar rays, the goal and
   the trail with matplotlib's Agg canvas (matplotlib is needed only then).
 
-Physics and sensing: the robot moves by :class:`braitenberg.robot.FourWheelSteer` (inverse
-kinematics, wheel limits, exact-arc integration, one call per simulation tick of ``dt_s``);
-collisions, ranges and the world come from :class:`braitenberg.sim.Simulation` (its
-``set_posture`` refuses a posture in contact; one tick with every behaviour gain at zero reads
-the sonars at the new posture).
+Physics and sensing are the simulator's: every tick of ``dt_s`` is one
+:meth:`braitenberg.sim.Simulation.step` with the action's command in place of the behaviours
+(the core's steering, 4-wheel-steer kinematics and wheel limits, collision and goal checks).
+Contact is the core's: the first tick whose footprint touches a wall or an obstacle ends the
+episode (the simulator slides the robot along the contact, so it stays outside); the goal is
+reached when the core's goal check says so. The observation's ranges are
+:meth:`braitenberg.sim.Simulation.obstacle_ranges` at the posture reached, the reading the next
+tick uses. This module only converts actions to commands and computes the reward.
 
 Example (``gymnasium.make("braitenberg.gym:braitenberg/Navigate-v0")`` imports this module
 itself)::
@@ -70,15 +73,15 @@ except ImportError as _error:  # pragma: no cover - exercised only without gymna
     ) from _error
 
 from braitenberg import sim as _sim
-from braitenberg.robot import BodyTwist, FourWheelSteer, wrap_angle
+from braitenberg.robot import wrap_angle
 
 __all__ = ["ENV_ID", "NavigateEnv"]
 
 #: The id under which :class:`NavigateEnv` is registered with Gymnasium.
 ENV_ID = "braitenberg/Navigate-v0"
 
-# The behaviour every internal simulation runs, always at gain 0: the simulation then only
-# senses, checks contacts and keeps the world; the robot is driven here.
+# A scenario needs a behaviour; the environment's simulations never evaluate it (every tick
+# is driven by the agent's command), and its gain is 0 all the same.
 _IDLE = "idle"
 
 
@@ -285,7 +288,6 @@ class NavigateEnv(gymnasium.Env):
         )
 
         self._sim_: Any | None = None
-        self._robot: FourWheelSteer | None = None
         self._goal = (0.0, 0.0)
         self._goal_radius = 0.0
         self._ticks = 0
@@ -300,8 +302,10 @@ class NavigateEnv(gymnasium.Env):
 
     @staticmethod
     def _idle_scenario(scenario: Any) -> Any:
-        """``scenario`` with its behaviours replaced by one idle behaviour at gain 0, a plain
-        adder, no wall sensors and no stop at contact (this class checks contacts itself)."""
+        """``scenario`` with its behaviours replaced by one idle behaviour at gain 0 (the agent
+        drives every tick), a plain adder, no wall sensors, the body-twist steering, its first
+        goal only with ``after_goal = "stop"`` (the core ends the run there) and no stop at
+        contact (the robot slides; the episode ends at the first contact all the same)."""
         d = scenario.to_dict()
         drive = d.get("robot", {}).get("drive", {"kind": "four_wheel_steer"})
         kind = drive.get("kind", "four_wheel_steer") if isinstance(drive, Mapping) else drive
@@ -319,6 +323,11 @@ class NavigateEnv(gymnasium.Env):
         sensors["wall"] = "none"
         d["sensors"] = sensors
         d["stop_on_collision"] = False
+        d["after_goal"] = "stop"
+        d["steering"] = "body_twist"
+        world = d.get("world") or {}
+        if world.get("goals"):
+            world["goals"] = world["goals"][:1]
         return _sim.Scenario.from_dict(d)
 
     def _random_world_dict(self, rng: np.random.Generator | None, seed: int) -> dict[str, Any]:
@@ -335,6 +344,8 @@ class NavigateEnv(gymnasium.Env):
             "duration_s": self.max_episode_s + 1.0,
             "seed": int(seed),
             "stop_on_collision": False,
+            "after_goal": "stop",
+            "steering": "body_twist",
             "world": {
                 "arena": {"width_m": w, "height_m": h},
                 "obstacles": obstacles,
@@ -460,8 +471,6 @@ class NavigateEnv(gymnasium.Env):
         self._goal = (float(goal["at"][0]), float(goal["at"][1]))
         self._goal_radius = float(goal["radius"])
         x, y, heading = self._sim_.posture
-        self._robot = FourWheelSteer.thesis()
-        self._robot.posture = (x, y, heading)
         self._posture = (float(x), float(y), float(heading))
         self._ticks = 0
         self._done = False
@@ -479,23 +488,21 @@ class NavigateEnv(gymnasium.Env):
             RuntimeError: before :meth:`reset`, or after the episode ended.
             ValueError: a malformed action.
         """
-        if self._sim_ is None or self._robot is None:
+        if self._sim_ is None:
             raise RuntimeError("NavigateEnv.step: call reset() first")
         if self._done:
             raise RuntimeError("NavigateEnv.step: the episode has ended; call reset()")
         speed, steer = self.command(action)
-        twist = BodyTwist(speed * math.cos(steer), speed * math.sin(steer), self.turn_rate_per_s * steer)
-        collision = reached = False
-        for _ in range(self.frame_skip):
-            p = self._robot.step(twist, self.dt_s).posture
-            self._ticks += 1
-            if not self._move_to(p.x_m, p.y_m, p.heading_rad):
-                collision = True
-                break
-            if math.hypot(self._goal[0] - p.x_m, self._goal[1] - p.y_m) <= self._goal_radius:
-                reached = True
-                break
-        x, y, _ = self._posture
+        # The thesis adder's output with its built-in head-on turn.
+        command = (speed, steer, self.turn_rate_per_s * steer)
+        sim = self._sim_
+        # frame_skip ticks, fewer when the core reports contact or ends the run at the goal.
+        sim.step(self.frame_skip, command, until_contact=True)
+        collision = sim.in_contact
+        reached = not collision and sim.ended == "goals_reached"
+        self._ticks = sim.ticks
+        x, y, heading = sim.posture
+        self._posture = (x, y, heading)
         self._trail.append((x, y))
         obs = self._sense()
         distance = math.hypot(self._goal[0] - x, self._goal[1] - y)
@@ -516,26 +523,10 @@ class NavigateEnv(gymnasium.Env):
             self._info(collision=collision, reached=reached, command=(speed, steer)),
         )
 
-    def _move_to(self, x: float, y: float, heading: float) -> bool:
-        """Puts the simulation's robot at the posture; ``False`` (and the robot left where it
-        was) when its footprint would touch something there."""
-        assert self._sim_ is not None
-        try:
-            self._sim_.set_posture(x, y, heading)
-        except _sim.ScenarioError as e:
-            if getattr(e, "kind", None) == "start_in_collision":
-                return False
-            raise
-        self._posture = (x, y, heading)
-        return True
-
     def _sense(self) -> np.ndarray:
-        """One simulation tick at the current posture (every gain is 0, so nothing moves)
-        to read the sonars there; the observation."""
+        """The observation at the current posture (the simulator's sonar reading there)."""
         assert self._sim_ is not None
-        self._sim_.step(1)
-        state = self._sim_.state()
-        ranges = np.array([s["range_m"] for s in state["obstacle_sonars"]], dtype=np.float64)
+        ranges = self._sim_.obstacle_ranges()
         x, y, heading = self._posture
         bearing = wrap_angle(math.atan2(self._goal[1] - y, self._goal[0] - x) - heading)
         distance = math.hypot(self._goal[0] - x, self._goal[1] - y)

@@ -696,14 +696,48 @@ class Simulation:
         self._native = _native.Simulation(_native_of(scenario), record)
         self._scenario = scenario
 
-    def step(self, n: int = 1) -> str:
+    def step(
+        self,
+        n: int = 1,
+        command: Sequence[float] | npt.NDArray[Any] | Mapping[str, float] | None = None,
+        until_contact: bool = False,
+    ) -> str:
         """``n`` ticks (fewer if the run ends), without the GIL: ``"running"`` or ``"ended"``
-        (why: :attr:`ended`).
+        (why: :attr:`ended`). With ``until_contact`` no tick follows one that ends in contact
+        (:attr:`in_contact`), so an agent can stop at the first contact in one call.
+
+        ``command`` lets the caller (a learning agent, a replay) drive instead of the
+        behaviours: ``(speed_mps, steer_rad[, yaw_rate_radps])`` or a dict of those keys
+        (yaw rate 0 when left out) is the coordinated command of every one of the ``n``
+        ticks. The simulator senses, steers, moves, checks collisions and goals and records
+        as usual; the behaviour, gain and emotion columns of those ticks are NaN and the
+        ``cmd.*`` columns hold the command. The coordinator's limits are not applied.
 
         Raises:
+            ScenarioError: a command of the wrong length, an unknown or missing key, a
+                non-number, NaN or an infinite value (``field`` names the entry).
             SimulationError: the drive refused a command.
         """
-        return self._native.step(n)
+        return self._native.step(n, command, until_contact)
+
+    def obstacle_ranges(self) -> npt.NDArray[np.float64]:
+        """The obstacle sonar ranges [m] at the current posture, in the ring's order (``inf``
+        for no echo where the sonar model reports that). Read now if not yet read at this
+        posture; the next tick uses the same reading, so looking changes no run. Much
+        cheaper than :meth:`state`.
+        """
+        return self._native.obstacle_ranges()
+
+    def wall_ranges(self) -> npt.NDArray[np.float64]:
+        """The wall sensor ranges [m] at the current posture (as :meth:`obstacle_ranges`)."""
+        return self._native.wall_ranges()
+
+    @property
+    def in_contact(self) -> bool:
+        """Whether the footprint touched an object on the last tick (the contact episode
+        marked by one ``"collision"`` event at its start is going on). Without
+        ``stop_on_collision`` the robot slides along the contact instead of entering it."""
+        return self._native.in_contact
 
     def run_for(self, seconds: float) -> str:
         """Steps for ``seconds`` (whole ticks; not limited by the scenario's time limit) or
