@@ -28,11 +28,11 @@ Example::
 """
 
 from braitenberg.viewer.protocol import COMMANDS, SPEEDS, ProtocolError
-from braitenberg.viewer.server import DEFAULT_SCENARIO_TOML, ViewerServer, serve
+from braitenberg.viewer.server import DEFAULT_SCENARIO, ViewerServer, serve
 
 __all__ = [
     "COMMANDS",
-    "DEFAULT_SCENARIO_TOML",
+    "DEFAULT_SCENARIO",
     "SPEEDS",
     "ProtocolError",
     "ViewerServer",

@@ -55,32 +55,10 @@ KEEPALIVE_S = 10.0
 #: Most event streams served at once (each holds a thread); more get HTTP 503.
 MAX_STREAMS = 16
 
-#: The scenario shown when none is given: thesis figure 3-13, fuzzy avoid obstacle and fuzzy
-#: move to goal round a point obstacle almost on the straight line to the goal.
-DEFAULT_SCENARIO_TOML = """\
-name = "goal_around_obstacle"
-dt_s = 0.01
-duration_s = 60.0
-stop_on_collision = true
-after_goal = "stop"
-
-[world]
-arena = { width_m = 20.0, height_m = 20.0 }
-obstacles = [{ kind = "point", at_m = [10.0, 10.1] }]
-goals = [{ at_m = [17.0, 10.0], reach_radius_m = 0.5 }]
-
-[robot]
-start = { x_m = 3.0, y_m = 10.0, heading_deg = 0.0 }
-
-[[behaviors]]
-type = "avoid_obstacle"
-
-[[behaviors]]
-type = "move_to_goal"
-
-[coordinator]
-type = "adder"
-"""
+#: The scenario shown when none is given: thesis figure 3-13 (``scenarios/goal_around_obstacle.toml``,
+#: compiled into the extension), fuzzy avoid obstacle and fuzzy move to goal round a point
+#: obstacle almost on the straight line to the goal.
+DEFAULT_SCENARIO = "goal_around_obstacle.toml"
 
 _PathLike = Union[str, "os.PathLike[str]"]
 
@@ -470,7 +448,9 @@ def _load_scenario(scenario: Any) -> Any:
     from braitenberg import sim
 
     if scenario is None:
-        return sim.Scenario.from_str(DEFAULT_SCENARIO_TOML, format="toml")
+        from braitenberg import _native
+
+        return sim.Scenario.from_str(_native.builtin_scenarios()[DEFAULT_SCENARIO], format="toml")
     if isinstance(scenario, (str, os.PathLike)):
         return sim.Scenario.load(os.fspath(scenario))
     if isinstance(scenario, sim.Scenario):
