@@ -69,7 +69,8 @@ try:
 except ImportError as _error:  # pragma: no cover - exercised only without gymnasium
     raise ImportError(
         "braitenberg.gym needs the gymnasium package (>= 1.0), which is not installed: "
-        "pip install 'gymnasium>=1.0'. The rest of braitenberg works without it."
+        "pip install 'braitenberg[gym]' (or 'gymnasium>=1.0'). "
+        "The rest of braitenberg works without it."
     ) from _error
 
 from braitenberg import sim as _sim
