@@ -1,5 +1,5 @@
 //! Latency of one fuzzy evaluation: each thesis system, and a dense 4-input, 7-term, 2401-rule
-//! system. Run with `cargo bench -p braitenberg-benches --bench fuzzy_engine`; results are
+//! system; a 100 000-row batch on one thread and on every core. Run with `cargo bench -p braitenberg-benches --bench fuzzy_engine`; results are
 //! logged in benches/README.md.
 #![allow(missing_docs, clippy::unwrap_used)]
 
@@ -134,5 +134,30 @@ fn dense(c: &mut Criterion) {
     bench_system(c, "dense_2401_rules_f64", &system, &[0.1, -0.45, 0.3, 0.8]);
 }
 
-criterion_group!(benches, thesis_systems, dense);
+/// 100 000 rows of obstacle avoidance (sonar ranges spread over [0.2, 10] m) in one call, on
+/// one thread and on every core: the batch path of the Python module's `evaluate_array`.
+fn batch(c: &mut Criterion) {
+    let system = thesis::obstacle_avoidance::<f64>().unwrap();
+    let rows = 100_000;
+    let inputs: Vec<f64> = (0..rows * 6)
+        .map(|i| 0.2 + 9.8 * (((i * 7919) % 10007) as f64 / 10007.0))
+        .collect();
+    let mut out = vec![0.0; rows];
+    let mut scratch = Scratch::new(&system);
+    let mut group = c.benchmark_group("batch_100k_obstacle_avoidance");
+    group.sample_size(20);
+    for (label, threads) in [("1_thread", 1), ("all_cores", 0)] {
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                system
+                    .evaluate_rows_parallel(black_box(&inputs), &mut scratch, &mut out, threads)
+                    .unwrap();
+                black_box(out[rows - 1])
+            });
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, thesis_systems, dense, batch);
 criterion_main!(benches);

@@ -19,7 +19,10 @@ sampling error, which is printed with the figures.
 - per row: a batch divided by its rows (braitenberg ``evaluate_array`` on ``--rows`` rows with
   the GIL released, pyfuzzylite's vectorised ``engine.input_values = matrix;
   engine.process()`` on 2 000 rows; scikit-fuzzy has no batch, its per-row figure is its
-  per-call one).
+  per-call one). braitenberg's batch is timed twice: on one thread (``threads=1``, on the
+  chosen clock, the engine's own cost) and on every core (the default, always on wall-clock
+  time, since CPU time adds the threads up), against pyfuzzylite's wall-clock time of the same
+  round.
 
 Each round times every engine back to back and the ratios are the medians of the rounds'
 ratios. The issue's targets are checked at the end: per row at least 200x faster than pyfuzzylite's
@@ -83,6 +86,13 @@ def timed(fn: Callable[[], object], number: int = 1) -> float:
     return timeit.timeit(fn, number=number, timer=TIMER)
 
 
+def timed_both(fn: Callable[[], object]) -> tuple[float, float]:
+    """(CPU seconds, wall seconds) of one call of ``fn``."""
+    c0, w0 = time.process_time(), time.perf_counter()
+    fn()
+    return time.process_time() - c0, time.perf_counter() - w0
+
+
 def median_seconds(fn: Callable[[], object], number: int, repeat: int) -> float:
     """Median time of one call of ``fn`` over ``repeat`` batches of ``number`` calls."""
     number = max(1, number)
@@ -138,11 +148,17 @@ def bench_system(name: str, rows: int, repeat: int, scale: int) -> dict[str, flo
             sk.evaluate(r)
 
     n_ours = max(1, 10_000 // scale)
-    samples: dict[str, list[float]] = {k: [] for k in ("ours_call", "ours_row", "fl_call", "fl_row", "sk_call")}
+    keys = ("ours_call", "ours_row", "ours_row_all", "fl_call", "fl_row", "fl_row_wall", "sk_call")
+    samples: dict[str, list[float]] = {k: [] for k in keys}
+    wall = TIMER is time.perf_counter
     for _ in range(repeat):
         samples["ours_call"].append(timed(ours_calls, n_ours) / (n_ours * CALL_ROWS))
-        samples["ours_row"].append(timed(lambda: evaluate_array(batch)) / rows)
-        samples["fl_row"].append(timed(lambda: fuzzylite_evaluate(engine, fl_batch)) / fl_rows)
+        cpu, wall_1 = timed_both(lambda: evaluate_array(batch, threads=1))
+        samples["ours_row"].append((wall_1 if wall else cpu) / rows)
+        samples["ours_row_all"].append(timed_both(lambda: evaluate_array(batch))[1] / rows)
+        cpu, wall_fl = timed_both(lambda: fuzzylite_evaluate(engine, fl_batch))
+        samples["fl_row"].append((wall_fl if wall else cpu) / fl_rows)
+        samples["fl_row_wall"].append(wall_fl / fl_rows)
         samples["fl_call"].append(timed(fl_calls) / CALL_ROWS)
         samples["sk_call"].append(timed(sk_calls) / CALL_ROWS)
 
@@ -169,6 +185,7 @@ def bench_system(name: str, rows: int, repeat: int, scale: int) -> dict[str, flo
         fl_call_ratio=ratio("fl_call", "ours_call"),
         sk_call_ratio=ratio("sk_call", "ours_call"),
         fl_row_ratio=ratio("fl_row", "ours_row"),
+        fl_row_all_ratio=ratio("fl_row_wall", "ours_row_all"),
         sk_row_ratio=ratio("sk_call", "ours_row"),
         fl_dev=deviation(fl_out),
         sk_dev=deviation(sk_out),
@@ -199,7 +216,9 @@ def binding_overhead(rows: int, repeat: int, scale: int) -> dict[str, float]:
     tiny_args = (0.5,)
     tiny_batch = np.full((rows, 1), 0.5)
     out["minimal: per call"] = median_seconds(lambda: tiny.evaluate_values(tiny_args), n, repeat)
-    out["minimal: per row"] = median_seconds(lambda: tiny.evaluate_array(tiny_batch), 1, repeat) / rows
+    out["minimal: per row"] = (
+        median_seconds(lambda: tiny.evaluate_array(tiny_batch, threads=1), 1, repeat) / rows
+    )
     return out
 
 
@@ -242,13 +261,19 @@ def main(argv: list[str] | None = None) -> int:
               f"{fmt(r['fl_call']):>11s} {r['fl_call_ratio']:6.0f}x "
               f"{fmt(r['sk_call']):>12s} {r['sk_call_ratio']:6.0f}x")
     print()
-    print(f"per row (batch; braitenberg {rows} rows, GIL released; pyfuzzylite "
-          f"{max(1, 2_000 // scale)} rows vectorised; scikit-fuzzy per call):")
+    import os
+
+    cores = os.cpu_count() or 1
+    print(f"per row (batch; braitenberg {rows} rows, GIL released, on 1 thread and on all {cores} "
+          f"cores (wall-clock); pyfuzzylite {max(1, 2_000 // scale)} rows vectorised; "
+          "scikit-fuzzy per call):")
     print(f"  {'system':26s} {'braitenberg':>11s} {'pyfuzzylite':>11s} {'ratio':>7s} "
+          f"{'all cores':>11s} {'ratio':>7s} "
           f"{'scikit-fuzzy':>12s} {'ratio':>7s}   max |peer - exact| (fl, sk)")
     for name, r in results.items():
         print(f"  {name:26s} {fmt(r['ours_row']):>11s} {fmt(r['fl_row']):>11s} "
-              f"{r['fl_row_ratio']:6.0f}x {fmt(r['sk_call']):>12s} "
+              f"{r['fl_row_ratio']:6.0f}x {fmt(r['ours_row_all']):>11s} "
+              f"{r['fl_row_all_ratio']:6.0f}x {fmt(r['sk_call']):>12s} "
               f"{r['sk_row_ratio']:6.0f}x   {r['fl_dev']:.1e}, {r['sk_dev']:.1e}")
     print()
     print("braitenberg call overhead (obstacle_avoidance on one row unless noted, per call):")
@@ -259,10 +284,14 @@ def main(argv: list[str] | None = None) -> int:
     print()
     worst_name, worst = min(results.items(), key=lambda kv: kv[1]["fl_row_ratio"])
     worst_ratio = worst["fl_row_ratio"]
+    all_name, all_worst = min(results.items(), key=lambda kv: kv[1]["fl_row_all_ratio"])
+    all_ratio = all_worst["fl_row_all_ratio"]
     ok_row = worst_ratio >= ROW_RATIO_TARGET
+    ok_all = all_ratio >= ROW_RATIO_TARGET
     ok_call = overhead < CALL_OVERHEAD_TARGET_S
     print(f"targets: per row >= {ROW_RATIO_TARGET:.0f}x pyfuzzylite vectorised: lowest "
-          f"{worst_ratio:.0f}x ({worst_name}) {'met' if ok_row else 'NOT met'}; "
+          f"{worst_ratio:.0f}x on 1 thread ({worst_name}) {'met' if ok_row else 'NOT met'}, "
+          f"{all_ratio:.0f}x on all cores ({all_name}) {'met' if ok_all else 'NOT met'}; "
           f"call overhead < 1 us: {fmt(overhead).strip()} {'met' if ok_call else 'NOT met'}")
     return 0
 

@@ -785,16 +785,36 @@ impl PyFuzzySystem {
     ///
     /// ``array`` is a float64 ndarray of shape ``(n_inputs,)`` or ``(n_rows, n_inputs)``;
     /// the result has shape ``(n_outputs,)`` or ``(n_rows, n_outputs)``. Rows are evaluated
-    /// in order with this system's working memory (so "hold" outputs carry from row to row).
+    /// in order with this system's working memory (so "hold" outputs carry from row to row),
+    /// and afterwards describe the last row.
+    ///
+    /// ``threads``: how many threads a 2-D batch may use; ``None`` (default) as many as the
+    /// machine has cores, ``1`` only the calling thread. Each thread takes at least 2048 rows,
+    /// and a system with a "hold" output always runs on one; the results are bit-identical
+    /// whatever the count.
     ///
     /// Raises:
-    ///     InputError: wrong dtype or shape, or a refused input (attribute ``row``).
+    ///     InputError: wrong dtype or shape, or a refused input (attribute ``row``, the first
+    ///         failing row).
     ///     NoRuleFiredError: as :meth:`evaluate` (attribute ``row``).
+    ///     ValueError: ``threads`` below 1.
+    #[pyo3(signature = (array, *, threads = None))]
     fn evaluate_array<'py>(
         &mut self,
         py: Python<'py>,
         array: &Bound<'py, PyAny>,
+        threads: Option<i64>,
     ) -> PyResult<Bound<'py, PyAny>> {
+        let threads = match threads {
+            None => 0,
+            Some(t) if t >= 1 => usize::try_from(t).unwrap_or(usize::MAX),
+            Some(t) => {
+                return Err(argument_err(
+                    py,
+                    format!("threads must be at least 1 (or None for all cores), got {t}"),
+                ));
+            }
+        };
         let ni = self.inputs.len();
         let no = self.outputs.len();
         if ni == 0 || no == 0 {
@@ -849,18 +869,9 @@ impl PyFuzzySystem {
         let mut out = vec![0.0; rows * no];
         let system = &self.system;
         let scratch = &mut self.scratch;
-        let mut batch = || -> Result<(), (usize, CoreError)> {
-            for (row, (x, y)) in values
-                .chunks_exact(ni)
-                .zip(out.chunks_exact_mut(no))
-                .enumerate()
-            {
-                system.evaluate(x, scratch, y).map_err(|e| (row, e))?;
-            }
-            Ok(())
-        };
+        let mut batch = || system.evaluate_rows_parallel(&values, scratch, &mut out, threads);
         let result = if two_d { py.detach(batch) } else { batch() };
-        result.map_err(|(row, e)| Raise::fuzzy(&e).at_row(row).into_pyerr(py))?;
+        result.map_err(|e| Raise::fuzzy(&e.error).at_row(e.row).into_pyerr(py))?;
         if let Some(last) = out.rchunks_exact(no).next() {
             self.outputs.copy_from_slice(last);
         }

@@ -336,6 +336,43 @@ def test_evaluate_array_releases_the_gil_and_threads_agree():
         np.testing.assert_array_equal(r, expected)
 
 
+def test_evaluate_array_on_several_threads_is_bit_identical_and_reports_the_first_bad_row():
+    s = thesis.obstacle_avoidance()
+    x = np.random.default_rng(9).uniform(0.2, 10, (9_000, 6))  # four blocks of >= 2048 rows
+    one = s.evaluate_array(x, threads=1)
+    assert one.min() < -0.3 and one.max() > 0.3  # real steering angles, not a constant
+    for threads in (None, 2, 4, 64):
+        np.testing.assert_array_equal(s.evaluate_array(x, threads=threads), one)
+    # Afterwards the system describes the last row, as after a sequential batch.
+    strengths = s.firing_strengths()
+    s.evaluate_values(x[-1])
+    np.testing.assert_array_equal(s.firing_strengths(), strengths)
+    bad = x.copy()
+    bad[7_000, 3] = np.nan  # in the last block (the calling thread's)
+    bad[2_500, 1] = np.inf  # in the second block
+    with pytest.raises(braitenberg.InputError) as info:
+        s.evaluate_array(bad, threads=4)
+    assert info.value.row == 2_500 and str(info.value).startswith("row 2500: ")
+    for threads in (0, -1):
+        with pytest.raises(ValueError, match="threads must be at least 1"):
+            s.evaluate_array(x, threads=threads)
+
+
+def test_hold_outputs_carry_from_row_to_row_whatever_the_thread_count():
+    s = FuzzySystem.build(
+        name="gap",
+        inputs=[Variable("x", (0, 10), terms={"low": Triangle(0, 1, 2)})],
+        outputs=[Variable("y", (0, 1), terms={"on": Triangle(0, 1, 1)}, no_rule_fired="hold")],
+        rules=["if x is low then y is on"],
+    )
+    x = np.full((10_000, 1), 8.0)
+    x[0, 0] = 1.0  # fires once; every later row holds that value
+    y = s.evaluate_array(x, threads=4)
+    fired = y[0, 0]
+    assert fired > 0.5
+    np.testing.assert_array_equal(y[:, 0], np.full(10_000, fired))
+
+
 # --- introspection ----------------------------------------------------------------------------
 
 

@@ -54,6 +54,7 @@ compile_error!(
     "braitenberg-fuzzy needs a float backend: enable the `std` feature (default) or, on no_std targets, `libm`"
 );
 
+mod batch;
 #[cfg(feature = "alloc")]
 mod builder;
 mod defuzz;
@@ -73,6 +74,7 @@ mod system;
 pub mod thesis;
 mod variable;
 
+pub use batch::{MIN_ROWS_PER_THREAD, RowError};
 #[cfg(feature = "alloc")]
 pub use builder::{OutputBuilder, SystemBuilder, VariableBuilder};
 pub use defuzz::{Defuzzifier, Implied};

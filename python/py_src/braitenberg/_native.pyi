@@ -153,8 +153,12 @@ class FuzzySystem:
         self, values: Sequence[float] | npt.NDArray[np.float64]
     ) -> tuple[float, ...]:
         """The fast path for one evaluation: input values in order to output values in order."""
-    def evaluate_array(self, array: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
-        """Evaluates ``(n_inputs,)`` or ``(n_rows, n_inputs)`` float64 arrays, without the GIL."""
+    def evaluate_array(
+        self, array: npt.NDArray[np.float64], *, threads: int | None = None
+    ) -> npt.NDArray[np.float64]:
+        """Evaluates ``(n_inputs,)`` or ``(n_rows, n_inputs)`` float64 arrays, without the GIL.
+
+        ``threads``: at most this many threads for a 2-D batch (``None``: every core)."""
     def firing_strengths(self) -> npt.NDArray[np.float64]:
         """The firing strength of every rule in the last evaluation."""
     def aggregated_set(self, output: str, xs: npt.ArrayLike) -> npt.NDArray[np.float64]:
