@@ -4,7 +4,7 @@ pictures depend on what is drawn."""
 from __future__ import annotations
 
 import io
-import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -251,14 +251,39 @@ def test_animate_gif(tmp_path: Path, avoid_runs) -> None:
         assert getattr(im, "n_frames", 1) == 6
 
 
-def test_animate_errors(tmp_path: Path, avoid_runs) -> None:
+def test_animate_mp4_with_the_bundled_ffmpeg(tmp_path: Path, avoid_runs, monkeypatch) -> None:
+    import imageio_ffmpeg
+    import matplotlib as mpl
+
+    configured = mpl.rcParams["animation.ffmpeg_path"]
+    # No ffmpeg on PATH: the binary shipped with imageio-ffmpeg writes the file.
+    monkeypatch.setattr(plot.shutil, "which", lambda *a, **k: None)
+    files = []
+    for gain in (0.0, 3.5):
+        out = plot.animate(avoid_runs[gain], tmp_path / f"run_{gain}.mp4", fps=10,
+                           max_frames=8, trail=2.0, dpi=50)
+        assert out == tmp_path / f"run_{gain}.mp4" and out.is_file()
+        data = out.read_bytes()
+        assert data[4:8] == b"ftyp", f"{out} is not an MP4: {data[:12]!r}"
+        assert len(data) > 5000, f"{out}: only {len(data)} bytes"
+        frames, secs = imageio_ffmpeg.count_frames_and_secs(str(out))
+        assert frames == 8 and secs == pytest.approx(0.8, abs=0.05)
+        files.append(data)
+    assert files[0] != files[1]
+    assert mpl.rcParams["animation.ffmpeg_path"] == configured
+
+
+def test_animate_errors(tmp_path: Path, avoid_runs, monkeypatch) -> None:
     with pytest.raises(ValueError, match="use .gif or .mp4"):
         plot.animate(avoid_runs[0.0], tmp_path / "run.avi")
-    if shutil.which("ffmpeg") is None:
-        with pytest.raises(RuntimeError, match="needs ffmpeg"):
-            plot.animate(avoid_runs[0.0], tmp_path / "run.mp4")
     with pytest.raises(FileNotFoundError):
         plot.animate(avoid_runs[0.0], tmp_path / "no" / "run.gif")
+    # Neither an ffmpeg on PATH nor imageio-ffmpeg: the error names the fix.
+    monkeypatch.setattr(plot.shutil, "which", lambda *a, **k: None)
+    monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)  # import raises ImportError
+    with pytest.raises(RuntimeError, match=r"needs ffmpeg.*braitenberg\[plot\].*imageio-ffmpeg"):
+        plot.animate(avoid_runs[0.0], tmp_path / "run.mp4")
+    assert not (tmp_path / "run.mp4").exists()
 
 
 def test_draws_into_a_given_axes(avoid_runs) -> None:

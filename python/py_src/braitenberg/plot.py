@@ -32,7 +32,8 @@ Simulation runs (:class:`braitenberg.sim.Recording`, :class:`~braitenberg.sim.Sc
   sweeps, figures 2-17 and 5-8).
 - :func:`timeseries`, :func:`sensor_outputs` (figures 3-11, 3-18), :func:`emotions`
   (figure 5-11) and :func:`kinematics` (figure 5-15: wheel angles, speeds, torques, power).
-- :func:`animate`: a run as a GIF (Pillow) or MP4 (ffmpeg) with optional trail.
+- :func:`animate`: a run as a GIF (Pillow) or MP4 (ffmpeg: the system's, else the one
+  bundled with imageio-ffmpeg) with optional trail.
 """
 
 from __future__ import annotations
@@ -944,20 +945,29 @@ def animate(
 
     Frames are taken evenly from the run, at most ``max_frames`` of them. ``trail`` draws the
     path so far (``True``), the last ``trail`` seconds of it (a number), or nothing.
+
+    For ``.mp4`` the ffmpeg is matplotlib's ``animation.ffmpeg_path`` setting when that
+    names a program found on PATH (by default ``ffmpeg``), otherwise the binary shipped with
+    the imageio-ffmpeg package (part of ``pip install 'braitenberg[plot]'``); the global
+    matplotlib settings are left unchanged. With neither, a :class:`RuntimeError` says so.
     """
     mpl = _mpl()
     from matplotlib.animation import FFMpegWriter, FuncAnimation, PillowWriter
 
     out = Path(path)
     suffix = out.suffix.lower()
+    rc: dict[str, Any] = {}  # settings for the duration of save(), see below
     if suffix == ".gif":
         writer: Any = PillowWriter(fps=fps)
     elif suffix == ".mp4":
-        if shutil.which(mpl.rcParams["animation.ffmpeg_path"]) is None:
+        ffmpeg = _ffmpeg_exe(mpl)
+        if ffmpeg is None:
             raise RuntimeError(
-                f"writing {str(out)!r} needs ffmpeg, which is not on PATH; install ffmpeg or "
-                "write a .gif instead"
+                f"writing {str(out)!r} needs ffmpeg, which is neither on PATH nor bundled: "
+                "pip install 'braitenberg[plot]' (or pip install imageio-ffmpeg), install "
+                "ffmpeg, or write a .gif instead"
             )
+        rc["animation.ffmpeg_path"] = ffmpeg
         writer = FFMpegWriter(fps=fps)
     else:
         raise ValueError(f"animate: unknown animation format {suffix or '(no extension)'!r} for "
@@ -1001,5 +1011,24 @@ def animate(
         return [line, text, *dynamic]
 
     anim = FuncAnimation(fig, draw, frames=list(frames), blit=False, repeat=False)
-    anim.save(str(out), writer=writer, dpi=dpi)
+    # The writer reads rcParams["animation.ffmpeg_path"] when it starts ffmpeg, inside save().
+    with mpl.rc_context(rc):
+        anim.save(str(out), writer=writer, dpi=dpi)
     return out
+
+
+def _ffmpeg_exe(mpl: Any) -> str | None:
+    """The ffmpeg program for MP4 output: matplotlib's ``animation.ffmpeg_path`` when it
+    resolves on PATH, else imageio-ffmpeg's bundled binary, else None."""
+    configured = shutil.which(str(mpl.rcParams["animation.ffmpeg_path"]))
+    if configured is not None:
+        return configured
+    try:
+        import imageio_ffmpeg  # type: ignore[import-untyped,import-not-found]
+    except ImportError:
+        return None
+    try:
+        exe = imageio_ffmpeg.get_ffmpeg_exe()
+    except RuntimeError:  # installed, but no binary for this platform
+        return None
+    return str(exe) if exe else None
