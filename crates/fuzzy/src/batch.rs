@@ -13,6 +13,10 @@ use crate::{FuzzyError, FuzzySystem, NoRuleFired, Real, ScratchSpace};
 /// a thread (tens of microseconds) costs more than the rows it would take over.
 pub const MIN_ROWS_PER_THREAD: usize = 2048;
 
+/// The rows of one block of [`evaluate_rows_parallel`](FuzzySystem::evaluate_rows_parallel):
+/// the unit the threads claim.
+pub const BLOCK_ROWS: usize = 512;
+
 /// An evaluation of a batch that failed: the row (0-based) and why.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RowError {
@@ -72,11 +76,13 @@ impl<T: Real> FuzzySystem<'_, T> {
     }
 
     /// [`evaluate_rows`](Self::evaluate_rows) on up to `threads` threads (`0`: as many as the
-    /// machine has cores, [`std::thread::available_parallelism`]): the rows are cut
-    /// into consecutive blocks of at least [`MIN_ROWS_PER_THREAD`], the last block runs on the
-    /// calling thread with `scratch`, the others on scoped threads with their own scratch.
-    /// Results are bit-identical to the sequential loop. A system that
-    /// [`holds_state`](Self::holds_state), `threads <= 1` or a short batch runs sequentially.
+    /// machine has cores, [`std::thread::available_parallelism`]), at least
+    /// [`MIN_ROWS_PER_THREAD`] rows per thread. The rows are cut into blocks of [`BLOCK_ROWS`]
+    /// that the calling thread and scoped threads (each with its own scratch)
+    /// claim in turn, so a thread that starts late or runs on a busy core takes fewer blocks.
+    /// Results are bit-identical to the sequential loop, and afterwards `scratch` describes
+    /// the last row (evaluated once more on it). A system that
+    /// [`holds_state`](Self::holds_state), `threads == 1` or a short batch runs sequentially.
     ///
     /// # Errors
     /// As [`evaluate_rows`](Self::evaluate_rows): the error of the first failing row (the
@@ -92,6 +98,9 @@ impl<T: Real> FuzzySystem<'_, T> {
     where
         T: Send + Sync,
     {
+        use core::sync::atomic::{AtomicUsize, Ordering};
+        use std::sync::Mutex;
+
         let rows = self.batch_rows(inputs, outputs)?;
         if threads == 1 || rows < 2 * MIN_ROWS_PER_THREAD || self.holds_state() {
             // Before asking for the core count: on Linux that reads cgroup files (~10 us).
@@ -107,50 +116,71 @@ impl<T: Real> FuzzySystem<'_, T> {
             return self.evaluate_rows(inputs, scratch, outputs);
         }
         let (ni, no) = (self.inputs().len(), self.outputs().len());
-        let per = rows.div_ceil(threads);
-        let mut in_blocks = inputs.chunks(per * ni);
-        let mut out_blocks = outputs.chunks_mut(per * no);
-        let (Some(last_in), Some(last_out)) = (in_blocks.next_back(), out_blocks.next_back())
-        else {
-            return Ok(()); // no rows
-        };
-        let last_first_row = (threads - 1) * per;
-        std::thread::scope(|s| {
-            let handles: alloc::vec::Vec<_> = in_blocks
-                .zip(out_blocks)
-                .enumerate()
-                .map(|(b, (x, y))| {
-                    s.spawn(move || {
-                        let mut own = crate::Scratch::new(self);
-                        self.evaluate_rows(x, &mut own, y).map_err(|e| RowError {
-                            row: e.row + b * per,
-                            error: e.error,
-                        })
-                    })
-                })
-                .collect();
-            let last = self
-                .evaluate_rows(last_in, scratch, last_out)
-                .map_err(|e| RowError {
-                    row: e.row + last_first_row,
-                    error: e.error,
-                });
-            let mut first_error = None;
-            for h in handles {
-                // A block's evaluation returns errors, it does not panic; a panic here is a bug
-                // and is passed on as one.
-                let result = h
-                    .join()
-                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-                if let (Err(e), None) = (result, &first_error) {
-                    first_error = Some(e);
+        // One uncontended lock per block hands its output rows to whichever thread claims it.
+        let blocks: alloc::vec::Vec<(&[T], Mutex<&mut [T]>)> = inputs
+            .chunks(BLOCK_ROWS * ni)
+            .zip(outputs.chunks_mut(BLOCK_ROWS * no))
+            .map(|(x, y)| (x, Mutex::new(y)))
+            .collect();
+        let next = AtomicUsize::new(0);
+        // The smallest failing row so far (usize::MAX: none): blocks after it are skipped.
+        let failed_at = AtomicUsize::new(usize::MAX);
+        let run = |scratch: &mut crate::Scratch<T>| -> Option<RowError> {
+            let mut first: Option<RowError> = None;
+            loop {
+                let b = next.fetch_add(1, Ordering::Relaxed);
+                let Some((x, y)) = blocks.get(b) else {
+                    break;
+                };
+                let row0 = b * BLOCK_ROWS;
+                if row0 > failed_at.load(Ordering::Relaxed) {
+                    break; // blocks are claimed in order: every later one is past the error
+                }
+                let mut y = y.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                if let Err(e) = self.evaluate_rows(x, scratch, &mut y) {
+                    let e = RowError {
+                        row: e.row + row0,
+                        error: e.error,
+                    };
+                    failed_at.fetch_min(e.row, Ordering::Relaxed);
+                    if first.is_none_or(|f| e.row < f.row) {
+                        first = Some(e);
+                    }
                 }
             }
-            match first_error {
-                Some(e) => Err(e),
-                None => last,
-            }
-        })
+            first
+        };
+        let errors = std::thread::scope(|s| {
+            let handles: alloc::vec::Vec<_> = (1..threads)
+                .map(|_| s.spawn(|| run(&mut crate::Scratch::new(self))))
+                .collect();
+            let mut errors = alloc::vec![run(&mut crate::Scratch::new(self))];
+            // A block's evaluation returns errors, it does not panic; a panic here is a bug
+            // and is passed on as one.
+            errors.extend(
+                handles
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))),
+            );
+            errors
+        });
+        drop(blocks); // gives `outputs` back
+        if let Some(e) = errors.into_iter().flatten().min_by_key(|e| e.row) {
+            return Err(e);
+        }
+        if let Some(last) = inputs.get(inputs.len() - ni..) {
+            // The last row once more, on the caller's scratch (the same bits), so that
+            // `scratch` describes it (firing strengths, aggregated sets) as after
+            // `evaluate_rows`.
+            let n_out = outputs.len();
+            let out = &mut outputs[n_out - no..];
+            self.evaluate(last, scratch, out)
+                .map_err(|error| RowError {
+                    row: rows - 1,
+                    error,
+                })?;
+        }
+        Ok(())
     }
 
     /// The number of rows, or the shape error.

@@ -74,7 +74,7 @@ mod system;
 pub mod thesis;
 mod variable;
 
-pub use batch::{MIN_ROWS_PER_THREAD, RowError};
+pub use batch::{BLOCK_ROWS, MIN_ROWS_PER_THREAD, RowError};
 #[cfg(feature = "alloc")]
 pub use builder::{OutputBuilder, SystemBuilder, VariableBuilder};
 pub use defuzz::{Defuzzifier, Implied};
