@@ -8,6 +8,9 @@
 //! seed = 1
 //! stop_on_collision = true
 //! after_goal = "stop"               # "next" (default), "same", "stop"
+//! steering = "body_twist"           # default by drive: "body_twist" (four_wheel_steer),
+//!                                   # { turn_toward = { turn_rate_per_s = 2.0 } } (differential),
+//!                                   # "front_wheels_toward" (car_like); see control::Steering
 //!
 //! [world]
 //! arena = { width_m = 20.0, height_m = 20.0 }   # four walls, lower-left corner at the origin
@@ -171,13 +174,14 @@ pub enum DriveSpec {
     #[default]
     FourWheelSteer,
     /// A differential drive (default configuration if none given); needs twists without
-    /// sideways speed.
+    /// sideways speed (steering [`Steering::TurnToward`] by default).
     Differential {
         /// Geometry and masses.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         config: Option<DifferentialDriveConfig>,
     },
-    /// A car-like drive (default configuration if none given).
+    /// A car-like drive (default configuration if none given); cannot move sideways or turn
+    /// in place (steering [`Steering::FrontWheelsToward`] by default).
     CarLike {
         /// Geometry and masses.
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -205,6 +209,74 @@ impl DriveSpec {
                 Box::new(CarLike::new(config.unwrap_or_default(), posture).map_err(err)?)
             }
         })
+    }
+}
+
+impl DriveSpec {
+    /// The drive's name in a scenario (`kind`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            DriveSpec::FourWheelSteer => "four_wheel_steer",
+            DriveSpec::Differential { .. } => "differential",
+            DriveSpec::CarLike { .. } => "car_like",
+        }
+    }
+
+    /// The steering strategy a scenario uses with this drive when it gives none:
+    /// [`Steering::BodyTwist`] for the thesis robot (as the thesis),
+    /// [`Steering::TURN_TOWARD`] for a differential drive,
+    /// [`Steering::FrontWheelsToward`] for a car-like drive.
+    pub fn default_steering(&self) -> Steering {
+        match self {
+            DriveSpec::FourWheelSteer => Steering::BodyTwist,
+            DriveSpec::Differential { .. } => Steering::TURN_TOWARD,
+            DriveSpec::CarLike { .. } => Steering::FrontWheelsToward,
+        }
+    }
+
+    /// The strategy to use: `requested`, or [`DriveSpec::default_steering`] if `None`.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] (`steering`) when the drive cannot follow the strategy's
+    /// commands (sideways twists on a differential or car-like drive; wheel-pair commands on
+    /// a differential drive; `turn_toward`, which turns in place, on a car-like drive), and
+    /// those of [`Steering::validate`].
+    pub fn steering(&self, requested: Option<Steering>) -> Result<Steering, SimError> {
+        let Some(s) = requested else {
+            return Ok(self.default_steering());
+        };
+        s.validate()?;
+        let refused = match (self, s) {
+            (DriveSpec::FourWheelSteer, _) => None,
+            (_, Steering::BodyTwist | Steering::ThesisSteerPair) => {
+                Some("its commands move sideways, which this drive cannot")
+            }
+            (DriveSpec::Differential { .. }, Steering::FrontWheelsToward) => {
+                Some("it steers front wheels, which this drive has not")
+            }
+            (DriveSpec::CarLike { .. }, Steering::TurnToward { .. }) => {
+                Some("it turns in place, which this drive cannot")
+            }
+            _ => None,
+        };
+        match refused {
+            None => Ok(s),
+            Some(why) => {
+                let use_instead = match self.default_steering() {
+                    Steering::FrontWheelsToward => "steering = \"front_wheels_toward\"",
+                    _ => "steering = { turn_toward = { turn_rate_per_s = 2.0 } }",
+                };
+                Err(SimError::field(
+                    "steering",
+                    format!(
+                        "{:?} cannot drive robot.drive.kind = {:?}: {why}; use {use_instead} \
+                         (the default for this drive when `steering` is left out)",
+                        s.name(),
+                        self.kind()
+                    ),
+                ))
+            }
+        }
     }
 }
 
@@ -469,9 +541,13 @@ pub struct Scenario {
     /// Reach radius of a tracked target \[m\] (> 0; default 0.5).
     #[serde(default = "default_target_reach")]
     pub target_reach_radius_m: f64,
-    /// How the coordinated command becomes a drive command.
-    #[serde(default)]
-    pub steering: Steering,
+    /// How the coordinated command becomes a drive command; `None` (not given): the drive's
+    /// [`DriveSpec::default_steering`] (`body_twist` for the thesis robot, `turn_toward` for a
+    /// differential drive, `front_wheels_toward` for a car-like one). A strategy with
+    /// sideways twists (`body_twist`, `thesis_steer_pair`) on a drive that cannot move
+    /// sideways is refused at build time, naming `steering`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steering: Option<Steering>,
     /// The world.
     pub world: WorldSection,
     /// The robot.
@@ -649,7 +725,8 @@ impl Scenario {
     /// [`SimError::InvalidField`] naming the field: `dt_s`/`duration_s` not > 0, a
     /// non-finite number, a world, sensor or footprint value out of range, a behaviour whose
     /// parameters are bad or whose sonars the rings do not provide, a repeated behaviour
-    /// name, a gain naming no behaviour, both `gains` and `motivation`;
+    /// name, a gain naming no behaviour, both `gains` and `motivation`, a `steering` the drive
+    /// cannot follow or with a bad turn rate;
     /// [`SimError::StartInCollision`] when the robot starts inside an object.
     pub fn build(&self) -> Result<Simulation, SimError> {
         let config = self.sim_config();
@@ -660,6 +737,7 @@ impl Scenario {
             Footprint::new(self.robot.footprint.clone()).map_err(|e| prefixed("robot", e))?;
         world.check_start(&footprint, &start)?;
         let drive = self.robot.drive.build(start)?;
+        let steering = self.robot.drive.steering(self.steering)?;
         let obstacle_sonars = SonarRing::new(self.sensors.obstacle.to_spec("sensors.obstacle")?)
             .map_err(|e| prefixed("sensors.obstacle", e))?;
         let wall_sonars = SonarRing::new(self.sensors.wall.to_spec("sensors.wall")?)
@@ -691,7 +769,6 @@ impl Scenario {
             .coordinator
             .build(&names)
             .map_err(|e| prefixed("coordinator", e))?;
-        let steering = self.steering;
         let control = if let Some(m) = &self.motivation {
             if !self.gains.is_empty() {
                 return Err(SimError::field(
