@@ -688,27 +688,31 @@ def test_record_false_keeps_no_rows():
     assert s.state()["behaviors"]["move_to_goal"] == {"raw": None, "gained": None}
 
 
-def test_simulation_errors_are_mapped():
-    # A differential drive cannot follow a twist with sideways speed, which the body-twist
-    # steering makes of any steer angle: the run stops with SimulationError (not a
-    # ValueError), naming the drive's refusal.
+def test_a_steering_the_drive_cannot_follow_is_refused_before_the_run():
+    # A differential drive cannot follow the sideways twists of the body-twist steering. That
+    # used to stop the run at its first tick with a SimulationError; the scenario is now
+    # refused when it is built, naming `steering` and the strategy to use, and without
+    # `steering` a differential drive gets `turn_toward` and runs.
     d = small().to_dict()
     d["robot"]["drive"] = {"kind": "differential"}
-    d["steering"] = "body_twist"
     d["world"]["goals"] = [{"at_m": [8.0, 8.0], "reach_radius_m": 0.5}]
     d["world"]["obstacles"] = []
     d["behaviors"] = [{"type": "move_to_goal"}]
-    scn = sim.Scenario.from_dict(d)
-    with pytest.raises(SimulationError) as e:
-        sim.run(scn)
-    assert e.value.kind == "drive" and e.value.robot_kind == "non_holonomic"
-    assert str(e.value).startswith("drive: ")
-    assert not isinstance(e.value, ValueError)
-    s = sim.Simulation(scn)
-    with pytest.raises(SimulationError):
-        s.step(10)
-    with pytest.raises(SimulationError):
-        sim.run_batch([small(), scn])
+    d["duration_s"] = 30.0
+    rec = sim.run(sim.Scenario.from_dict(d))
+    assert rec.summary["goals_reached"] == 1 and rec.summary["collisions"] == 0
+    np.testing.assert_array_equal(rec["vy_mps"], 0.0)
+    d["steering"] = "body_twist"
+    for attempt in (
+        lambda: sim.run(sim.Scenario.from_dict(d)),
+        lambda: sim.Simulation(sim.Scenario.from_dict(d)),
+        lambda: sim.run_batch([small(), sim.Scenario.from_dict(d)]),
+    ):
+        with pytest.raises(ScenarioError) as e:
+            attempt()
+        assert e.value.field == "steering", e.value
+        assert "turn_toward" in str(e.value) and "differential" in str(e.value)
+        assert not isinstance(e.value, SimulationError)
 
 
 def test_exceptions_exported():
