@@ -129,6 +129,36 @@ fn thesis_systems(c: &mut Criterion) {
     );
 }
 
+/// Obstacle avoidance on inputs that change every call, as a robot's sonars do: 1024 rows
+/// drawn uniformly from [0, 10] m, taken in turn (the branch predictor cannot learn them, as
+/// it learns the fixed input of `obstacle_avoidance_f64`).
+fn changing_inputs(c: &mut Criterion) {
+    let system = thesis::obstacle_avoidance::<f64>().unwrap();
+    let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;
+    let rows: Vec<[f64; 6]> = (0..1024)
+        .map(|_| {
+            core::array::from_fn(|_| {
+                lcg = lcg
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                10.0 * ((lcg >> 11) as f64 / (1u64 << 53) as f64)
+            })
+        })
+        .collect();
+    let mut scratch = Scratch::new(&system);
+    let mut out = [0.0];
+    let mut i = 0usize;
+    c.bench_function("obstacle_avoidance_f64_changing_inputs", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            system
+                .evaluate(black_box(&rows[i]), &mut scratch, &mut out)
+                .unwrap();
+            black_box(out[0])
+        });
+    });
+}
+
 fn dense(c: &mut Criterion) {
     let system = dense_2401();
     bench_system(c, "dense_2401_rules_f64", &system, &[0.1, -0.45, 0.3, 0.8]);
@@ -159,5 +189,5 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, thesis_systems, dense, batch);
+criterion_group!(benches, thesis_systems, changing_inputs, dense, batch);
 criterion_main!(benches);

@@ -2,7 +2,8 @@
 //!
 //! `SYSTEM` is one of the benchmark's cases (`benches/fuzzy_engine.rs`, same inputs): `avoid`
 //! (the default; obstacle avoidance with its third sonar swept over [1, 2) m), `avoid_bench`
-//! (the bench's fixed input), `avoid32` (that in f32 on a `FixedScratch`), `far` (all sonars
+//! (the bench's fixed input), `avoid_uniform` (every sonar drawn uniformly from [0, 10] m, as
+//! the Python bench script does), `avoid32` (that in f32 on a `FixedScratch`), `far` (all sonars
 //! clear), `goal`, `clear`, `wall`, `two`, `dense`
 //! (4 inputs, 7 terms, 2401 rules; third input swept). Instructions per evaluation: run with
 //! `N` and with `0` under callgrind and divide the difference by `N`.
@@ -77,12 +78,21 @@ fn main() {
         "clear" => thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
         "wall" => thesis::wall_following::<f64>().unwrap(),
         "two" => thesis::two_sensor_example::<f64>().unwrap(),
-        "avoid" | "avoid_bench" | "far" => thesis::obstacle_avoidance::<f64>().unwrap(),
+        "avoid" | "avoid_bench" | "far" | "avoid_uniform" => {
+            thesis::obstacle_avoidance::<f64>().unwrap()
+        }
         other => panic!("unknown system {other:?}"),
     };
     let mut scratch = Scratch::new(&system);
     let mut out = vec![0.0; system.outputs().len()];
     let mut acc = 0.0;
+    let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut uniform = move |hi: f64| {
+        lcg = lcg
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        hi * ((lcg >> 11) as f64 / (1u64 << 53) as f64)
+    };
     for i in 0..n {
         let x = 1.0 + (i % 100) as f64 * 0.01;
         let swept: [f64; 6];
@@ -100,6 +110,10 @@ fn main() {
                 &swept
             }
             "avoid_bench" => &[6.0, 2.0, 1.6, 4.5, 9.0, 10.0],
+            "avoid_uniform" => {
+                swept = core::array::from_fn(|_| uniform(10.0));
+                &swept
+            }
             "goal" => &[3.0, 0.2],
             "clear" => &[3.0, 0.7],
             "wall" => &[2.4, 1.3, 2.6],
