@@ -161,25 +161,51 @@ pub(crate) fn try_exact<T: Real>(
     let events = &events[..n];
     let owner = &owner[..n];
     let (lo, hi) = (agg.output.universe.min, agg.output.universe.max);
+    let swept = Swept {
+        verts,
+        sets,
+        events,
+        owner,
+        lo,
+        hi,
+    };
+    Some(centroid_or_bisector(&swept, method, lo, hi))
+}
+
+/// A set given as straight pieces `(x0, y0) - (x1, y1)`, left to right.
+trait Pieces<T> {
+    /// Visits the pieces until `visit` returns `false`.
+    fn each<V: FnMut(T, T, T, T) -> bool>(&self, visit: &mut V);
+}
+
+/// The centroid (or, for any other method, the bisector) of `set` over `[lo, hi]`; `None` for
+/// an empty set. The bisector walks the pieces a second time, to the one holding half of the
+/// area.
+#[inline]
+fn centroid_or_bisector<T: Real, P: Pieces<T>>(
+    set: &P,
+    method: Defuzzifier,
+    lo: T,
+    hi: T,
+) -> Option<T> {
     let mut area = T::ZERO;
     let mut moment = T::ZERO;
-    sweep(verts, sets, events, owner, lo, hi, |x0, y0, x1, y1| {
+    set.each(&mut |x0, y0, x1, y1| {
         area += line_area(x0, y0, x1, y1);
         moment += line_moment_x6(x0, y0, x1, y1);
         true
     });
     if area <= T::ZERO {
-        return Some(None);
+        return None;
     }
     if method == Defuzzifier::Centroid {
         let c = moment / (T::from_f64(6.0) * area);
-        return Some(Some(c.clamp_to(lo, hi)));
+        return Some(c.clamp_to(lo, hi));
     }
-    // Bisector: walk again to the piece holding half of the area.
     let half = area * T::HALF;
     let mut cum = T::ZERO;
     let mut at = hi;
-    sweep(verts, sets, events, owner, lo, hi, |x0, y0, x1, y1| {
+    set.each(&mut |x0, y0, x1, y1| {
         let pa = line_area(x0, y0, x1, y1);
         if pa > T::ZERO && cum + pa >= half {
             at = split_line_at_area(x0, y0, x1, y1, half - cum);
@@ -188,7 +214,48 @@ pub(crate) fn try_exact<T: Real>(
         cum += pa;
         true
     });
-    Some(Some(at))
+    Some(at)
+}
+
+/// The event sweep's set: sorted vertex events over `[lo, hi]` (see [`sweep`]).
+struct Swept<'s, T> {
+    verts: &'s [(T, T)],
+    sets: &'s [Set<T>],
+    events: &'s [u8],
+    owner: &'s [u8],
+    lo: T,
+    hi: T,
+}
+
+impl<T: Real> Pieces<T> for Swept<'_, T> {
+    #[inline]
+    fn each<V: FnMut(T, T, T, T) -> bool>(&self, visit: &mut V) {
+        sweep(
+            self.verts,
+            self.sets,
+            self.events,
+            self.owner,
+            self.lo,
+            self.hi,
+            visit,
+        );
+    }
+}
+
+/// The precomputed cuts' set of one output (see [`Tables::walk`]).
+struct Cuts<'s, T> {
+    tables: &'s Tables<T>,
+    range: core::ops::Range<usize>,
+    slots: &'s [Implied<T>],
+    product: bool,
+}
+
+impl<T: Real> Pieces<T> for Cuts<'_, T> {
+    #[inline]
+    fn each<V: FnMut(T, T, T, T) -> bool>(&self, visit: &mut V) {
+        self.tables
+            .walk(self.range.clone(), self.slots, self.product, visit);
+    }
 }
 
 /// The straight piece a set is on between two events: `y = y0 + k (x - x0)`.
@@ -789,34 +856,13 @@ impl<T: Real> Tables<T> {
         if start == end {
             return None;
         }
-        let range = start as usize..end as usize;
-        let mut area = T::ZERO;
-        let mut moment = T::ZERO;
-        self.walk(range.clone(), slots, product, &mut |x0, y0, x1, y1| {
-            area += line_area(x0, y0, x1, y1);
-            moment += line_moment_x6(x0, y0, x1, y1);
-            true
-        });
-        if area <= T::ZERO {
-            return Some(None);
-        }
-        if method == Defuzzifier::Centroid {
-            let c = moment / (T::from_f64(6.0) * area);
-            return Some(Some(c.clamp_to(lo, hi)));
-        }
-        let half = area * T::HALF;
-        let mut cum = T::ZERO;
-        let mut at = hi;
-        self.walk(range, slots, product, &mut |x0, y0, x1, y1| {
-            let pa = line_area(x0, y0, x1, y1);
-            if pa > T::ZERO && cum + pa >= half {
-                at = split_line_at_area(x0, y0, x1, y1, half - cum);
-                return false;
-            }
-            cum += pa;
-            true
-        });
-        Some(Some(at))
+        let cuts = Cuts {
+            tables: self,
+            range: start as usize..end as usize,
+            slots,
+            product,
+        };
+        Some(centroid_or_bisector(&cuts, method, lo, hi))
     }
 
     /// Visits the straight pieces of the aggregated set over the cuts `range`, left to right,
