@@ -429,8 +429,11 @@ def test_page_start_moves_the_robot_and_grows_the_trail(browser, viewer):
     )
     moved = page_frame(browser)["posture"]
     assert math.hypot(moved[0] - start[0], moved[1] - start[1]) > 0.2
+    # The page never shows a tick the core has not run: read the page first, then the core
+    # (which keeps running, so the other order races).
+    page_ticks = js(browser, "window.viewerState.frame.ticks")
     core = viewer.inspect(lambda s: (s.ticks, s.posture))
-    assert core[0] >= js(browser, "window.viewerState.frame.ticks")
+    assert core[0] >= page_ticks
     assert math.hypot(core[1][0] - start[0], core[1][1] - start[1]) > 0.2
     assert js(browser, "window.viewerState.frame.run") == "running"
     # the speed selector reaches the server (which paces the core by it)
