@@ -210,9 +210,7 @@ impl DriveSpec {
             }
         })
     }
-}
 
-impl DriveSpec {
     /// The drive's name in a scenario (`kind`).
     pub fn kind(&self) -> &'static str {
         match self {
@@ -248,7 +246,7 @@ impl DriveSpec {
         s.validate()?;
         let refused = match (self, s) {
             (DriveSpec::FourWheelSteer, _) => None,
-            (_, Steering::BodyTwist | Steering::ThesisSteerPair) => {
+            (_, s) if s.needs_sideways_motion() => {
                 Some("its commands move sideways, which this drive cannot")
             }
             (DriveSpec::Differential { .. }, Steering::FrontWheelsToward) => {
@@ -263,8 +261,10 @@ impl DriveSpec {
             None => Ok(s),
             Some(why) => {
                 let use_instead = match self.default_steering() {
-                    Steering::FrontWheelsToward => "steering = \"front_wheels_toward\"",
-                    _ => "steering = { turn_toward = { turn_rate_per_s = 2.0 } }",
+                    Steering::TurnToward { turn_rate_per_s } => format!(
+                        "steering = {{ turn_toward = {{ turn_rate_per_s = {turn_rate_per_s:?} }} }}"
+                    ),
+                    other => format!("steering = {:?}", other.name()),
                 };
                 Err(SimError::field(
                     "steering",
