@@ -21,7 +21,7 @@ use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList, PyMapping, PyString, PyTuple};
-use pythonize::{Depythonizer, pythonize};
+use pythonize::{depythonize, pythonize};
 
 use crate::errors::{Raise, sim_argument_err, sim_err};
 
@@ -355,16 +355,10 @@ impl PyScenario {
     #[staticmethod]
     fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
         refuse_non_finite(py, d, "")?;
-        let mut de = Depythonizer::from_object(d);
-        let inner: Scenario = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-            let path = e.path().to_string();
-            let field = (path != ".").then_some(path);
-            let message = match &field {
-                Some(f) => format!("{f}: {}", e.inner()),
-                None => e.inner().to_string(),
-            };
-            Raise::scenario_parse(field.as_deref(), message).into_pyerr(py)
+        let doc: serde_json::Value = depythonize(d).map_err(|e| {
+            Raise::scenario_parse(None, format!("the scenario dict: {e}")).into_pyerr(py)
         })?;
+        let inner = Scenario::from_value(&doc).map_err(|e| sim_err(py, &e))?;
         Ok(Self { inner })
     }
 

@@ -747,3 +747,27 @@ def test_errors_pickle_with_their_attributes():
     back = pickle.loads(pickle.dumps(e.value))
     assert type(back) is ScenarioError
     assert (back.kind, back.field, str(back)) == (e.value.kind, e.value.field, str(e.value))
+
+
+def test_the_thesis_chassis_can_be_changed_in_the_scenario():
+    # Section 5.1.2: the robot parameters are inputs. A steer-rate limit on every wheel
+    # bounds each recorded wheel-angle step; a misspelt chassis key is a ScenarioError that
+    # names it.
+    from braitenberg import robot
+
+    chassis = robot.Chassis.thesis().to_dict()
+    for w in chassis["wheels"]:
+        w["steer"] = {"max_rate_radps": 2.0}
+    d = small().to_dict()
+    d["robot"]["drive"] = {"kind": "four_wheel_steer", "chassis": chassis}
+    rec = sim.run(sim.Scenario.from_dict(d))
+    dt = d["dt_s"]
+    for i in range(1, 5):
+        step = np.abs(np.diff(rec[f"steer_angle_{i}_rad"]))
+        assert step.max() <= 2.0 * dt + 1e-12, (i, step.max())
+    free = sim.run(small())
+    assert np.abs(np.diff(free["steer_angle_1_rad"])).max() > 4.0 * dt
+    chassis["wheels"][0]["radius"] = 0.3
+    with pytest.raises(ScenarioError) as e:
+        sim.Scenario.from_dict(d)
+    assert e.value.field == "robot.drive.chassis.wheels[0].radius", e.value

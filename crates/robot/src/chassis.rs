@@ -30,7 +30,10 @@ pub struct ChassisConfig {
     pub frame_mass_kg: f64,
     /// Yaw inertia `I_f` of the frame about the body origin \[kg m^2\]; `None` means
     /// `m_f l^2 / 2` with `l` the mean mount distance (the thesis gives no value).
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub frame_yaw_inertia_kgm2: Option<f64>,
 }
 

@@ -61,6 +61,7 @@ pub struct SteerLimits {
     /// Largest steer angle \[rad\]. Default `pi`.
     pub max_rad: f64,
     /// Largest steer rate \[rad/s\]; `None` (default) is unlimited, as in the thesis.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub max_rate_radps: Option<f64>,
 }
 
@@ -110,18 +111,27 @@ pub struct WheelConfig {
     /// Mass `m_w` of the wheel assembly \[kg\].
     pub mass_kg: f64,
     /// Spin inertia `I_w` about the axle \[kg m^2\]; `None` means the disc value `m r^2 / 2`.
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub spin_inertia_kgm2: Option<f64>,
     /// Steering joint limits.
     #[cfg_attr(feature = "serde", serde(default))]
     pub steer: SteerLimits,
     /// Largest spin rate magnitude \[rad/s\]; `None` is unlimited. Inverse kinematics
     /// desaturates (scales all wheels alike, keeping the ICR) to respect it.
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub max_speed_radps: Option<f64>,
     /// Largest drive torque magnitude \[N m\]; `None` is unlimited. Torques beyond it are
     /// saturated (and flagged in the tick record).
-    #[cfg_attr(feature = "serde", serde(default))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
     pub max_torque_nm: Option<f64>,
     /// Whether the wheel is driven (receives a torque). Default `true`.
     #[cfg_attr(feature = "serde", serde(default = "default_true"))]

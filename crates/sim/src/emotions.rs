@@ -35,7 +35,7 @@ use crate::motivation::{FixedGains, Motivation, MotivationInput};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EmotionRule {
     /// The level stays at its initial value.
-    Constant,
+    Constant {},
     /// Level 1 while `from_s <= s < until_s`, else 0, where `s` is the time since the start or
     /// the last counted goal \[s\] (section 5.4.3's timers).
     Window {
@@ -103,7 +103,7 @@ impl Emotion {
         }
         in_range(&format!("{field}.initial"), self.initial, 0.0, 1.0)?;
         match self.rule {
-            EmotionRule::Constant => {}
+            EmotionRule::Constant {} => {}
             EmotionRule::Window { from_s, until_s } => {
                 non_negative(&format!("{field}.rule.from_s"), from_s)?;
                 if let Some(u) = until_s {
@@ -444,7 +444,7 @@ impl Motivation for EmotionGainer {
         let dt = input.dt_s.max(0.0);
         for (level, emo) in self.levels.iter_mut().zip(&self.emotions) {
             match emo.rule {
-                EmotionRule::Constant => {}
+                EmotionRule::Constant {} => {}
                 EmotionRule::Window { from_s, until_s } => {
                     let inside = since >= from_s && until_s.is_none_or(|u| since < u);
                     *level = if inside { 1.0 } else { 0.0 };
@@ -570,8 +570,8 @@ impl FuzzyEmotions {
     /// As [`new`](Self::new).
     pub fn thesis<S: AsRef<str>>(behavior_names: &[S]) -> Result<Self, SimError> {
         let table = EmotionGainer::thesis_table(
-            Emotion::new("hunger", 0.0, EmotionRule::Constant),
-            Emotion::new("wander", 0.0, EmotionRule::Constant),
+            Emotion::new("hunger", 0.0, EmotionRule::Constant {}),
+            Emotion::new("wander", 0.0, EmotionRule::Constant {}),
         );
         let gains: BTreeMap<String, BTreeMap<String, f64>> =
             table.into_iter().map(|e| (e.name, e.gains)).collect();
@@ -956,8 +956,8 @@ impl MotivationSpec {
                     )?)
                 } else {
                     let table = EmotionGainer::thesis_table(
-                        Emotion::new("hunger", 0.0, EmotionRule::Constant),
-                        Emotion::new("wander", 0.0, EmotionRule::Constant),
+                        Emotion::new("hunger", 0.0, EmotionRule::Constant {}),
+                        Emotion::new("wander", 0.0, EmotionRule::Constant {}),
                     );
                     let g: BTreeMap<String, BTreeMap<String, f64>> =
                         table.into_iter().map(|e| (e.name, e.gains)).collect();

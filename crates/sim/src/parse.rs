@@ -328,14 +328,46 @@ pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Res
             message: format!("{}{at}", failure.message),
         });
     }
-    let mut path = failure.path;
-    let mut message = failure.message;
+    refine::<T>(
+        failure.path,
+        failure.message,
+        as_json(format, text).as_ref(),
+        Some(format),
+        &at,
+    )
+}
+
+/// Deserialises a document already held as a JSON value (a Python dict, say), with the same
+/// field paths as [`parse`] and no line or column.
+pub(crate) fn parse_value<T: DeserializeOwned>(doc: &Value) -> Result<T, SimError> {
+    match serde_path_to_error::deserialize::<_, T>(doc) {
+        Ok(v) => Ok(v),
+        Err(e) => refine::<T>(
+            segments(e.path()),
+            e.into_inner().to_string(),
+            Some(doc),
+            None,
+            "",
+        ),
+    }
+}
+
+/// The error for a failed deserialisation: the tracked `path` refined by probing `doc` (see
+/// the module docs), the field's name appended for unknown and missing fields, and `at`
+/// (the line and column, if any) appended to the message.
+fn refine<T: DeserializeOwned>(
+    mut path: Vec<Segment>,
+    mut message: String,
+    doc: Option<&Value>,
+    format: Option<WorldFormat>,
+    at: &str,
+) -> Result<T, SimError> {
     // Inside a tagged or untagged enum the tracked path stops at the enum: probe deeper.
-    if let Some(doc) = as_json(format, text) {
-        if let Some(baseline) = json_error::<T>(&doc) {
+    if let Some(doc) = doc {
+        if let Some(baseline) = json_error::<T>(doc) {
             // A missing field has no entry to blame: its name is appended below.
             if baseline.0 == path && quoted_after(&message, "missing field ").is_none() {
-                while let Some(child) = blame_child::<T>(&doc, &path, &baseline) {
+                while let Some(child) = blame_child::<T>(doc, &path, &baseline) {
                     path.push(child);
                     if path.len() > 64 {
                         break;
@@ -346,7 +378,7 @@ pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Res
     }
     // YAML prefixes the path it saw itself (`behaviors[0]: ...`) unless at the root; the full
     // path leads anyway.
-    let yaml_prefixed = format == WorldFormat::Yaml && !path.is_empty();
+    let yaml_prefixed = format == Some(WorldFormat::Yaml) && !path.is_empty();
     if let Some((head, rest)) = message.split_once(": ").filter(|_| yaml_prefixed) {
         let path_like = !head.is_empty()
             && head
@@ -365,11 +397,11 @@ pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Res
     }
     if path.is_empty() {
         return Err(SimError::Parse {
-            format,
+            format: format.unwrap_or(WorldFormat::Json),
             message: format!("{message}{at}"),
         });
     }
-    message.push_str(&at);
+    message.push_str(at);
     Err(SimError::InvalidField {
         field: render(&path),
         reason: message,

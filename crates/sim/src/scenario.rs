@@ -19,7 +19,8 @@
 //!
 //! [robot]
 //! start = { x_m = 3.0, y_m = 10.0, heading_deg = 0.0 }
-//! drive = { kind = "four_wheel_steer" }        # or "differential", "car_like"
+//! drive = { kind = "four_wheel_steer" }        # or "differential", "car_like"; the thesis
+//!                                               # robot takes `chassis = { wheels = [...] }`
 //! footprint = { kind = "circle", radius_m = 0.35 }
 //!
 //! [sensors]
@@ -50,8 +51,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use braitenberg_robot::{
-    CarLike, CarLikeConfig, DifferentialDrive, DifferentialDriveConfig, Drive, FourWheelSteer,
-    Posture,
+    CarLike, CarLikeConfig, ChassisConfig, ChassisGeometry, DifferentialDrive,
+    DifferentialDriveConfig, Drive, FourWheelSteer, Posture,
 };
 use serde::{Deserialize, Serialize};
 
@@ -167,12 +168,18 @@ impl StartPosture {
 }
 
 /// The drive type.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriveSpec {
-    /// The thesis's 4-wheel-steered robot (table 5-1).
-    #[default]
-    FourWheelSteer,
+    /// The thesis's 4-wheel-steered robot: table 5-1's chassis unless `chassis` gives another
+    /// (section 5.1.2: "any 4x4x4 mobile robot can be simulated" by changing the parameters),
+    /// with its wheel mounts, radii, masses and limits (steer range and rate, spin rate,
+    /// torque).
+    FourWheelSteer {
+        /// The chassis; absent: [`ChassisConfig::thesis`].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        chassis: Option<Box<ChassisConfig>>,
+    },
     /// A differential drive (default configuration if none given); needs twists without
     /// sideways speed (steering [`Steering::TurnToward`] by default).
     Differential {
@@ -189,6 +196,13 @@ pub enum DriveSpec {
     },
 }
 
+impl Default for DriveSpec {
+    /// The thesis robot.
+    fn default() -> Self {
+        DriveSpec::FourWheelSteer { chassis: None }
+    }
+}
+
 impl DriveSpec {
     /// Builds the drive at `posture`.
     ///
@@ -197,8 +211,15 @@ impl DriveSpec {
     pub fn build(&self, posture: Posture) -> Result<Box<dyn Drive + Send>, SimError> {
         let err = |e: braitenberg_robot::RobotError| SimError::field("robot.drive", e.to_string());
         Ok(match self {
-            DriveSpec::FourWheelSteer => {
-                let mut d = FourWheelSteer::thesis();
+            DriveSpec::FourWheelSteer { chassis } => {
+                let mut d = match chassis {
+                    None => FourWheelSteer::thesis(),
+                    Some(c) => FourWheelSteer::new(
+                        ChassisGeometry::new(**c)
+                            .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?,
+                        posture,
+                    ),
+                };
                 d.set_posture(posture).map_err(err)?;
                 Box::new(d)
             }
@@ -214,7 +235,7 @@ impl DriveSpec {
     /// The drive's name in a scenario (`kind`).
     pub fn kind(&self) -> &'static str {
         match self {
-            DriveSpec::FourWheelSteer => "four_wheel_steer",
+            DriveSpec::FourWheelSteer { .. } => "four_wheel_steer",
             DriveSpec::Differential { .. } => "differential",
             DriveSpec::CarLike { .. } => "car_like",
         }
@@ -226,7 +247,7 @@ impl DriveSpec {
     /// [`Steering::FrontWheelsToward`] for a car-like drive.
     pub fn default_steering(&self) -> Steering {
         match self {
-            DriveSpec::FourWheelSteer => Steering::BodyTwist,
+            DriveSpec::FourWheelSteer { .. } => Steering::BodyTwist,
             DriveSpec::Differential { .. } => Steering::TURN_TOWARD,
             DriveSpec::CarLike { .. } => Steering::FrontWheelsToward,
         }
@@ -245,7 +266,7 @@ impl DriveSpec {
         };
         s.validate()?;
         let refused = match (self, s) {
-            (DriveSpec::FourWheelSteer, _) => None,
+            (DriveSpec::FourWheelSteer { .. }, _) => None,
             (_, s) if s.needs_sideways_motion() => {
                 Some("its commands move sideways, which this drive cannot")
             }
@@ -657,6 +678,26 @@ impl Scenario {
             return Err(SimError::field(path, format!("must be finite (got {x})")));
         }
         format.parse(text)
+    }
+
+    /// Parses a scenario held as a JSON value (what a Python dict converts to), with the same
+    /// field paths in its errors as [`Scenario::from_str`] (no line or column: there is no
+    /// text).
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] naming the field, [`SimError::Parse`] when the value is not
+    /// a table at all.
+    ///
+    /// ```
+    /// use braitenberg_sim::scenario::Scenario;
+    /// let doc = serde_json::json!({"name": "s", "robot": {"start": {"x_m": 1.0, "y_m": 1.0}},
+    ///     "world": {"arena": {"width_m": 5.0, "height_m": 5.0}},
+    ///     "behaviors": [{"type": "head_on", "gain": 1.0}]});
+    /// let e = Scenario::from_value(&doc).unwrap_err();
+    /// assert!(e.to_string().starts_with("behaviors[0].gain"), "{e}");
+    /// ```
+    pub fn from_value(doc: &serde_json::Value) -> Result<Self, SimError> {
+        crate::parse::parse_value(doc)
     }
 
     /// Reads and parses a scenario file (format from the extension).

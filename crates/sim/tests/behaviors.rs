@@ -540,7 +540,7 @@ fn subsumption_inhibition_blocks_and_suppression_replaces() {
     let trig = Trigger::ObstacleWithin { range_m: 2.0 };
     let mut sup = Subsumption::new(
         vec![
-            Layer::suppress(0, Trigger::Always),
+            Layer::suppress(0, Trigger::Always {}),
             Layer::suppress(1, trig),
         ],
         Limits::default(),
@@ -550,7 +550,10 @@ fn subsumption_inhibition_blocks_and_suppression_replaces() {
     assert_eq!((c.speed_mps, c.steer_rad), (0.5, -0.6));
     assert_eq!(sup.channel_sources(), [Some(0), Some(1), None]);
     let mut inh = Subsumption::new(
-        vec![Layer::suppress(0, Trigger::Always), Layer::inhibit(1, trig)],
+        vec![
+            Layer::suppress(0, Trigger::Always {}),
+            Layer::inhibit(1, trig),
+        ],
         Limits::default(),
     );
     let c = inh.coordinate(&p, &r, &[1.0, 1.0]);
@@ -574,7 +577,7 @@ fn subsumption_timer_holds_a_layer() {
     ];
     let mut s = Subsumption::new(
         vec![
-            Layer::suppress(0, Trigger::Always),
+            Layer::suppress(0, Trigger::Always {}),
             Layer::inhibit(1, Trigger::NearestWithin { distance_m: 0.4 }).with_hold(1.0),
         ],
         Limits {
@@ -744,10 +747,10 @@ fn rollout(
 /// back-up (4) (figure 2-29), with go-to-goal (3) inserted above wall following or just above
 /// wander.
 fn layers(goal_above: &str) -> Vec<Layer> {
-    let wander = Layer::suppress(0, Trigger::Always);
+    let wander = Layer::suppress(0, Trigger::Always {});
     let avoid = Layer::suppress(1, Trigger::ObstacleWithin { range_m: 2.0 });
     let wall = Layer::suppress(2, Trigger::WallWithin { range_m: 2.5 });
-    let goal = Layer::suppress(3, Trigger::GoalPresent);
+    let goal = Layer::suppress(3, Trigger::GoalPresent {});
     let back = Layer::inhibit(4, Trigger::NearestWithin { distance_m: 0.35 }).with_hold(1.0);
     match goal_above {
         "wall_following" => vec![wander, avoid, wall, goal, back],
@@ -1046,8 +1049,8 @@ fn thesis_gradual_ramps_and_resets_at_the_goal() {
 #[test]
 fn emotion_gainer_from_data_combines_by_sum_or_max() {
     let emotions = vec![
-        Emotion::new("calm", 0.5, EmotionRule::Constant).enabling([("wander", 1.0)]),
-        Emotion::new("fear", 0.8, EmotionRule::Constant)
+        Emotion::new("calm", 0.5, EmotionRule::Constant {}).enabling([("wander", 1.0)]),
+        Emotion::new("fear", 0.8, EmotionRule::Constant {})
             .enabling([("wander", 0.5), ("avoid_obstacle", 2.0)]),
     ];
     let (o, w) = (far6(), far3());
@@ -1062,13 +1065,13 @@ fn emotion_gainer_from_data_combines_by_sum_or_max() {
     assert!(close(gains[4], 0.5) && close(gains[1], 1.6));
     assert_eq!(max.dominant(), Some(1));
     // Unknown behaviour: the error names it.
-    let bad = vec![Emotion::new("calm", 0.5, EmotionRule::Constant).enabling([("wandr", 1.0)])];
+    let bad = vec![Emotion::new("calm", 0.5, EmotionRule::Constant {}).enabling([("wandr", 1.0)])];
     let err = EmotionGainer::new(bad, &NAMES, Combine::Sum, 0.0)
         .unwrap_err()
         .to_string();
     assert!(err.starts_with("emotions[0].gains.wandr"), "{err}");
     assert!(err.contains("unknown behaviour \"wandr\""), "{err}");
-    let bad = vec![Emotion::new("calm", 1.5, EmotionRule::Constant)];
+    let bad = vec![Emotion::new("calm", 1.5, EmotionRule::Constant {})];
     let err = EmotionGainer::new(bad, &NAMES, Combine::Sum, 0.0).unwrap_err();
     assert!(err.to_string().starts_with("emotions[0].initial"), "{err}");
 }

@@ -51,10 +51,7 @@ fn field_of(e: &SimError) -> String {
 
 #[test]
 fn default_steering_follows_the_drive() {
-    assert_eq!(
-        DriveSpec::FourWheelSteer.default_steering(),
-        Steering::BodyTwist
-    );
+    assert_eq!(DriveSpec::default().default_steering(), Steering::BodyTwist);
     assert_eq!(
         differential().default_steering(),
         Steering::TurnToward {
@@ -168,7 +165,7 @@ fn sideways_steering_with_a_non_holonomic_drive_is_refused_naming_steering() {
         (car_like(), "car_like", "front_wheels_toward"),
     ] {
         for steering in [Steering::BodyTwist, Steering::ThesisSteerPair] {
-            let mut s = with_drive(drive);
+            let mut s = with_drive(drive.clone());
             s.steering = Some(steering);
             let e = s.build().map(drop).unwrap_err();
             assert_eq!(field_of(&e), "steering", "{e}");
@@ -213,7 +210,7 @@ fn sideways_steering_with_a_non_holonomic_drive_is_refused_naming_steering() {
 fn both_drives_pass_obstacles_off_the_line_as_the_thesis_robot_does() {
     for offset_m in [10.3, 9.8, 10.5] {
         for drive in [differential(), car_like()] {
-            let mut s = with_drive(drive);
+            let mut s = with_drive(drive.clone());
             s.world.obstacles = vec![braitenberg_sim::Obstacle::point([10.0, offset_m])];
             let (sum, _) = run(&s);
             eprintln!(

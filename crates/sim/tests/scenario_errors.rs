@@ -81,7 +81,7 @@ fn the_valid_scenario_builds_in_every_format() {
 type Edit = fn(&mut serde_json::Value);
 
 /// (what, edit, the field the error must name).
-const CASES: [(&str, Edit, &str); 13] = [
+const CASES: [(&str, Edit, &str); 18] = [
     (
         "unknown behaviour",
         |d| d["behaviors"][1]["type"] = "teleport".into(),
@@ -134,6 +134,48 @@ const CASES: [(&str, Edit, &str); 13] = [
         "negative sonar range",
         |d| d["sensors"]["obstacle"] = serde_json::json!({"sonars": [{"name": "a", "beam_width_rad": 0.2, "max_range_m": -1.0}]}),
         "sensors.obstacle.sonars[0].max_range_m",
+    ),
+    (
+        "unknown key in the thesis drive",
+        |d| d["robot"]["drive"] = serde_json::json!({"kind": "four_wheel_steer", "chasis": {}}),
+        "robot.drive.chasis",
+    ),
+    (
+        "unknown key in a chassis wheel",
+        |d| {
+            let mut c = serde_json::to_value(braitenberg_robot::ChassisConfig::thesis()).unwrap();
+            c["wheels"][2]["radius"] = 0.3.into();
+            d["robot"]["drive"] = serde_json::json!({"kind": "four_wheel_steer", "chassis": c});
+        },
+        "robot.drive.chassis.wheels[2].radius",
+    ),
+    (
+        "a negative wheel radius",
+        |d| {
+            let mut c = serde_json::to_value(braitenberg_robot::ChassisConfig::thesis()).unwrap();
+            c["wheels"][2]["radius_m"] = (-0.2).into();
+            d["robot"]["drive"] = serde_json::json!({"kind": "four_wheel_steer", "chassis": c});
+        },
+        "robot.drive.chassis",
+    ),
+    (
+        "a key that `always` does not take",
+        |d| {
+            d["coordinator"] = serde_json::json!({"type": "subsumption", "layers": [
+                {"behavior": "avoid_obstacle", "trigger": {"kind": "always", "range_m": 2.0}}
+            ]});
+        },
+        "coordinator.layers[0].trigger.range_m",
+    ),
+    (
+        "a key that a constant emotion does not take",
+        |d| {
+            d["motivation"] = serde_json::json!({"type": "emotions", "emotions": [
+                {"name": "calm", "initial": 1.0, "rule": {"kind": "constant", "rate_per_s": 0.1},
+                 "gains": {"avoid_obstacle": 1.0}}
+            ]});
+        },
+        "motivation.emotions[0].rule.rate_per_s",
     ),
 ];
 

@@ -198,7 +198,7 @@ pub struct LayerSpec {
 }
 
 fn always() -> Trigger {
-    Trigger::Always
+    Trigger::Always {}
 }
 
 /// [`Subsumption`]'s spec.
@@ -267,7 +267,7 @@ fn check_urgency(field: &str, u: &Urgency) -> Result<(), SimError> {
 
 fn check_trigger(field: &str, t: &Trigger) -> Result<(), SimError> {
     match *t {
-        Trigger::Always | Trigger::GoalPresent => Ok(()),
+        Trigger::Always {} | Trigger::GoalPresent {} => Ok(()),
         Trigger::ObstacleWithin { range_m } | Trigger::WallWithin { range_m } => {
             positive(&format!("{field}.range_m"), range_m).map(drop)
         }

@@ -11,7 +11,7 @@ use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Trigger {
     /// Always (the bottom layer, typically wander).
-    Always,
+    Always {},
     /// Some echoing obstacle sonar reads less than `range_m` \[m\].
     ObstacleWithin {
         /// Range threshold \[m\] (> 0).
@@ -28,7 +28,7 @@ pub enum Trigger {
         distance_m: f64,
     },
     /// A goal is perceived.
-    GoalPresent,
+    GoalPresent {},
     /// The behaviour's own response commands a steer with `|steer| >= min_abs_steer_rad`.
     ResponseActive {
         /// Steer threshold \[rad\] (>= 0).
@@ -43,13 +43,13 @@ impl Trigger {
             rs.iter().any(|x| !x.no_echo && x.range_m < r)
         };
         match *self {
-            Self::Always => true,
+            Self::Always {} => true,
             Self::ObstacleWithin { range_m } => within(perception.obstacle_sonars, range_m),
             Self::WallWithin { range_m } => within(perception.wall_sonars, range_m),
             Self::NearestWithin { distance_m } => perception
                 .nearest_obstacle_body_m
                 .is_some_and(|p| libm::hypot(p[0], p[1]) < distance_m),
-            Self::GoalPresent => perception.goal.is_some(),
+            Self::GoalPresent {} => perception.goal.is_some(),
             Self::ResponseActive { min_abs_steer_rad } => response
                 .steer_rad
                 .is_some_and(|s| s.abs() >= min_abs_steer_rad),
@@ -127,7 +127,7 @@ pub struct LayerState {
 ///
 /// ```
 /// use braitenberg_sim::coordination::{Layer, Limits, Subsumption, Trigger};
-/// let s = Subsumption::new(vec![Layer::suppress(0, Trigger::Always)], Limits::default());
+/// let s = Subsumption::new(vec![Layer::suppress(0, Trigger::Always {})], Limits::default());
 /// assert_eq!(s.layers().len(), 1);
 /// ```
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,129 @@
+//! The thesis robot's parameters in a scenario (section 5.1.2: "any 4x4x4 mobile robot can be
+//! simulated" by changing them): `robot.drive = { kind = "four_wheel_steer", chassis = ... }`.
+#![allow(missing_docs, clippy::print_stderr, clippy::float_cmp)]
+
+use std::path::PathBuf;
+
+use braitenberg_robot::ChassisConfig;
+use braitenberg_sim::WorldFormat;
+use braitenberg_sim::recording::{EndReason, Recording};
+use braitenberg_sim::scenario::{DriveSpec, Scenario};
+
+fn goal_around_obstacle() -> Scenario {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios")
+        .join("goal_around_obstacle.toml");
+    Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn with_chassis(chassis: &ChassisConfig) -> Scenario {
+    let mut s = goal_around_obstacle();
+    s.robot.drive = DriveSpec::FourWheelSteer {
+        chassis: Some(Box::new(*chassis)),
+    };
+    s
+}
+
+/// Names the first column (and tick) where two recordings differ, if any.
+fn first_difference(a: &Recording, b: &Recording) -> Option<(String, usize)> {
+    if a.names() != b.names() {
+        return Some(("<column names>".into(), 0));
+    }
+    for (name, (x, y)) in a.names().iter().zip(a.columns().iter().zip(b.columns())) {
+        if x.len() != y.len() {
+            return Some((name.clone(), x.len().min(y.len())));
+        }
+        if let Some(i) = x
+            .iter()
+            .zip(y)
+            .position(|(p, q)| p.to_bits() != q.to_bits())
+        {
+            return Some((name.clone(), i));
+        }
+    }
+    None
+}
+
+fn run(s: &Scenario) -> Recording {
+    let mut sim = s.build().unwrap_or_else(|e| panic!("{}: {e}", s.name));
+    sim.run().unwrap_or_else(|e| panic!("{}: {e}", s.name));
+    sim.take_recording()
+}
+
+#[test]
+fn table_5_1_given_explicitly_is_the_default_robot_bit_for_bit() {
+    let default = run(&goal_around_obstacle());
+    let explicit = run(&with_chassis(&ChassisConfig::thesis()));
+    assert_eq!(first_difference(&default, &explicit), None);
+    assert_eq!(default.summary().end, EndReason::GoalsReached);
+}
+
+#[test]
+fn a_steer_rate_limit_bounds_every_wheel_angle_step() {
+    let rate = 1.5;
+    let mut c = ChassisConfig::thesis();
+    for w in &mut c.wheels {
+        w.steer.max_rate_radps = Some(rate);
+    }
+    let s = with_chassis(&c);
+    let limited = run(&s);
+    let free = run(&goal_around_obstacle());
+    let step_max = |r: &Recording, i: usize| {
+        let a = r.signal(&format!("steer_angle_{i}_rad")).unwrap();
+        a.windows(2)
+            .map(|w| (w[1] - w[0]).abs())
+            .fold(0.0, f64::max)
+    };
+    for i in 1..=4 {
+        let (l, f) = (step_max(&limited, i), step_max(&free, i));
+        eprintln!("wheel {i}: largest steer step {l:.5} rad limited, {f:.5} rad free");
+        assert!(l <= rate * s.dt_s + 1e-12, "wheel {i}: {l}");
+        assert!(
+            f > 2.0 * rate * s.dt_s,
+            "wheel {i}: the free robot steers faster ({f})"
+        );
+    }
+    let sum = limited.summary();
+    eprintln!(
+        "rate-limited robot: {:?} at {:.2} s",
+        sum.end, sum.duration_s
+    );
+    assert_eq!(sum.end, EndReason::GoalsReached);
+    assert_eq!(sum.collisions, 0);
+}
+
+#[test]
+fn bigger_wheels_turn_slower_for_the_same_path() {
+    let mut c = ChassisConfig::thesis();
+    for w in &mut c.wheels {
+        w.radius_m = 0.4;
+    }
+    let big = run(&with_chassis(&c));
+    let thesis = run(&goal_around_obstacle());
+    let spin = |r: &Recording| {
+        let w = r.signal("wheel_speed_1_radps").unwrap();
+        w.iter().map(|x| x.abs()).fold(0.0, f64::max)
+    };
+    let (b, t) = (spin(&big), spin(&thesis));
+    eprintln!("largest wheel-1 spin rate: radius 0.4 m {b:.3} rad/s, 0.2 m {t:.3} rad/s");
+    // Same commands, same body path: half the spin rate at twice the radius.
+    assert!((b - t / 2.0).abs() < 1e-9 * t, "{b} vs {t}");
+    assert_eq!(
+        big.signal("x_m").unwrap(),
+        thesis.signal("x_m").unwrap(),
+        "the body path does not depend on the wheel radius"
+    );
+}
+
+#[test]
+fn a_custom_chassis_round_trips_through_every_format() {
+    let mut c = ChassisConfig::thesis();
+    c.frame_mass_kg = 40.0;
+    c.wheels[0].steer.max_rate_radps = Some(2.0);
+    let s = with_chassis(&c);
+    for f in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+        let text = s.to_string(f).unwrap();
+        let back = Scenario::from_str(&text, f).unwrap_or_else(|e| panic!("{f}: {e}\n{text}"));
+        assert_eq!(back.robot.drive, s.robot.drive, "{f}");
+    }
+}
