@@ -94,94 +94,132 @@ fn fig_3_13_avoid_and_move_to_goal_reach_the_goal() {
     }
 }
 
-/// Item 3 — Figures 3-14 and 3-16: avoid + move-to-goal + head-on. With the narrow "ahead"
-/// the robot does not reach the goal in the time limit; with the clear "ahead" it does.
-/// Reproduced only in part: the narrow robot fails by driving into the obstacle (the run
-/// stops there, as the thesis's kinematics block does), not by the loop of figure 3-14; see
-/// [`fig_3_14_loop_not_reproduced`]. It fails only while the obstacle is within 0.2 m of the
-/// start-goal line (at 0.3 m off it the narrow robot squeezes past); the clear-ahead robot
-/// reaches the goal for every offset from -0.3 to +0.3 m.
-#[test]
-fn fig_3_14_3_16_narrow_ahead_fails_clear_ahead_reaches() {
-    let base = load("goal_loop");
-    for (gx, oy) in [11.0, 12.0]
+/// Laps round `(ox, oy)` \[turns\] and the farthest distance from it in the second half \[m\].
+fn orbit(run: &RunOutput, ox: f64, oy: f64) -> (f64, f64) {
+    let (x, y) = (signal(run, "x_m"), signal(run, "y_m"));
+    let mut laps = 0.0;
+    let mut far: f64 = 0.0;
+    for i in 1..x.len() {
+        let a0 = (y[i - 1] - oy).atan2(x[i - 1] - ox);
+        let a1 = (y[i] - oy).atan2(x[i] - ox);
+        laps += (a1 - a0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        if i >= x.len() / 2 {
+            far = far.max((x[i] - ox).hypot(y[i] - oy));
+        }
+    }
+    (laps / std::f64::consts::TAU, far)
+}
+
+/// How often per second the avoid behaviour switched between silent and steering.
+fn avoid_switches_per_s(run: &RunOutput) -> f64 {
+    let a = signal(run, "raw.avoid_obstacle.steer_rad");
+    let n = a
+        .windows(2)
+        .filter(|w| (w[0] != 0.0) != (w[1] != 0.0))
+        .count();
+    n as f64 / run.summary.duration_s
+}
+
+/// The placements of figure 3-14's test: the point obstacle 0.1..0.4 m to either side of the
+/// start-goal line, the goal 0.8 or 1 m behind it.
+fn loop_placements() -> Vec<(f64, f64)> {
+    [10.8, 11.0]
         .into_iter()
-        .flat_map(|gx| [9.8, 9.9, 10.1, 10.2].map(|oy| (gx, oy)))
-    {
-        let mut s = base.clone();
-        s.world.goals[0].at_m = [gx, 10.0];
-        s.world.obstacles = vec![Obstacle::point([10.0, oy])];
+        .flat_map(|gx| [9.6, 9.7, 9.8, 9.9, 10.1, 10.2, 10.3, 10.4].map(|oy| (gx, oy)))
+        .collect()
+}
+
+fn placed(base: &Scenario, gx: f64, oy: f64) -> Scenario {
+    let mut s = base.clone();
+    s.world.goals[0].at_m = [gx, 10.0];
+    s.world.obstacles = vec![Obstacle::point([10.0, oy])];
+    s
+}
+
+/// Item 3 — Figures 3-14 and 3-16: avoid + move-to-goal + head-on round a point obstacle with
+/// the goal close behind it (`scenarios/goal_loop.toml`: steering motors of 2 rad/s, avoid
+/// gain 7, head-on 0.5 /s). With the narrow "ahead" the robot gets into the loop "detect
+/// obstacle - move away from obstacle - move to the goal - detect obstacle" and "cannot move
+/// away from the obstacle": in each of 16 placements it reaches the time limit (120 s)
+/// without touching the obstacle and without reaching the goal, stays 1.5..4 m from the
+/// obstacle through the second half of the run, goes a third of a lap or more round it, and
+/// its avoid behaviour switches on and off more than 10 times a second (measured: 0.65..0.85
+/// laps, 2.7..3.4 m, about 94 switches a second: the robot is held at the edge of its
+/// +-46 degree sonar cover). With the clear "ahead" it reaches the goal without a collision in
+/// every placement (13.2..13.9 s).
+#[test]
+fn fig_3_14_3_16_narrow_ahead_loops_clear_ahead_reaches() {
+    let base = load("goal_loop");
+    for (gx, oy) in loop_placements() {
+        let s = placed(&base, gx, oy);
         let runs = ok(batch::run_all(&[
             s.clone(),
             batch::with_param(&s, "behaviors.1.variant", serde_json::json!("clear_ahead")).unwrap(),
         ]));
-        let (narrow, clear) = (&runs[0].summary, &runs[1].summary);
+        let (narrow, clear) = (&runs[0], &runs[1]);
+        let (laps, far) = orbit(narrow, 10.0, oy);
+        let switches = avoid_switches_per_s(narrow);
+        let n = &narrow.summary;
         eprintln!(
-            "fig 3-14/3-16, goal x {gx}, obstacle y {oy}: narrow {:?} at {:.2} s ({} goals); clear ahead {:?} at {:.2} s, min clearance {:.3} m",
-            narrow.end,
-            narrow.duration_s,
-            narrow.goals_reached,
-            clear.end,
-            clear.duration_s,
-            clear.min_obstacle_clearance_m
+            "fig 3-14/3-16, goal x {gx}, obstacle y {oy}: narrow {:?} at {:.0} s, {} collisions, \
+             {laps:+.2} laps round the obstacle, {:.2}..{far:.2} m from it, avoid switching \
+             {switches:.0} /s; clear ahead {:?} at {:.2} s, {} collisions",
+            n.end,
+            n.duration_s,
+            n.collisions,
+            n.min_obstacle_clearance_m,
+            clear.summary.end,
+            clear.summary.duration_s,
+            clear.summary.collisions,
         );
-        assert_eq!(narrow.goals_reached, 0);
-        assert_eq!(clear.end, EndReason::GoalsReached);
-        assert_eq!(clear.collisions, 0);
+        assert_eq!(n.end, EndReason::TimeLimit, "goal x {gx}, obstacle y {oy}");
+        assert_eq!((n.collisions, n.goals_reached), (0, 0));
+        assert!(
+            n.min_obstacle_clearance_m > 1.5 && far < 4.0,
+            "{n:?}, far {far}"
+        );
+        assert!(laps.abs() > 1.0 / 3.0, "{laps} laps");
+        // Mirrored placements loop the other way round.
+        assert_eq!(laps > 0.0, oy > 10.0, "{laps} laps");
+        assert!(switches > 10.0, "{switches} switches a second");
+        assert_eq!(clear.summary.end, EndReason::GoalsReached);
+        assert_eq!(clear.summary.collisions, 0);
     }
 }
 
-/// The loop itself (figure 3-14: no collision, no goal, time runs out) is **not reproduced**.
-/// `cargo run --release -p braitenberg-sim --example loop_search -- 3000 1` runs this
-/// scenario (collisions not stopping the run) over random obstacle offsets (±0.5 m), goals
-/// 0.8..6 m behind the obstacle (±0.8 rad), starts 3..8 m before it (±20 degrees), head-on
-/// gains 0.3..8 /s, avoid gains 1..3.5, goal speed scales 0.5..1.5 and both avoid hard-turn
-/// readings: of 3000 runs 2645 reach the goal cleanly, 54 touch the obstacle and still reach
-/// it, 301 stay stuck against it, and **0** time out without touching it. Earlier searches
-/// with avoid membership functions stretched 1.5..3 times (sensing from further away, 2000
-/// runs), with a car-like drive instead of the 4-wheel-steered one (1500 runs) and with the
-/// steer limited to 0.4, 0.6 or 0.78 rad so that the robot never moves outside its sonar
-/// cone (2400 runs) found no loop either.
-///
-/// Why, as far as the numbers show: (1) with the obstacle in view, table 3-1's five "far ->
-/// ahead" rules dilute the hard turn of the sixth sonar, so avoid steers about -0.47 rad at
-/// 1 m while the narrow move-to-goal, saturated once the bearing passes 0.3 rad, steers
-/// +0.48 rad: the two cancel and the robot drives on into the obstacle (the collision at
-/// 10 s); (2) once the obstacle leaves the +-46 degree cone, the 4-wheel-steered robot does
-/// not turn its body back towards the goal (which would bring the obstacle back into view,
-/// the thesis's "detect obstacle - move away - move to the goal" cycle) but crabs: its
-/// wheels point up to 1.05 rad off the body axis at once, so it moves towards the goal
-/// sideways, into its blind side, and touches the obstacle there (section 5.4.2's blind
-/// spot) or slips past it. A bigger avoid gain lets it pass and reach the goal.
-///
-/// Obstacles the robot cannot slip past do not loop either. `cargo run --release -p braitenberg-sim
-/// --example loop_barrier_search -- 1200 6` (and `-- 1200 7`) puts a circle (radius 0.5..2 m), a
-/// bar 2..6 m long (0.2 m thick, tilted -45..45 degrees) or a cup open towards the robot (2..5 m
-/// wide, 1..2.5 m deep) with its edge -0.8..0.8 m off the line, the goal 0.5..3 m behind it, starts
-/// up to 2 m off the line, head-on gains 0.5..8 /s, avoid gains 1..3.5, both hard-turn readings,
-/// goal speed scales 0.5..1.5: of 2400 narrow runs 339 reach the goal cleanly, 2061 touch the
-/// obstacle and **0** time out without contact; **no** run ever comes within 1.5 m of the obstacle
-/// and then gets back beyond 2.5 m (the approach-retreat cycle of the loop), and among the runs
-/// that miss the goal the distance won back after coming within 3 m is 0 m in the median and at
-/// most 0.30 m at the 99th percentile (largest 1.65 m). Two more reasons show here: (3) table 3-1
-/// has no rule for an obstacle seen on both sides, so a bar or circle straight ahead (both front
-/// sonars near) gives steer 0 (the hard-left and hard-right sets cancel) and the robot drives into
-/// it; (4) with max aggregation the avoid steer (hard turns cut) is about 0.44..0.49 rad however
-/// many sonars on one side see the obstacle, and the robot turns away only while the obstacle is
-/// inside the +-46 degree cone, so it never turns far enough to move away from it: the cycle "move
-/// away - move to the goal" becomes a slide along the cone's edge into the obstacle. In the same
-/// worlds the clear-ahead robot reaches the goal cleanly in 469 of the 539 circle runs where the
-/// narrow one touches the circle (the 3-14/3-16 contrast by collision, as in the test above). Run
-/// with `--ignored` to see this test fail.
+/// Figure 3-14's loop needs steering motors that take time to turn the wheels. With table
+/// 5-1's instant steering (everything else as in the test above) no narrow-ahead run loops:
+/// the robot drives into the obstacle or reaches the goal. Earlier searches with instant
+/// steering found no loop either (`--example loop_search -- 3000 1`: 3000 runs over obstacle
+/// offsets, goals 0.8..6 m behind, starts, head-on gains 0.3..8 /s, avoid gains 1..3.5 and goal
+/// speed scales: 2645 reach the goal cleanly, 54 touch the obstacle and still reach it, 301
+/// stay stuck against it, 0 loop; `--example loop_barrier_search -- 1200 6` and `-- 1200 7`:
+/// 2400 runs round circles, bars and cups, 0 loops). With a steering-rate limit of 0.5..8
+/// rad/s and an avoid behaviour that overrides move to goal the loop appears, and persists
+/// as the step shrinks (`--example loop_orbit_search -- placements [dt]`: 80, 80 and 82 of
+/// 160 runs loop at dt = 10, 5 and 2.5 ms), so it belongs to the model, not to the step.
 #[test]
-#[ignore = "not reproduced: the narrow-ahead robot hits the obstacle instead of looping"]
-fn fig_3_14_loop_not_reproduced() {
-    let mut s = load("goal_loop");
-    s.stop_on_collision = false;
-    let run = batch::run_scenario(&s).unwrap();
-    eprintln!("fig 3-14 loop: {:?}", run.summary);
-    assert_eq!(run.summary.end, EndReason::TimeLimit);
-    assert_eq!(run.summary.collisions, 0);
+fn fig_3_14_the_loop_needs_steering_motors_that_take_time() {
+    let mut base = load("goal_loop");
+    base.robot.drive = braitenberg_sim::scenario::DriveSpec::default();
+    base.stop_on_collision = false;
+    let list: Vec<Scenario> = loop_placements()
+        .into_iter()
+        .map(|(gx, oy)| placed(&base, gx, oy))
+        .collect();
+    let runs = ok(batch::run_all(&list));
+    let loops = runs
+        .iter()
+        .filter(|r| r.summary.end == EndReason::TimeLimit && r.summary.collisions == 0)
+        .count();
+    let hit = runs.iter().filter(|r| r.summary.collisions > 0).count();
+    eprintln!(
+        "fig 3-14 with instant steering: of {} narrow runs {loops} loop, {hit} touch the obstacle",
+        runs.len()
+    );
+    assert_eq!(loops, 0);
+    assert!(hit > 0);
 }
 
 /// Fraction of the run 0.2..1.5 m from a wall.

@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use braitenberg_sim::batch::{RunOutput, run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::rng::SimRng;
-use braitenberg_sim::scenario::Scenario;
+use braitenberg_sim::scenario::{DriveSpec, Scenario};
 use braitenberg_sim::{Obstacle, SimError};
 use serde_json::json;
 
@@ -66,6 +66,15 @@ fn main() -> Result<(), SimError> {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/goal_loop.toml");
     let mut base = Scenario::load(path)?;
     base.stop_on_collision = false;
+    // The searches of sessions before the steering-rate limit: instant steering, as table 5-1.
+    base.robot.drive = DriveSpec::default();
+    base.coordinator = with_param(
+        &base,
+        "coordinator.head_on_gain_per_s",
+        serde_json::json!(1.0),
+    )?
+    .coordinator;
+    base.gains.clear();
     base.duration_s = 60.0;
     let mut rng = SimRng::seed_from_u64(seed);
     let u = |lo: f64, hi: f64, rng: &mut SimRng| lo + (hi - lo) * rng.next_f64();

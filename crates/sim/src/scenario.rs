@@ -21,6 +21,7 @@
 //! start = { x_m = 3.0, y_m = 10.0, heading_deg = 0.0 }
 //! drive = { kind = "four_wheel_steer" }        # or "differential", "car_like"; the thesis
 //!                                               # robot takes `chassis = { wheels = [...] }`
+//!                                               # and `max_steer_rate_radps = 2.0`
 //! footprint = { kind = "circle", radius_m = 0.35 }
 //!
 //! [sensors]
@@ -179,6 +180,11 @@ pub enum DriveSpec {
         /// The chassis; absent: [`ChassisConfig::thesis`].
         #[serde(default, skip_serializing_if = "Option::is_none")]
         chassis: Option<Box<ChassisConfig>>,
+        /// Largest steer rate of every wheel \[rad/s\] (finite, > 0), replacing the chassis's
+        /// own: steering motors that cannot turn a wheel instantly. Absent: the chassis's
+        /// (unlimited in table 5-1, as in the thesis).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        max_steer_rate_radps: Option<f64>,
     },
     /// A differential drive (default configuration if none given); needs twists without
     /// sideways speed (steering [`Steering::TurnToward`] by default).
@@ -199,7 +205,10 @@ pub enum DriveSpec {
 impl Default for DriveSpec {
     /// The thesis robot.
     fn default() -> Self {
-        DriveSpec::FourWheelSteer { chassis: None }
+        DriveSpec::FourWheelSteer {
+            chassis: None,
+            max_steer_rate_radps: None,
+        }
     }
 }
 
@@ -211,14 +220,34 @@ impl DriveSpec {
     pub fn build(&self, posture: Posture) -> Result<Box<dyn Drive + Send>, SimError> {
         let err = |e: braitenberg_robot::RobotError| SimError::field("robot.drive", e.to_string());
         Ok(match self {
-            DriveSpec::FourWheelSteer { chassis } => {
-                let mut d = match chassis {
-                    None => FourWheelSteer::thesis(),
-                    Some(c) => FourWheelSteer::new(
-                        ChassisGeometry::new(**c)
-                            .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?,
-                        posture,
-                    ),
+            DriveSpec::FourWheelSteer {
+                chassis,
+                max_steer_rate_radps,
+            } => {
+                let mut d = match (chassis, max_steer_rate_radps) {
+                    (None, None) => FourWheelSteer::thesis(),
+                    _ => {
+                        let mut c = chassis
+                            .as_deref()
+                            .copied()
+                            .unwrap_or_else(ChassisConfig::thesis);
+                        if let Some(rate) = *max_steer_rate_radps {
+                            if !(rate.is_finite() && rate > 0.0) {
+                                return Err(SimError::field(
+                                    "robot.drive.max_steer_rate_radps",
+                                    format!(
+                                        "must be finite and > 0 (got {rate}); omit it for unlimited steering"
+                                    ),
+                                ));
+                            }
+                            for w in &mut c.wheels {
+                                w.steer.max_rate_radps = Some(rate);
+                            }
+                        }
+                        let geometry = ChassisGeometry::new(c)
+                            .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?;
+                        FourWheelSteer::new(geometry, posture)
+                    }
                 };
                 d.set_posture(posture).map_err(err)?;
                 Box::new(d)

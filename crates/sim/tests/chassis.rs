@@ -20,6 +20,7 @@ fn with_chassis(chassis: &ChassisConfig) -> Scenario {
     let mut s = goal_around_obstacle();
     s.robot.drive = DriveSpec::FourWheelSteer {
         chassis: Some(Box::new(*chassis)),
+        max_steer_rate_radps: None,
     };
     s
 }
@@ -125,5 +126,41 @@ fn a_custom_chassis_round_trips_through_every_format() {
         let text = s.to_string(f).unwrap();
         let back = Scenario::from_str(&text, f).unwrap_or_else(|e| panic!("{f}: {e}\n{text}"));
         assert_eq!(back.robot.drive, s.robot.drive, "{f}");
+    }
+}
+
+#[test]
+fn max_steer_rate_limits_every_wheel_of_the_chassis() {
+    let rate = 1.5;
+    let mut c = ChassisConfig::thesis();
+    for w in &mut c.wheels {
+        w.steer.max_rate_radps = Some(rate);
+    }
+    let per_wheel = run(&with_chassis(&c));
+    let mut s = goal_around_obstacle();
+    s.robot.drive = DriveSpec::FourWheelSteer {
+        chassis: None,
+        max_steer_rate_radps: Some(rate),
+    };
+    assert_eq!(first_difference(&per_wheel, &run(&s)), None);
+    // Over a chassis of its own, it replaces that chassis's rates.
+    let mut slow = ChassisConfig::thesis();
+    slow.wheels[0].steer.max_rate_radps = Some(0.1);
+    s.robot.drive = DriveSpec::FourWheelSteer {
+        chassis: Some(Box::new(slow)),
+        max_steer_rate_radps: Some(rate),
+    };
+    assert_eq!(first_difference(&per_wheel, &run(&s)), None);
+    for bad in [0.0, -2.0] {
+        s.robot.drive = DriveSpec::FourWheelSteer {
+            chassis: None,
+            max_steer_rate_radps: Some(bad),
+        };
+        let e = s.build().map(drop).unwrap_err();
+        eprintln!("max_steer_rate_radps = {bad}: {e}");
+        assert!(
+            matches!(&e, braitenberg_sim::SimError::InvalidField { field, .. } if field == "robot.drive.max_steer_rate_radps"),
+            "{e}"
+        );
     }
 }
