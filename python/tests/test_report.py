@@ -66,7 +66,7 @@ def test_files_exist(out: Path) -> None:
     for name in ("report.md", "report.html", "results.json"):
         assert (out / name).stat().st_size > 1000, name
     ids = [r.id for r in th._runs()]
-    assert len(ids) == len(set(ids)) == 45
+    assert len(ids) == len(set(ids)) == 46
     for i in ids:
         assert (out / "runs" / f"{i}.npz").is_file(), i
     # The replays are compressed (and still load: see the tests below).
@@ -97,7 +97,7 @@ def test_verdicts(results: dict) -> None:
         "fuzzy_systems": "reproduced",
         "avoid_gain": "reproduced",
         "goal_around_obstacle": "reproduced",
-        "goal_loop": "partly reproduced",
+        "goal_loop": "reproduced",
         "wall_following": "reproduced",
         "wall_gain": "reproduced",
         "wander_gain": "reproduced",
@@ -131,8 +131,13 @@ def test_goal_runs_numbers(out: Path, md: str) -> None:
     assert f"goal reached at {g['first_goal_s']:.2f} s" in section(md, "goal_around_obstacle")
     n, c = load(out, "goal_loop_narrow").summary, load(out, "goal_loop_clear").summary
     sec = section(md, "goal_loop")
-    assert n["goals_reached"] == 0
+    assert n["goals_reached"] == 0 and n["collisions"] == 0 and n["end"] == "time_limit"
     assert f"end {n['end']} at {n['duration_s']:.2f} s" in sec
+    laps, near, far, switches = th._orbit(load(out, "goal_loop_narrow"))
+    assert abs(laps) > 1 / 3 and 1.5 < near < far < 4.0 and switches > 10
+    assert f"{abs(laps):.2f} of a lap round the obstacle, {near:.2f}..{far:.2f} m" in sec
+    i = load(out, "goal_loop_instant_steering").summary
+    assert i["collisions"] > 0 or i["goals_reached"] > 0
     assert f"goal reached at {c['first_goal_s']:.2f} s" in sec
 
 

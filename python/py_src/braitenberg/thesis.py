@@ -116,6 +116,9 @@ def _runs() -> list[Run]:
     runs.append(Run("goal_loop_narrow", "goal_loop.toml", {}, 'narrow "ahead"'))
     runs.append(Run("goal_loop_clear", "goal_loop.toml",
                     {"behaviors[1].variant": "clear_ahead"}, 'clear "ahead"'))
+    runs.append(Run("goal_loop_instant_steering", "goal_loop.toml",
+                    {"robot.drive": {"kind": "four_wheel_steer"}},
+                    'narrow "ahead", instant steering'))
     for s in range(6):
         runs.append(Run(f"wall_following_seed{s}", "wall_following.toml", {"seed": s},
                         f"seed {s}"))
@@ -356,46 +359,82 @@ def _exp_goal_around(ctx: _Ctx) -> rp.Experiment:
         "scenarios/goal_around_obstacle.toml")
 
 
+def _orbit(rec: Any) -> tuple[float, float, float, float]:
+    """Laps round the obstacle, its nearest and farthest distance in the second half [m] and
+    the avoid behaviour's on/off switches per second."""
+    ox, oy = rec.scenario.to_dict()["world"]["obstacles"][0]["at_m"]
+    x, y = np.asarray(rec["x_m"]), np.asarray(rec["y_m"])
+    laps = float(np.sum(np.diff(np.unwrap(np.arctan2(y - oy, x - ox))))) / (2.0 * math.pi)
+    d = np.hypot(x - ox, y - oy)[len(x) // 2:]
+    on = np.asarray(rec["raw.avoid_obstacle.steer_rad"]) != 0.0
+    switches = float(np.count_nonzero(on[1:] != on[:-1])) / float(rec.summary["duration_s"])
+    return laps, float(d.min()), float(d.max()), switches
+
+
 def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
     n, c = ctx.recs["goal_loop_narrow"], ctx.recs["goal_loop_clear"]
-    sn, sc = n.summary, c.summary
-    ctx.measured["goal_loop"] = {"narrow": {k: sn.get(k) for k in (
-        "end", "duration_s", "goals_reached", "collisions")}, "clear": {k: sc.get(k) for k in (
-        "end", "first_goal_s", "collisions", "min_obstacle_clearance_m")}}
+    i = ctx.recs["goal_loop_instant_steering"]
+    sn, sc, si = n.summary, c.summary, i.summary
+    laps, near, far, switches = _orbit(n)
+    ctx.measured["goal_loop"] = {
+        "narrow": {**{k: sn.get(k) for k in ("end", "duration_s", "goals_reached", "collisions")},
+                   "laps_round_obstacle": laps, "second_half_distance_m": [near, far],
+                   "avoid_switches_per_s": switches},
+        "clear": {k: sc.get(k) for k in (
+            "end", "first_goal_s", "collisions", "min_obstacle_clearance_m")},
+        "instant_steering": {k: si.get(k) for k in (
+            "end", "duration_s", "goals_reached", "collisions", "first_collision_s")}}
     narrow_fails = sn["goals_reached"] == 0
-    narrow_loops = narrow_fails and sn["end"] == "time_limit" and sn["collisions"] == 0
+    narrow_loops = (narrow_fails and sn["end"] == "time_limit" and sn["collisions"] == 0
+                    and abs(laps) > 1.0 / 3.0 and far < 4.0)
     clear_ok = sc["end"] == "goals_reached" and sc["collisions"] == 0
     rows = [
         rp.Row('narrow "ahead" (table 3-2)', "the robot gets into a loop (detect obstacle, "
-               "move away, move to the goal, detect obstacle) and does not reach the goal",
+               "move away, move to the goal, detect obstacle), cannot move away from the "
+               "obstacle and does not reach the goal",
                f"goal not reached: end {sn['end']} at {_f(sn['duration_s'], 2)} s, "
-               f"{sn['collisions']} collision(s)",
+               f"{sn['collisions']} collision(s); {abs(laps):.2f} of a lap round the obstacle, "
+               f"{near:.2f}..{far:.2f} m from it in the second half, avoid switching on and "
+               f"off {switches:.0f} times a second",
                _verdict(narrow_loops, narrow_fails)),
         rp.Row('clear "ahead" (figure 3-15)', "the robot reaches the goal",
                f"goal reached at {_f(sc.get('first_goal_s'), 2)} s, {sc['collisions']} "
                f"collisions, min clearance {_f(sc['min_obstacle_clearance_m'])} m",
                _verdict(clear_ok)),
+        rp.Row('narrow "ahead", instant steering (table 5-1 as given)', "-",
+               f"end {si['end']} at {_f(si['duration_s'], 2)} s, {si['collisions']} "
+               f"collision(s), {si['goals_reached']} goal(s)", "shown"),
     ]
     figs = [
         ctx.figures("fig3-14_3-16_goal_loop", "plot:overlay", [n, c],
                     labels=['narrow "ahead"', 'clear "ahead"'],
                     caption='Figures 3-14 and 3-16: narrow against clear "ahead" with head-on'),
         ctx.figures("fig3-14_narrow_world", "plot:world", n,
-                    caption='Narrow "ahead": the robot where the run ends'),
+                    caption='Narrow "ahead": the robot loops round the obstacle until the time '
+                            'runs out'),
     ]
     return rp.Experiment(
         "goal_loop", 'Head-on and the clear "ahead"', "section 3.3, figures 3-14 .. 3-16",
         "With the head-on behaviour the robot may get into a loop and not move away from the "
         'obstacle; a clear "ahead" in the move-to-goal engine solves it.',
-        f'Narrow "ahead" fails to reach the goal ({sn["end"]} at {_f(sn["duration_s"], 2)} s); '
-        f'clear "ahead" reaches it at {_f(sc.get("first_goal_s"), 2)} s. The failure is a '
-        "collision, not the loop of figure 3-14.",
+        f'Narrow "ahead": the robot loops round the obstacle, {near:.2f}..{far:.2f} m from it, '
+        f'until the time runs out ({sn["end"]} at {_f(sn["duration_s"], 2)} s, '
+        f'{sn["collisions"]} collisions); clear "ahead" reaches the goal at '
+        f'{_f(sc.get("first_goal_s"), 2)} s.',
         _verdict(narrow_loops and clear_ok, narrow_fails and clear_ok), rows, figs,
         [ctx.replay("goal_loop_narrow"), ctx.replay("goal_loop_clear")],
         "scenarios/goal_loop.toml",
-        notes=["The loop itself did not appear in any configuration tried (see "
-               "tests/end_to_end.rs, fig_3_14_loop_not_reproduced): the narrow robot hits the "
-               "obstacle while it is within 0.2 m of the start-goal line."])
+        notes=["Two settings of the scenario make the loop. The steering motors turn a wheel at "
+               "most 2 rad/s (table 5-1 gives no limit; with instant steering, the third row, "
+               "the narrow robot reaches the goal or drives into the obstacle, and no search "
+               "with instant steering found a loop). The avoid gain is 7, so that avoid "
+               "obstacle overrides move to goal near the obstacle.",
+               "The loop is the thesis's cycle at the edge of the +-46 degree sonar cover: "
+               "the obstacle enters the cone, avoid turns the robot away, the obstacle leaves "
+               "the cone, move to goal turns it back. The cycle repeats about every two steps, "
+               "and the robot creeps round the obstacle. The loop persists as the step shrinks "
+               "(10, 5 and 2.5 ms), and it appears in 16 of 16 placements with the goal within "
+               "1 m behind the obstacle (tests/end_to_end.rs)."])
 
 
 def _exp_wall_following(ctx: _Ctx) -> rp.Experiment:
