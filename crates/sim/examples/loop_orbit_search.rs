@@ -9,7 +9,7 @@
 //! behaviour switched on or off per second.
 //!
 //! `cargo run --release -p braitenberg-sim --example loop_orbit_search -- [grid] [dt_s]`,
-//! where `grid` is `wide` (the default: every combination, about 10 000 runs) or
+//! where `grid` is `wide` (the default: every combination, 3240 runs) or
 //! `placements` (five looping settings over 32 placements each), and `dt_s` replaces the
 //! scenario's step (0.01 s) to check that the loops are not an artefact of the step.
 #![allow(clippy::print_stdout)]
