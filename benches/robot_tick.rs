@@ -3,7 +3,9 @@
 #![allow(missing_docs)]
 use std::hint::black_box;
 
-use braitenberg_robot::{BodyTwist, ChassisGeometry, Drive, DriveCommand, FourWheelSteer};
+use braitenberg_robot::{
+    BodyTwist, ChassisConfig, ChassisGeometry, Drive, DriveCommand, FourWheelSteer, Posture,
+};
 use criterion::{Criterion, criterion_group, criterion_main};
 
 fn robot_tick(c: &mut Criterion) {
@@ -36,6 +38,32 @@ fn robot_tick(c: &mut Criterion) {
             black_box(robot.step(black_box(&cmd), black_box(0.01)))
         });
     });
+
+    // Figure 3-14's loop: the command flips between two twists every tick. With steering
+    // motors of 2 rad/s (scenario `goal_loop.toml`) the wheels cannot follow, and the drive
+    // solves the least-squares twist of the wheels as they are; without a limit it does not.
+    let flip = [
+        DriveCommand::Twist(BodyTwist::new(0.45, 0.40, 0.45)),
+        DriveCommand::Twist(BodyTwist::new(0.30, 0.55, -0.55)),
+    ];
+    for (name, rate) in [
+        ("four_wheel_steer_flipping_twist_unlimited", None),
+        ("four_wheel_steer_flipping_twist_rate_limited", Some(2.0)),
+    ] {
+        let mut config = ChassisConfig::thesis();
+        for w in &mut config.wheels {
+            w.steer.max_rate_radps = rate;
+        }
+        let chassis = ChassisGeometry::new(config).expect("valid chassis");
+        let mut robot = FourWheelSteer::new(chassis, Posture::default());
+        let mut k = 0usize;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                k = k.wrapping_add(1);
+                black_box(robot.step(black_box(&flip[k % 2]), black_box(0.01)))
+            });
+        });
+    }
 
     // Inverse kinematics alone.
     let chassis = ChassisGeometry::thesis();
