@@ -767,6 +767,16 @@ def test_the_thesis_chassis_can_be_changed_in_the_scenario():
         assert step.max() <= 2.0 * dt + 1e-12, (i, step.max())
     free = sim.run(small())
     assert np.abs(np.diff(free["steer_angle_1_rad"])).max() > 4.0 * dt
+    # The shorthand for every wheel gives the same run.
+    d2 = small().to_dict()
+    d2["robot"]["drive"] = {"kind": "four_wheel_steer", "max_steer_rate_radps": 2.0}
+    short = sim.run(sim.Scenario.from_dict(d2))
+    for name in ("x_m", "y_m", "heading_rad", "steer_angle_3_rad"):
+        np.testing.assert_array_equal(short[name], rec[name])
+    d2["robot"]["drive"]["max_steer_rate_radps"] = -1.0
+    with pytest.raises(ScenarioError) as e:
+        sim.run(sim.Scenario.from_dict(d2))
+    assert e.value.field == "robot.drive.max_steer_rate_radps", e.value
     chassis["wheels"][0]["radius"] = 0.3
     with pytest.raises(ScenarioError) as e:
         sim.Scenario.from_dict(d)
