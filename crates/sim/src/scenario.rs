@@ -224,30 +224,26 @@ impl DriveSpec {
                 chassis,
                 max_steer_rate_radps,
             } => {
-                let mut d = if chassis.is_none() && max_steer_rate_radps.is_none() {
-                    FourWheelSteer::thesis()
-                } else {
-                    let mut c = chassis
-                        .as_deref()
-                        .copied()
-                        .unwrap_or_else(ChassisConfig::thesis);
-                    if let Some(rate) = *max_steer_rate_radps {
-                        if !(rate.is_finite() && rate > 0.0) {
-                            return Err(SimError::field(
-                                "robot.drive.max_steer_rate_radps",
-                                format!(
-                                    "must be finite and > 0 (got {rate}); omit it for unlimited steering"
-                                ),
-                            ));
-                        }
-                        for w in &mut c.wheels {
-                            w.steer.max_rate_radps = Some(rate);
-                        }
+                let mut c = chassis
+                    .as_deref()
+                    .copied()
+                    .unwrap_or_else(ChassisConfig::thesis);
+                if let Some(rate) = *max_steer_rate_radps {
+                    if !(rate.is_finite() && rate > 0.0) {
+                        return Err(SimError::field(
+                            "robot.drive.max_steer_rate_radps",
+                            format!(
+                                "must be finite and > 0 (got {rate}); omit it for unlimited steering"
+                            ),
+                        ));
                     }
-                    let geometry = ChassisGeometry::new(c)
-                        .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?;
-                    FourWheelSteer::new(geometry, posture)
-                };
+                    for w in &mut c.wheels {
+                        w.steer.max_rate_radps = Some(rate);
+                    }
+                }
+                let geometry = ChassisGeometry::new(c)
+                    .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?;
+                let mut d = FourWheelSteer::new(geometry, posture);
                 d.set_posture(posture).map_err(err)?;
                 Box::new(d)
             }
