@@ -328,13 +328,13 @@ pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Res
             message: format!("{}{at}", failure.message),
         });
     }
-    refine::<T>(
+    Err(refine::<T>(
         failure.path,
         failure.message,
         as_json(format, text).as_ref(),
         Some(format),
         &at,
-    )
+    ))
 }
 
 /// Deserialises a document already held as a JSON value (a Python dict, say), with the same
@@ -342,18 +342,18 @@ pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Res
 pub(crate) fn parse_value<T: DeserializeOwned>(doc: &Value) -> Result<T, SimError> {
     match serde_path_to_error::deserialize::<_, T>(doc) {
         Ok(v) => Ok(v),
-        Err(e) => refine::<T>(
+        Err(e) => Err(refine::<T>(
             segments(e.path()),
             e.into_inner().to_string(),
             Some(doc),
             None,
             "",
-        ),
+        )),
     }
 }
 
-/// The error for a failed deserialisation: the tracked `path` refined by probing `doc` (see
-/// the module docs), the field's name appended for unknown and missing fields, and `at`
+/// The error for a failed deserialisation as `T`: the tracked `path` refined by probing `doc`
+/// (see the module docs), the field's name appended for unknown and missing fields, and `at`
 /// (the line and column, if any) appended to the message.
 fn refine<T: DeserializeOwned>(
     mut path: Vec<Segment>,
@@ -361,7 +361,7 @@ fn refine<T: DeserializeOwned>(
     doc: Option<&Value>,
     format: Option<WorldFormat>,
     at: &str,
-) -> Result<T, SimError> {
+) -> SimError {
     // Inside a tagged or untagged enum the tracked path stops at the enum: probe deeper.
     if let Some(doc) = doc {
         if let Some(baseline) = json_error::<T>(doc) {
@@ -396,16 +396,16 @@ fn refine<T: DeserializeOwned>(
         }
     }
     if path.is_empty() {
-        return Err(SimError::Parse {
+        return SimError::Parse {
             format: format.unwrap_or(WorldFormat::Json),
             message: format!("{message}{at}"),
-        });
+        };
     }
     message.push_str(at);
-    Err(SimError::InvalidField {
+    SimError::InvalidField {
         field: render(&path),
         reason: message,
-    })
+    }
 }
 
 #[cfg(test)]
