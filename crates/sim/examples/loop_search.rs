@@ -6,12 +6,11 @@
 //! `cargo run --release -p braitenberg-sim --example loop_search -- [RUNS] [SEED]`
 #![allow(clippy::print_stdout)]
 
-use std::path::PathBuf;
+mod common;
 
 use braitenberg_sim::batch::{run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::rng::SimRng;
-use braitenberg_sim::scenario::{DriveSpec, Scenario};
 use serde_json::json;
 
 fn pick<T: Copy>(rng: &mut SimRng, xs: &[T]) -> T {
@@ -25,18 +24,7 @@ fn main() -> Result<(), braitenberg_sim::SimError> {
     let mut args = std::env::args().skip(1);
     let runs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
     let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/goal_loop.toml");
-    let mut base = Scenario::load(path)?;
-    base.stop_on_collision = false;
-    // The searches of sessions before the steering-rate limit: instant steering, as table 5-1.
-    base.robot.drive = DriveSpec::default();
-    base.coordinator = with_param(
-        &base,
-        "coordinator.head_on_gain_per_s",
-        serde_json::json!(1.0),
-    )?
-    .coordinator;
-    base.gains.clear();
+    let base = common::goal_loop_with_instant_steering()?;
     let mut rng = SimRng::seed_from_u64(seed);
     let u = |lo: f64, hi: f64, rng: &mut SimRng| lo + (hi - lo) * rng.next_f64();
     let mut list = Vec::with_capacity(runs);
