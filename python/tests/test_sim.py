@@ -781,3 +781,10 @@ def test_the_thesis_chassis_can_be_changed_in_the_scenario():
     with pytest.raises(ScenarioError) as e:
         sim.Scenario.from_dict(d)
     assert e.value.field == "robot.drive.chassis.wheels[0].radius", e.value
+
+
+def test_from_dict_refuses_what_is_not_a_mapping():
+    for bad in ([1, 2], "goal_loop.toml", None):
+        with pytest.raises(TypeError, match="takes a mapping .* not ") as e:
+            sim.Scenario.from_dict(bad)  # type: ignore[arg-type]
+        assert "Scenario.load" in str(e.value)

@@ -121,7 +121,12 @@ class Scenario:
         Raises:
             ScenarioError: an unknown or missing key, a wrong type, a NaN or infinite number
                 (``kind == "invalid_field"``, ``field`` its path).
+            TypeError: ``d`` is not a mapping.
         """
+        if not isinstance(d, Mapping):
+            raise TypeError(
+                "Scenario.from_dict takes a mapping with the structure of a scenario file, "
+                f"not {type(d).__name__}; for a file use Scenario.load(path)")
         return cls(_native.Scenario.from_dict(_plain(dict(d))))
 
     def to_dict(self) -> dict[str, Any]:
