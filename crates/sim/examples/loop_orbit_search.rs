@@ -19,7 +19,6 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use std::path::PathBuf;
 
 use braitenberg_fuzzy::thesis;
-use braitenberg_robot::ChassisConfig;
 use braitenberg_sim::batch::{RunOutput, run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::scenario::Scenario;
@@ -78,15 +77,13 @@ fn avoid_system(steer: Steer) -> Value {
     v
 }
 
-/// Table 5-1's robot with every steering joint limited to `rate` \[rad/s\] (0: unlimited).
+/// Table 5-1's robot with its steering motors limited to `rate` \[rad/s\] (0: instant).
 fn drive(rate: f64) -> Value {
-    let mut c = serde_json::to_value(ChassisConfig::thesis()).expect("a chassis serialises");
     if rate > 0.0 {
-        for w in c["wheels"].as_array_mut().expect("four wheels") {
-            w["steer"]["max_rate_radps"] = json!(rate);
-        }
+        json!({"kind": "four_wheel_steer", "max_steer_rate_radps": rate})
+    } else {
+        json!({"kind": "four_wheel_steer"})
     }
-    json!({"kind": "four_wheel_steer", "chassis": c})
 }
 
 /// One setting of the search.

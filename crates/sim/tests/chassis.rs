@@ -45,6 +45,15 @@ fn first_difference(a: &Recording, b: &Recording) -> Option<(String, usize)> {
     None
 }
 
+/// Table 5-1's chassis with every steering joint limited to `rate` \[rad/s\], wheel by wheel.
+fn thesis_with_steer_rate(rate: f64) -> ChassisConfig {
+    let mut c = ChassisConfig::thesis();
+    for w in &mut c.wheels {
+        w.steer.max_rate_radps = Some(rate);
+    }
+    c
+}
+
 fn run(s: &Scenario) -> Recording {
     let mut sim = s.build().unwrap_or_else(|e| panic!("{}: {e}", s.name));
     sim.run().unwrap_or_else(|e| panic!("{}: {e}", s.name));
@@ -62,10 +71,7 @@ fn table_5_1_given_explicitly_is_the_default_robot_bit_for_bit() {
 #[test]
 fn a_steer_rate_limit_bounds_every_wheel_angle_step() {
     let rate = 1.5;
-    let mut c = ChassisConfig::thesis();
-    for w in &mut c.wheels {
-        w.steer.max_rate_radps = Some(rate);
-    }
+    let c = thesis_with_steer_rate(rate);
     let s = with_chassis(&c);
     let limited = run(&s);
     let free = run(&goal_around_obstacle());
@@ -132,10 +138,7 @@ fn a_custom_chassis_round_trips_through_every_format() {
 #[test]
 fn max_steer_rate_limits_every_wheel_of_the_chassis() {
     let rate = 1.5;
-    let mut c = ChassisConfig::thesis();
-    for w in &mut c.wheels {
-        w.steer.max_rate_radps = Some(rate);
-    }
+    let c = thesis_with_steer_rate(rate);
     let per_wheel = run(&with_chassis(&c));
     let mut s = goal_around_obstacle();
     s.robot.drive = DriveSpec::FourWheelSteer {
