@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::dynamics::WheelSet;
+use crate::math;
 use crate::{RobotError, WheelConfig, WheelId};
 
 /// Smallest accepted distance between two contact points \[m\].
@@ -154,7 +155,7 @@ impl ChassisGeometry {
             for b in (a + 1)..4 {
                 let (xa, ya) = config.wheels[a].position_m();
                 let (xb, yb) = config.wheels[b].position_m();
-                let d = (xa - xb).hypot(ya - yb);
+                let d = math::hypot(xa - xb, ya - yb);
                 if d < MIN_WHEEL_SEPARATION_M {
                     return Err(RobotError::CoincidentWheels {
                         first: WheelId::ALL[a],
@@ -210,7 +211,7 @@ impl ChassisGeometry {
             fk_inverse,
             frame_yaw_inertia_kgm2,
             reference_length_m,
-            pair_scale_m: (x1 - x2).hypot(y1 - y2),
+            pair_scale_m: math::hypot(x1 - x2, y1 - y2),
             total_mass_kg,
             yaw_inertia_kgm2,
         }

@@ -9,6 +9,7 @@ use core::f64::consts::FRAC_PI_2;
 use crate::dynamics::{TickMotion, WheelSet, tick_torques_one_dof};
 use crate::error::{check_dt, finite};
 use crate::integrate::{arc, rk4_constant};
+use crate::math;
 use crate::{
     BodyTwist, ChassisGeometry, Icr, Integrator, Posture, RobotError, SteerLimits,
     TorqueDistribution, WheelCommand,
@@ -162,13 +163,13 @@ impl Icr {
     /// ```
     #[inline]
     pub fn of_twist(twist: &BodyTwist) -> Self {
-        let lin = (twist.vx_mps * twist.vx_mps + twist.vy_mps * twist.vy_mps).sqrt();
+        let lin = math::sqrt(twist.vx_mps * twist.vx_mps + twist.vy_mps * twist.vy_mps);
         let w = twist.yaw_rate_radps;
         if lin == 0.0 && w == 0.0 {
             Self::Undetermined
         } else if w.abs() * 1e12 <= lin {
             Self::AtInfinity {
-                direction_rad: twist.vy_mps.atan2(twist.vx_mps),
+                direction_rad: math::atan2(twist.vy_mps, twist.vx_mps),
             }
         } else {
             Self::Point {
@@ -762,9 +763,7 @@ impl CarLikeConfig {
             check_non_negative("wheel_spin_inertia_kgm2", i)?;
         }
         // The inner front wheel must not turn past 90 degrees: tan(d) < 2 L / T.
-        let max_ok = (2.0 * self.wheelbase_m / self.track_m)
-            .atan()
-            .min(FRAC_PI_2 - 1e-6);
+        let max_ok = math::atan(2.0 * self.wheelbase_m / self.track_m).min(FRAC_PI_2 - 1e-6);
         if !(self.max_steer_rad.is_finite()
             && self.max_steer_rad > 0.0
             && self.max_steer_rad < max_ok)
@@ -886,8 +885,8 @@ impl CarLike {
     /// ```
     pub fn ackermann_angles(&self, delta_rad: f64) -> (f64, f64) {
         let (l, h) = (self.config.wheelbase_m, 0.5 * self.config.track_m);
-        let t = delta_rad.tan();
-        ((l * t).atan2(l - h * t), (l * t).atan2(l + h * t))
+        let t = math::tan(delta_rad);
+        (math::atan2(l * t, l - h * t), math::atan2(l * t, l + h * t))
     }
 }
 
@@ -951,7 +950,7 @@ impl Drive for CarLike {
                 } else {
                     (
                         t.vx_mps,
-                        (t.yaw_rate_radps * c.wheelbase_m / t.vx_mps).atan(),
+                        math::atan(t.yaw_rate_radps * c.wheelbase_m / t.vx_mps),
                         false,
                     )
                 }
@@ -959,7 +958,7 @@ impl Drive for CarLike {
         };
         let steer_saturated = delta.abs() > c.max_steer_rad;
         let delta = delta.clamp(-c.max_steer_rad, c.max_steer_rad);
-        let curvature = delta.tan() / c.wheelbase_m;
+        let curvature = math::tan(delta) / c.wheelbase_m;
         // Unit twist at the rear axle, and the same motion about the centre of mass.
         let unit = BodyTwist::new(1.0, 0.0, curvature);
         let unit_cm = BodyTwist::new(1.0, 0.5 * c.wheelbase_m * curvature, curvature);
@@ -971,9 +970,9 @@ impl Drive for CarLike {
             let angle = if hold {
                 self.wheels[i].steer_angle_rad
             } else {
-                vy.atan2(vx)
+                math::atan2(vy, vx)
             };
-            *w = WheelCommand::new(angle, speed * vx.hypot(vy) / c.wheel_radius_m);
+            *w = WheelCommand::new(angle, speed * math::hypot(vx, vy) / c.wheel_radius_m);
         }
         let mut k: f64 = 1.0;
         if let Some(lim) = c.max_speed_radps {
@@ -995,7 +994,7 @@ impl Drive for CarLike {
         ];
         let steer = wheels.map(|w| w.steer_angle_rad);
         let dirs = steer.map(|b| {
-            let (s, c) = b.sin_cos();
+            let (s, c) = math::sin_cos(b);
             (c, s)
         });
         let spins = wheels.map(|w| w.wheel_speed_radps);

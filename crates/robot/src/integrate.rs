@@ -1,5 +1,6 @@
 //! Integration of the posture rate `xi_dot = R(theta)^T nu` (equation 4.11).
 
+use crate::math;
 use crate::{BodyTwist, Posture, RobotError, wrap_angle};
 
 /// Which integrator a drive uses for the posture.
@@ -54,11 +55,11 @@ pub(crate) fn arc(posture: &Posture, twist: &BodyTwist, dt_s: f64) -> Posture {
             * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0 * (1.0 - t2 / 90.0))));
         (a, b)
     } else {
-        (dth.sin() / dth, (1.0 - dth.cos()) / dth)
+        (math::sin(dth) / dth, (1.0 - math::cos(dth)) / dth)
     };
     let dx = (a * twist.vx_mps - b * twist.vy_mps) * dt_s;
     let dy = (b * twist.vx_mps + a * twist.vy_mps) * dt_s;
-    let (s, c) = posture.heading_rad.sin_cos();
+    let (s, c) = math::sin_cos(posture.heading_rad);
     Posture::new(
         posture.x_m + c * dx - s * dy,
         posture.y_m + s * dx + c * dy,

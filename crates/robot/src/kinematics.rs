@@ -20,6 +20,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Matrix3x2, Matrix4, Matrix4x3, Vector3, Vector4};
 
+use crate::math;
 use crate::{BodyTwist, ChassisGeometry, WheelId, wrap_angle};
 
 /// Instantaneous centre of rotation, in the body frame.
@@ -112,7 +113,7 @@ impl ChassisGeometry {
     pub fn j1(&self, beta_rad: &[f64; 4]) -> Matrix4x3<f64> {
         let mut m = Matrix4x3::zeros();
         for i in 0..4 {
-            let (s, c) = beta_rad[i].sin_cos();
+            let (s, c) = math::sin_cos(beta_rad[i]);
             let (x, y) = self.set.pos[i];
             m[(i, 0)] = c;
             m[(i, 1)] = s;
@@ -130,7 +131,7 @@ impl ChassisGeometry {
     pub fn c1(&self, beta_rad: &[f64; 4]) -> Matrix4x3<f64> {
         let mut m = Matrix4x3::zeros();
         for i in 0..4 {
-            let (s, c) = beta_rad[i].sin_cos();
+            let (s, c) = math::sin_cos(beta_rad[i]);
             let (x, y) = self.set.pos[i];
             m[(i, 0)] = -s;
             m[(i, 1)] = c;
@@ -161,8 +162,8 @@ impl ChassisGeometry {
     /// assert_eq!(s.z, 0.0);
     /// ```
     pub fn sigma(&self, beta_1_rad: f64, beta_2_rad: f64) -> Vector3<f64> {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
         self.sigma_cs((c1, s1), (c2, s2))
     }
 
@@ -191,15 +192,15 @@ impl ChassisGeometry {
     /// assert!((n.column(0) - fd).norm() < 1e-9);
     /// ```
     pub fn sigma_derivative(&self, beta_1_rad: f64, beta_2_rad: f64) -> Matrix3x2<f64> {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
         let (x1, y1) = self.set.pos[0];
         let (x2, y2) = self.set.pos[1];
         let k1 = x1 * c1 + y1 * s1; // l1 cos(b1 - g1)
         let k2 = x2 * c2 + y2 * s2;
         let d1 = -x1 * s1 + y1 * c1; // -l1 sin(b1 - g1)
         let d2 = -x2 * s2 + y2 * c2;
-        let c12 = (beta_1_rad - beta_2_rad).cos();
+        let c12 = math::cos(beta_1_rad - beta_2_rad);
         Matrix3x2::new(
             d1 * c2 + k2 * s1,
             -k1 * s2 - d2 * c1,
@@ -223,14 +224,14 @@ impl ChassisGeometry {
     pub fn icr(&self, beta_1_rad: f64, beta_2_rad: f64) -> Icr {
         let s = self.sigma(beta_1_rad, beta_2_rad);
         let scale = self.pair_scale();
-        let lin = s.x.hypot(s.y);
+        let lin = math::hypot(s.x, s.y);
         if lin.max(s.z.abs() * scale) <= SIGMA_EPS * scale {
             return Icr::Undetermined;
         }
         // ICR farther than 1e12 reference lengths counts as infinity.
         if s.z.abs() * scale * 1e12 <= lin {
             return Icr::AtInfinity {
-                direction_rad: s.y.atan2(s.x),
+                direction_rad: math::atan2(s.y, s.x),
             };
         }
         Icr::Point {
@@ -252,8 +253,8 @@ impl ChassisGeometry {
     /// assert!((ax - bx).abs() < 1e-12 && (ay - by).abs() < 1e-12);
     /// ```
     pub fn icr_geometric(&self, beta_1_rad: f64, beta_2_rad: f64) -> Icr {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
         let (x1, y1) = self.set.pos[0];
         let (x2, y2) = self.set.pos[1];
         // p1 + t1 n1 = p2 + t2 n2, n = (-s, c): [ -s1  s2 ; c1 -c2 ] [t1 t2]^T = p2 - p1
@@ -273,7 +274,7 @@ impl ChassisGeometry {
         }
         let t1 = (dx * (-c2) - s2 * dy) / det;
         let (x, y) = (x1 - t1 * s1, y1 + t1 * c1);
-        if x.hypot(y) > 1e12 * scale {
+        if math::hypot(x, y) > 1e12 * scale {
             return Icr::AtInfinity {
                 direction_rad: wrap_angle(beta_1_rad),
             };
@@ -306,9 +307,9 @@ impl ChassisGeometry {
             let (x, y) = self.set.pos[i];
             let vx = s.x - s.z * y;
             let vy = s.y + s.z * x;
-            if vx.hypot(vy) > SIGMA_EPS * scale {
+            if math::hypot(vx, vy) > SIGMA_EPS * scale {
                 // The thesis's atan branch [-pi/2, pi/2): reverse heading, negative spin.
-                let h = vy.atan2(vx);
+                let h = math::atan2(vy, vx);
                 *o = if h >= FRAC_PI_2 {
                     h - PI
                 } else if h < -FRAC_PI_2 {
@@ -342,10 +343,10 @@ impl ChassisGeometry {
         d14_m: f64,
         d12_m: f64,
     ) -> Option<(f64, f64)> {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
-        let den = c1 * c2 + d14_m / d12_m * (beta_2_rad - beta_1_rad).sin();
-        let out = ((c1 * s2 / den).atan(), (s1 * c2 / den).atan());
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
+        let den = c1 * c2 + d14_m / d12_m * math::sin(beta_2_rad - beta_1_rad);
+        let out = (math::atan(c1 * s2 / den), math::atan(s1 * c2 / den));
         (out.0.is_finite() && out.1.is_finite()).then_some(out)
     }
 
@@ -386,7 +387,7 @@ impl ChassisGeometry {
     pub fn spin_rates(&self, beta_rad: &[f64; 4], twist: &BodyTwist) -> [f64; 4] {
         let mut out = [0.0; 4];
         for (i, o) in out.iter_mut().enumerate() {
-            let (s, c) = beta_rad[i].sin_cos();
+            let (s, c) = math::sin_cos(beta_rad[i]);
             let (vx, vy) = twist.point_velocity(self.set.pos[i].0, self.set.pos[i].1);
             *o = (c * vx + s * vy) / self.set.radius[i];
         }
@@ -405,7 +406,7 @@ impl ChassisGeometry {
     pub fn slip_residual_mps(&self, beta_rad: &[f64; 4], twist: &BodyTwist) -> f64 {
         self.slip_residual_cs(
             &beta_rad.map(|b| {
-                let (s, c) = b.sin_cos();
+                let (s, c) = math::sin_cos(b);
                 (c, s)
             }),
             twist,
@@ -456,14 +457,14 @@ impl ChassisGeometry {
     /// ```
     #[inline]
     pub fn pair_motion(&self, beta_1_rad: f64, beta_2_rad: f64) -> PairMotion {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
         let s = self.sigma_cs((c1, s1), (c2, s2));
         let twist = BodyTwist::from_vector(&s);
         let mut fastest: f64 = 0.0;
         for &(x, y) in &self.set.pos {
             let (vx, vy) = twist.point_velocity(x, y);
-            fastest = fastest.max((vx * vx + vy * vy).sqrt());
+            fastest = fastest.max(math::sqrt(vx * vx + vy * vy));
         }
         if fastest.is_nan() || fastest <= SIGMA_EPS * self.pair_scale() || fastest.is_infinite() {
             return PairMotion {
@@ -504,8 +505,8 @@ impl ChassisGeometry {
     /// assert!((eta - 2.0).abs() < 1e-12);
     /// ```
     pub fn eta_of(&self, beta_1_rad: f64, beta_2_rad: f64, twist: &BodyTwist) -> Option<f64> {
-        let (s1, c1) = beta_1_rad.sin_cos();
-        let (s2, c2) = beta_2_rad.sin_cos();
+        let (s1, c1) = math::sin_cos(beta_1_rad);
+        let (s2, c2) = math::sin_cos(beta_2_rad);
         self.eta_of_cs((c1, s1), (c2, s2), twist)
     }
 
@@ -520,7 +521,7 @@ impl ChassisGeometry {
         let s = self.sigma_cs(d1, d2);
         let n2 = s.norm_squared();
         let scale = self.pair_scale();
-        (n2.sqrt() > ETA_SIGMA_MIN * scale).then(|| s.dot(&twist.to_vector()) / n2)
+        (math::sqrt(n2) > ETA_SIGMA_MIN * scale).then(|| s.dot(&twist.to_vector()) / n2)
     }
 
     /// Heading of wheel `id`'s contact-point velocity for a twist \[rad\], `None` when the
@@ -534,7 +535,7 @@ impl ChassisGeometry {
     pub fn contact_heading(&self, id: WheelId, twist: &BodyTwist) -> Option<f64> {
         let (x, y) = self.set.pos[id.index()];
         let (vx, vy) = twist.point_velocity(x, y);
-        (vx.hypot(vy) > 1e-12).then(|| vy.atan2(vx))
+        (math::hypot(vx, vy) > 1e-12).then(|| math::atan2(vy, vx))
     }
 }
 

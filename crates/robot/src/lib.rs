@@ -56,9 +56,28 @@
 //! they do not re-check their arguments.
 //!
 //! # Features
-//! - `serde` (default): `Serialize`/`Deserialize` for configurations, commands and records;
-//!   deserializing a [`ChassisGeometry`] validates it.
+//!
+//! | feature | default | what it does |
+//! |---------|---------|--------------|
+//! | `std` | yes | float maths from `std`; `std` for nalgebra, thiserror and serde |
+//! | `libm` | no | float maths from `libm` (the `no_std` backend; wins over `std` when both are on, so results are bit-identical on every platform) |
+//! | `serde` | yes | `Serialize`/`Deserialize` for configurations, commands and records; deserializing a [`ChassisGeometry`] validates it (no allocation needed) |
+//!
+//! Without `std` the crate is `#![no_std]` and does not allocate: build it for firmware with
+//! `default-features = false, features = ["libm"]` (add `"serde"` if wanted), e.g.
+//! `cargo build -p braitenberg-robot --no-default-features --features libm --target thumbv7em-none-eabihf`.
+//! One of `std` and `libm` must be on. All transcendental maths of the crate (`sin`, `cos`,
+//! `tan`, `atan`, `atan2`, `hypot`, `sqrt`, `rem_euclid`) goes through one private shim,
+//! and rotations ([`Posture::to_isometry`], [`Posture::from_isometry`]) are built with it
+//! rather than with nalgebra's own float maths, so the backend is chosen by this crate's
+//! features alone. [`RobotError`] implements `core::error::Error` with or without `std`.
+#![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!(
+    "braitenberg-robot needs a float backend: enable the `std` feature (default) or, on no_std targets, `libm`"
+);
 
 mod chassis;
 mod drive;
@@ -66,6 +85,7 @@ mod dynamics;
 mod error;
 mod integrate;
 mod kinematics;
+mod math;
 mod posture;
 mod steering;
 mod twist;

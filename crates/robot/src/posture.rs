@@ -2,9 +2,10 @@
 
 use core::f64::consts::PI;
 
-use nalgebra::{Isometry2, Matrix3, Vector2, Vector3};
+use nalgebra::{Isometry2, Matrix3, Translation2, UnitComplex, Vector3};
 
 use crate::BodyTwist;
+use crate::math;
 
 /// Wraps an angle into `[-pi, pi)` \[rad\].
 ///
@@ -26,7 +27,7 @@ pub fn wrap_angle(angle_rad: f64) -> f64 {
     } else if (-3.0 * PI..-PI).contains(&angle_rad) {
         angle_rad + 2.0 * PI
     } else {
-        (angle_rad + PI).rem_euclid(2.0 * PI) - PI
+        math::rem_euclid(angle_rad + PI, 2.0 * PI) - PI
     };
     if w < -PI {
         return -PI;
@@ -84,7 +85,7 @@ impl Posture {
     /// assert!((r * r.transpose() - nalgebra::Matrix3::identity()).norm() < 1e-15);
     /// ```
     pub fn rotation_matrix(&self) -> Matrix3<f64> {
-        let (s, c) = self.heading_rad.sin_cos();
+        let (s, c) = math::sin_cos(self.heading_rad);
         Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
     }
 
@@ -98,7 +99,7 @@ impl Posture {
     /// assert!(rate.x.abs() < 1e-15 && (rate.y - 1.0).abs() < 1e-15);
     /// ```
     pub fn world_rate(&self, twist: &BodyTwist) -> Vector3<f64> {
-        let (s, c) = self.heading_rad.sin_cos();
+        let (s, c) = math::sin_cos(self.heading_rad);
         Vector3::new(
             c * twist.vx_mps - s * twist.vy_mps,
             s * twist.vx_mps + c * twist.vy_mps,
@@ -123,7 +124,13 @@ impl Posture {
     /// assert_eq!(iso.translation.vector.x, 1.0);
     /// ```
     pub fn to_isometry(&self) -> Isometry2<f64> {
-        Isometry2::new(Vector2::new(self.x_m, self.y_m), self.heading_rad)
+        // What `Isometry2::new` computes, with this crate's sin/cos (nalgebra's own maths
+        // follows nalgebra's features, not the `libm` feature of this crate).
+        let (s, c) = math::sin_cos(self.heading_rad);
+        Isometry2::from_parts(
+            Translation2::new(self.x_m, self.y_m),
+            UnitComplex::from_cos_sin_unchecked(c, s),
+        )
     }
 
     /// The posture of a body-to-world isometry (heading in `(-pi, pi]`).
@@ -138,7 +145,7 @@ impl Posture {
         Self::new(
             iso.translation.vector.x,
             iso.translation.vector.y,
-            iso.rotation.angle(),
+            math::atan2(iso.rotation.im, iso.rotation.re),
         )
     }
 
@@ -150,7 +157,7 @@ impl Posture {
     /// assert!((x - 1.0).abs() < 1e-12 && y.abs() < 1e-12);
     /// ```
     pub fn world_to_body(&self, x_world_m: f64, y_world_m: f64) -> (f64, f64) {
-        let (s, c) = self.heading_rad.sin_cos();
+        let (s, c) = math::sin_cos(self.heading_rad);
         let dx = x_world_m - self.x_m;
         let dy = y_world_m - self.y_m;
         (c * dx + s * dy, -s * dx + c * dy)

@@ -7,6 +7,7 @@
 use core::f64::consts::{FRAC_PI_2, PI};
 
 use crate::error::finite;
+use crate::math;
 use crate::{
     BodyTwist, ChassisGeometry, RobotError, SteerLimits, WheelCommand, WheelId, wrap_angle,
 };
@@ -59,7 +60,7 @@ impl SteeringStrategy {
                 bearing_rad,
                 speed_mps,
             } => {
-                let (s, c) = bearing_rad.sin_cos();
+                let (s, c) = math::sin_cos(bearing_rad);
                 BodyTwist::new(speed_mps * c, speed_mps * s, 0.0)
             }
             Self::Rotation { yaw_rate_radps } => BodyTwist::new(0.0, 0.0, yaw_rate_radps),
@@ -68,7 +69,7 @@ impl SteeringStrategy {
                 speed_mps,
                 yaw_rate_radps,
             } => {
-                let (s, c) = bearing_rad.sin_cos();
+                let (s, c) = math::sin_cos(bearing_rad);
                 BodyTwist::new(speed_mps * c, speed_mps * s, yaw_rate_radps)
             }
         }
@@ -222,7 +223,7 @@ impl ChassisGeometry {
                 held: true,
                 reversed: [false; 4],
                 dirs: current_steer_rad.map(|b| {
-                    let (s, c) = b.sin_cos();
+                    let (s, c) = math::sin_cos(b);
                     (c, s)
                 }),
             });
@@ -258,7 +259,7 @@ impl ChassisGeometry {
         for (i, c) in contact.iter_mut().enumerate() {
             let (vx, vy) = direction.point_velocity(set.pos[i].0, set.pos[i].1);
             // Plain sqrt (not hypot): finite twists of any practical size cannot overflow.
-            let speed = (vx * vx + vy * vy).sqrt();
+            let speed = math::sqrt(vx * vx + vy * vy);
             *c = (vx, vy, speed);
             fastest = fastest.max(speed);
         }
@@ -270,7 +271,7 @@ impl ChassisGeometry {
                 // On the ICR: the heading is free; keep the angle.
                 let kept = current.clamp(set.steer[i].min_rad, set.steer[i].max_rad);
                 wheels[i] = WheelCommand::new(kept, 0.0);
-                let (s, c) = kept.sin_cos();
+                let (s, c) = math::sin_cos(kept);
                 dirs[i] = (c, s);
                 continue;
             }
@@ -283,7 +284,7 @@ impl ChassisGeometry {
                         wrap_angle(b + PI)
                     }
                 }
-                _ => vy.atan2(vx),
+                _ => math::atan2(vy, vx),
             };
             let (angle, rev) =
                 shortest_steer(heading, current, &set.steer[i]).ok_or(RobotError::SteerLimit {
@@ -325,8 +326,8 @@ impl ChassisGeometry {
                     if d.abs() > step {
                         let reached = current_steer_rad[i] + step.copysign(d);
                         wheels[i].steer_angle_rad = reached;
-                        wheels[i].wheel_speed_radps *= (target - reached).cos().max(0.0);
-                        let (s, c) = reached.sin_cos();
+                        wheels[i].wheel_speed_radps *= math::cos(target - reached).max(0.0);
+                        let (s, c) = math::sin_cos(reached);
                         dirs[i] = (c, s);
                         limited = true;
                     }
@@ -382,7 +383,7 @@ impl ChassisGeometry {
         let mut atb = nalgebra::Vector3::zeros();
         let mut meas = [(0.0, 0.0); 4];
         for (i, w) in wheels.iter().enumerate() {
-            let (s, c) = w.steer_angle_rad.sin_cos();
+            let (s, c) = math::sin_cos(w.steer_angle_rad);
             let v = w.wheel_speed_radps * self.set.radius[i];
             let (bx, by) = (v * c, v * s);
             meas[i] = (bx, by);
@@ -395,9 +396,11 @@ impl ChassisGeometry {
         let mut sq = 0.0;
         for (i, (bx, by)) in meas.iter().enumerate() {
             let (px, py) = t.point_velocity(self.set.pos[i].0, self.set.pos[i].1);
-            sq += (px - bx).powi(2) + (py - by).powi(2);
+            // d * d is what `powi(2)` computes (one rounding), without needing std.
+            let (dx, dy) = (px - bx, py - by);
+            sq += dx * dx + dy * dy;
         }
-        (t, (sq / 8.0).sqrt())
+        (t, math::sqrt(sq / 8.0))
     }
 
     /// Wheel velocity vectors `v_i` \[m/s\] (body frame) of a twist: the vectors that

@@ -3,6 +3,7 @@
 use core::f64::consts::PI;
 
 use crate::RobotError;
+use crate::math;
 
 /// A wheel of a 4-wheel robot, in the order of thesis table 5-1 (counter-clockwise from the
 /// front left when seen from above).
@@ -171,7 +172,7 @@ impl WheelConfig {
     /// assert_eq!((x, y), (0.21, 0.0));
     /// ```
     pub fn position_m(&self) -> (f64, f64) {
-        let (s, c) = self.mount_angle_rad.sin_cos();
+        let (s, c) = math::sin_cos(self.mount_angle_rad);
         (self.mount_distance_m * c, self.mount_distance_m * s)
     }
 
