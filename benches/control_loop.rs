@@ -63,7 +63,9 @@ fn tick(c: &mut Criterion) {
                 posture,
                 speed_mps: 0.5,
                 obstacle_sonars: &obstacle,
+                obstacle_mounts: &[],
                 wall_sonars: &wall,
+                wall_mounts: &[],
                 goal: Some(braitenberg_sim::GoalView::from_posture(
                     &posture,
                     [10.0, 10.0],

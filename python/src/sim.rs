@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
 use braitenberg_sim::SimError;
+use braitenberg_sim::SonarReading;
 use braitenberg_sim::batch;
 use braitenberg_sim::behavior::Coordinated;
 use braitenberg_sim::collision::FootprintSpec;
@@ -16,7 +17,7 @@ use braitenberg_sim::recording::{EndReason, Event, Recording};
 use braitenberg_sim::robot::Posture;
 use braitenberg_sim::scenario::{RingChoice, Scenario};
 use braitenberg_sim::simulation::{Simulation, StepOutcome};
-use braitenberg_sim::sonar::{SonarReading, SonarRingSpec};
+use braitenberg_sim::sonar::SonarRingSpec;
 use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
 use numpy::PyArray1;
 use pyo3::prelude::*;

@@ -24,7 +24,7 @@ use core::hint::black_box;
 use braitenberg_robot::Posture;
 use braitenberg_sim::collision::Footprint;
 use braitenberg_sim::geometry::{Vec2, unit};
-use braitenberg_sim::sonar::{SonarReading, SonarRing, SonarRingSpec};
+use braitenberg_sim::sonar::{SonarEcho, SonarRing, SonarRingSpec};
 use braitenberg_sim::world::{Obstacle, World, WorldSpec};
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -52,8 +52,8 @@ fn sensing(c: &mut Criterion) {
     let mut wall = SonarRing::thesis_wall_following();
     assert_eq!(front.ray_count() + wall.ray_count(), 51);
     let postures = postures();
-    let mut out_front = [SonarReading::default(); 6];
-    let mut out_wall = [SonarReading::default(); 3];
+    let mut out_front = [SonarEcho::default(); 6];
+    let mut out_wall = [SonarEcho::default(); 3];
 
     let mut i = 0;
     c.bench_function("tick_sonars_51_rays", |b| {

@@ -92,6 +92,21 @@ pub enum SimError {
     Robot(#[from] braitenberg_robot::RobotError),
 }
 
+impl From<braitenberg_control::ControlError> for SimError {
+    fn from(e: braitenberg_control::ControlError) -> Self {
+        use braitenberg_control::ControlError as C;
+        match e {
+            C::InvalidField { field, reason } => Self::InvalidField { field, reason },
+            C::NoSuchObject { kind, index, count } => Self::NoSuchObject { kind, index, count },
+            // `ControlError` is non-exhaustive: a future variant keeps its message.
+            other => Self::InvalidField {
+                field: String::from("control"),
+                reason: other.to_string(),
+            },
+        }
+    }
+}
+
 impl SimError {
     /// Shorthand for [`SimError::InvalidField`].
     pub(crate) fn field(field: impl Into<String>, reason: impl Into<String>) -> Self {

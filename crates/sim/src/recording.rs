@@ -39,9 +39,8 @@ use std::collections::{BTreeMap, HashMap};
 use braitenberg_robot::{Posture, TickRecord};
 use serde::{Deserialize, Serialize};
 
-use crate::behavior::{Coordinated, MotionCommand};
-use crate::sonar::SonarReading;
 use crate::world::ObjectId;
+use braitenberg_control::{Coordinated, MotionCommand, SonarReading};
 
 /// What happened at an event.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

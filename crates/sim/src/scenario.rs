@@ -622,8 +622,8 @@ fn finite(field: &str, v: f64) -> Result<(), SimError> {
     }
 }
 
-fn prefixed(prefix: &str, e: SimError) -> SimError {
-    match e {
+fn prefixed(prefix: &str, e: impl Into<SimError>) -> SimError {
+    match e.into() {
         SimError::InvalidField { field, reason } => SimError::InvalidField {
             field: format!("{prefix}.{field}"),
             reason,
@@ -811,7 +811,8 @@ impl Scenario {
         if self.behaviors.is_empty() {
             return Err(SimError::field("behaviors", "at least one behaviour"));
         }
-        let specs = self.effective_behaviors();
+        let mut specs = self.effective_behaviors();
+        crate::files::load_behavior_files(&mut specs)?;
         let names: Vec<String> = specs.iter().map(|b| b.name().to_string()).collect();
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
@@ -841,6 +842,8 @@ impl Scenario {
                     "give either fixed `gains` or a `motivation`, not both",
                 ));
             }
+            let mut m = m.clone();
+            crate::files::load_motivation_file(&mut m)?;
             let motivation = m.build(&names).map_err(|e| prefixed("motivation", e))?;
             ControlStack::new(behaviors, coordinator, motivation, steering)?
         } else {

@@ -54,13 +54,15 @@
 use braitenberg_robot::{Drive, FourWheelSteer, Posture, TickRecord};
 use serde::{Deserialize, Serialize};
 
-use crate::behavior::{Coordinated, GoalView, MotionCommand, Perception};
 use crate::collision::Footprint;
 use crate::control::{ControlStack, TickEvents, TickOutput};
 use crate::error::SimError;
 use crate::recording::{EndReason, Event, EventKind, Recording, Row};
-use crate::sonar::{SonarReading, SonarRing};
+use crate::sonar::{SonarEcho, SonarRing};
 use crate::world::{Obstacle, World, WorldSpec};
+use braitenberg_control::{
+    Coordinated, GoalView, MotionCommand, Perception, SonarMount, SonarReading,
+};
 
 /// What happens when the current goal is reached.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -213,8 +215,12 @@ pub struct Simulation {
     drive: Box<dyn Drive + Send>,
     obstacle_sonars: SonarRing,
     wall_sonars: SonarRing,
+    obstacle_echoes: Vec<SonarEcho>,
+    wall_echoes: Vec<SonarEcho>,
     obstacle_readings: Vec<SonarReading>,
     wall_readings: Vec<SonarReading>,
+    obstacle_mounts: Vec<SonarMount>,
+    wall_mounts: Vec<SonarMount>,
     footprint: Footprint,
     control: ControlStack,
     start: Posture,
@@ -311,9 +317,20 @@ impl Simulation {
         let unevaluated_responses = vec![MotionCommand::NONE; behaviors.len()];
         let unevaluated_gains = vec![f64::NAN; behaviors.len()];
         let unevaluated_emotions = vec![f64::NAN; control.motivation().emotion_names().len()];
+        let mounts = |r: &SonarRing| -> Vec<SonarMount> {
+            r.spec()
+                .sonars
+                .iter()
+                .map(crate::sonar::Sonar::control_mount)
+                .collect()
+        };
         Ok(Self {
+            obstacle_echoes: vec![SonarEcho::default(); obstacle_sonars.len()],
+            wall_echoes: vec![SonarEcho::default(); wall_sonars.len()],
             obstacle_readings: vec![SonarReading::default(); obstacle_sonars.len()],
             wall_readings: vec![SonarReading::default(); wall_sonars.len()],
+            obstacle_mounts: mounts(&obstacle_sonars),
+            wall_mounts: mounts(&wall_sonars),
             config,
             world,
             walls_world,
@@ -413,9 +430,16 @@ impl Simulation {
         if !self.sensed {
             let posture = self.drive.posture();
             self.obstacle_sonars
-                .read(&self.world, &posture, &mut self.obstacle_readings)?;
+                .read(&self.world, &posture, &mut self.obstacle_echoes)?;
             self.wall_sonars
-                .read(&self.world, &posture, &mut self.wall_readings)?;
+                .read(&self.world, &posture, &mut self.wall_echoes)?;
+            // What the robot measures; the ground truth stays in the echoes.
+            for (r, e) in self.obstacle_readings.iter_mut().zip(&self.obstacle_echoes) {
+                *r = e.reading();
+            }
+            for (r, e) in self.wall_readings.iter_mut().zip(&self.wall_echoes) {
+                *r = e.reading();
+            }
             self.sensed = true;
         }
         Ok(())
@@ -461,7 +485,9 @@ impl Simulation {
                 posture,
                 speed_mps: libm::hypot(tw.vx_mps, tw.vy_mps),
                 obstacle_sonars: &self.obstacle_readings,
+                obstacle_mounts: &self.obstacle_mounts,
                 wall_sonars: &self.wall_readings,
+                wall_mounts: &self.wall_mounts,
                 goal,
                 nearest_obstacle_body_m: nearest_obstacle_body(&self.world, &posture),
                 previous_steer_rad: self.control.previous().steer_rad,
@@ -681,7 +707,7 @@ impl Simulation {
             .control
             .behavior_index(name)
             .ok_or_else(|| SimError::field("gains", format!("unknown behaviour {name:?}")))?;
-        self.control.set_gain(i, gain)
+        Ok(self.control.set_gain(i, gain)?)
     }
 
     /// Turns per-tick recording on or off (events are always kept). With recording off a
@@ -762,14 +788,30 @@ impl Simulation {
         &self.wall_sonars
     }
 
-    /// The last obstacle sonar readings.
+    /// The last obstacle sonar readings: what the control stack saw.
     pub fn obstacle_readings(&self) -> &[SonarReading] {
         &self.obstacle_readings
     }
 
-    /// The last wall sensor readings.
+    /// The last wall sensor readings: what the control stack saw.
     pub fn wall_readings(&self) -> &[SonarReading] {
         &self.wall_readings
+    }
+
+    /// The last obstacle sonar echoes with the simulator's ground truth (true range, the
+    /// object that echoed).
+    pub fn obstacle_echoes(&self) -> &[SonarEcho] {
+        &self.obstacle_echoes
+    }
+
+    /// The last wall sensor echoes with the simulator's ground truth.
+    pub fn wall_echoes(&self) -> &[SonarEcho] {
+        &self.wall_echoes
+    }
+
+    /// The obstacle sonars' mounts, as the control stack reads them.
+    pub fn obstacle_mounts(&self) -> &[SonarMount] {
+        &self.obstacle_mounts
     }
 
     /// The recording so far.

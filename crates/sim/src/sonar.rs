@@ -2,7 +2,7 @@
 //!
 //! Frames: a sonar is mounted on the body at `mount_in_body` (x forward, y left,
 //! yaw counter-clockwise from body x). A reading is the nearest echo inside the
-//! cone, or `max_range_m` with [`SonarReading::no_echo`] set.
+//! cone, or `max_range_m` with [`SonarEcho::no_echo`] set.
 //!
 //! Per beam, `rays_per_beam` rays are spread evenly across the cone, edges
 //! included. Each ray's hit is dropped when its incidence angle (between the
@@ -13,12 +13,12 @@
 //!
 //! ```
 //! use braitenberg_robot::Posture;
-//! use braitenberg_sim::sonar::{SonarReading, SonarRing};
+//! use braitenberg_sim::sonar::{SonarEcho, SonarRing};
 //! use braitenberg_sim::world::World;
 //!
 //! let world = World::rectangular_arena(20.0, 10.0, [0.0, 0.0])?;
 //! let mut ring = SonarRing::thesis_wall_following();
-//! let mut out = [SonarReading::default(); 3];
+//! let mut out = [SonarEcho::default(); 3];
 //! ring.read(&world, &Posture::new(5.0, 3.0, 0.0), &mut out)?;
 //! assert_eq!(out[0].range_m, 10.0); // front: the wall at x = 20 is 15 m away
 //! assert!(out[0].no_echo);
@@ -27,13 +27,14 @@
 //! # Ok::<(), braitenberg_sim::SimError>(())
 //! ```
 
+use braitenberg_control::{SonarMount, SonarReading};
 use braitenberg_robot::Posture;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
 use crate::geometry::{self, Vec2};
-use crate::rng::SimRng;
 use crate::world::{MAX_CANDIDATES, ObjectId, World, WorldFormat};
+use braitenberg_control::rng::SimRng;
 use parry2d_f64::bounding_volume::Aabb;
 
 /// Where a sensor sits on the body, in the body frame.
@@ -295,9 +296,11 @@ impl SonarRingSpec {
     }
 }
 
-/// One reading of one sonar.
+/// One reading of one simulated sonar, with the simulator's ground truth beside it: what the
+/// robot measures is [`SonarEcho::reading`] (the control stack sees only that); the true range
+/// and the object that echoed are for recordings and tests.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SonarReading {
+pub struct SonarEcho {
     /// Measured range \[m\], in `[0, max_range_m]`; `max_range_m` when there is no echo.
     pub range_m: f64,
     /// `true` when nothing echoed inside the range (then `range_m == max_range_m`).
@@ -306,6 +309,30 @@ pub struct SonarReading {
     pub true_range_m: f64,
     /// The object that echoed, if any.
     pub object: Option<ObjectId>,
+}
+
+impl SonarEcho {
+    /// What the robot measures: the (noisy) range, or no echo.
+    #[inline]
+    pub fn reading(&self) -> SonarReading {
+        SonarReading {
+            range_m: self.range_m,
+            no_echo: self.no_echo,
+        }
+    }
+}
+
+impl Sonar {
+    /// Where the sonar sits and what it covers, as the control stack reads it.
+    pub fn control_mount(&self) -> SonarMount {
+        SonarMount {
+            x_m: self.mount_in_body.x_m,
+            y_m: self.mount_in_body.y_m,
+            yaw_rad: self.mount_in_body.yaw_rad,
+            beam_width_rad: self.beam_width_rad,
+            max_range_m: self.max_range_m,
+        }
+    }
 }
 
 /// A beam compiled for reading: everything precomputed except the posture.
@@ -451,7 +478,7 @@ impl SonarRing {
         &mut self,
         world: &World,
         posture: &Posture,
-        out: &mut [SonarReading],
+        out: &mut [SonarEcho],
     ) -> Result<(), SimError> {
         self.read_exact(world, posture, out)?;
         for (beam, r) in self.beams.iter().zip(out.iter_mut()) {
@@ -476,7 +503,7 @@ impl SonarRing {
         &self,
         world: &World,
         posture: &Posture,
-        out: &mut [SonarReading],
+        out: &mut [SonarEcho],
     ) -> Result<(), SimError> {
         if out.len() < self.beams.len() {
             return Err(SimError::BufferTooSmall {
@@ -502,14 +529,7 @@ impl SonarRing {
     }
 
     #[inline]
-    fn read_beam(
-        &self,
-        world: &World,
-        beam: &Beam,
-        position: Vec2,
-        c: f64,
-        s: f64,
-    ) -> SonarReading {
+    fn read_beam(&self, world: &World, beam: &Beam, position: Vec2, c: f64, s: f64) -> SonarEcho {
         let origin = position + geometry::rotate(beam.origin_body, c, s);
         let mut best = beam.max_range_m;
         let mut object = None;
@@ -569,7 +589,7 @@ impl SonarRing {
                 object = Some(p.object);
             }
         }
-        SonarReading {
+        SonarEcho {
             range_m: best,
             no_echo: object.is_none(),
             true_range_m: best,

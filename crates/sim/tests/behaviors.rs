@@ -19,9 +19,10 @@ use braitenberg_sim::emotions::{
 };
 use braitenberg_sim::motivation::{Motivation, MotivationInput};
 use braitenberg_sim::robot::Posture;
-use braitenberg_sim::sonar::{SonarReading, SonarRing};
+use braitenberg_sim::sonar::SonarRing;
 use braitenberg_sim::world::{Obstacle, World, WorldFormat, WorldSpec};
-use braitenberg_sim::{Footprint, SimError};
+use braitenberg_sim::{ControlError, SonarReading};
+use braitenberg_sim::{Footprint, SonarEcho};
 
 // ---- a per-thread counting allocator -------------------------------------------------------
 
@@ -58,6 +59,15 @@ fn allocations() -> usize {
 
 // ---- perception helpers --------------------------------------------------------------------
 
+/// Reads `ring` exactly and keeps what the robot measures (the control stack's view).
+fn read_exact(ring: &SonarRing, world: &World, posture: &Posture, out: &mut [SonarReading]) {
+    let mut echoes = vec![SonarEcho::default(); out.len()];
+    ring.read_exact(world, posture, &mut echoes).unwrap();
+    for (r, e) in out.iter_mut().zip(&echoes) {
+        *r = e.reading();
+    }
+}
+
 const MAX: f64 = 10.0;
 
 fn readings(ranges: &[f64]) -> Vec<SonarReading> {
@@ -66,8 +76,6 @@ fn readings(ranges: &[f64]) -> Vec<SonarReading> {
         .map(|&r| SonarReading {
             range_m: r,
             no_echo: r >= MAX,
-            true_range_m: r,
-            object: None,
         })
         .collect()
 }
@@ -79,7 +87,9 @@ fn perception<'a>(obstacle: &'a [SonarReading], wall: &'a [SonarReading]) -> Per
         posture: Posture::new(0.0, 0.0, 0.0),
         speed_mps: 0.0,
         obstacle_sonars: obstacle,
+        obstacle_mounts: &[],
         wall_sonars: wall,
+        wall_mounts: &[],
         goal: None,
         nearest_obstacle_body_m: None,
         previous_steer_rad: 0.0,
@@ -693,8 +703,8 @@ fn rollout(
     };
     let steps = (seconds / dt) as usize;
     for k in 0..steps {
-        front.read_exact(world, &posture, &mut o).unwrap();
-        side.read_exact(world, &posture, &mut w).unwrap();
+        read_exact(&front, world, &posture, &mut o);
+        read_exact(&side, world, &posture, &mut w);
         let goal = GoalView::from_posture(&posture, goal_m);
         let mut p = perception(&o, &w);
         p.t_s = k as f64 * dt;
@@ -847,8 +857,8 @@ fn cooperative_rollout(
     let mut previous_steer = 0.0;
     for k in 0..(seconds / dt) as usize {
         let t = k as f64 * dt;
-        front.read_exact(world, &posture, &mut o).unwrap();
-        side.read_exact(world, &posture, &mut w).unwrap();
+        read_exact(&front, world, &posture, &mut o);
+        read_exact(&side, world, &posture, &mut w);
         let goal = GoalView::from_posture(&posture, goal_m);
         if goal.distance_m < 0.5 {
             return (false, true, t);
@@ -1194,7 +1204,7 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
     for (text, field) in cases {
         let spec: BehaviorSpec = toml::from_str(text).unwrap();
         match spec.build() {
-            Err(SimError::InvalidField { field: f, .. }) => assert_eq!(f, field),
+            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field),
             other => panic!("{text}: {:?}", other.map(|b| b.name().to_owned())),
         }
     }
@@ -1222,7 +1232,7 @@ fn fuzzy_behaviours_load_user_systems_from_files() {
         path.to_str().unwrap()
     ))
     .unwrap();
-    let mut from_file = spec.build().unwrap();
+    let mut from_file = braitenberg_sim::build_behavior(&spec).unwrap();
     let mut thesis = AvoidObstacle::thesis();
     let o = readings(&[MAX, 2.0, 1.5, MAX, 4.0, MAX]);
     let w = far3();
@@ -1237,17 +1247,26 @@ fn fuzzy_behaviours_load_user_systems_from_files() {
         goal_path.to_str().unwrap()
     ))
     .unwrap();
-    let err = spec.build().err().unwrap().to_string();
+    let err = braitenberg_sim::build_behavior(&spec)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.starts_with("avoid_obstacle.system"), "{err}");
     // Missing file: an I/O error naming the path.
     let spec: BehaviorSpec =
         toml::from_str("type = \"wall_following\"\nsystem_file = \"/nonexistent/w.toml\"").unwrap();
     assert!(
-        spec.build()
+        braitenberg_sim::build_behavior(&spec)
             .err()
             .unwrap()
             .to_string()
             .contains("/nonexistent/w.toml")
+    );
+    // The control crate itself reads no files: its build says so and names the field.
+    let err = spec.build().err().unwrap().to_string();
+    assert!(
+        err.starts_with("wall_following.system_file: \"/nonexistent/w.toml\" was not loaded"),
+        "{err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -1327,7 +1346,7 @@ fn coordinator_specs_build_every_method_and_name_bad_fields() {
     for (text, field) in bad {
         let spec: CoordinatorSpec = toml::from_str(text).unwrap();
         match spec.build(&names) {
-            Err(SimError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
+            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
             Err(e) => panic!("{text}: {e}"),
             Ok(c) => panic!("{text}: built {}", c.name()),
         }
@@ -1400,7 +1419,7 @@ fn motivation_specs_build_and_name_bad_fields() {
     for (text, field) in bad {
         let spec: MotivationSpec = toml::from_str(text).unwrap();
         match spec.build(&NAMES) {
-            Err(SimError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
+            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
             Err(e) => panic!("{text}: {e}"),
             Ok(m) => panic!("{text}: built {}", m.name()),
         }
@@ -1714,7 +1733,9 @@ fn wall_following_hard_turns_switch() {
             posture: braitenberg_sim::robot::Posture::default(),
             speed_mps: 0.5,
             obstacle_sonars: &[],
+            obstacle_mounts: &[],
             wall_sonars: &readings,
+            wall_mounts: &[],
             goal: None,
             nearest_obstacle_body_m: None,
             previous_steer_rad: 0.0,
@@ -1737,7 +1758,7 @@ fn wall_following_hard_turns_switch() {
         panic!("hard_turns with an own system should be refused")
     };
     assert!(
-        matches!(&e, braitenberg_sim::SimError::InvalidField { field, .. } if field == "wall_following.hard_turns"),
+        matches!(&e, ControlError::InvalidField { field, .. } if field == "wall_following.hard_turns"),
         "{e}"
     );
 }

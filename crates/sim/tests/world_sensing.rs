@@ -6,7 +6,7 @@ use braitenberg_robot::Posture;
 use braitenberg_sim::SimError;
 use braitenberg_sim::collision::{Footprint, FootprintSpec};
 use braitenberg_sim::geometry::{Vec2, unit};
-use braitenberg_sim::sonar::{PointEcho, Sonar, SonarReading, SonarRing, SonarRingSpec};
+use braitenberg_sim::sonar::{PointEcho, Sonar, SonarEcho, SonarRing, SonarRingSpec};
 use braitenberg_sim::world::{
     Goal, ObjectId, Obstacle, Target, Wall, World, WorldFormat, WorldSpec,
 };
@@ -70,8 +70,8 @@ fn ring(sonars: Vec<Sonar>, seed: u64) -> SonarRing {
     .unwrap()
 }
 
-fn read(ring: &mut SonarRing, world: &World, posture: Posture) -> Vec<SonarReading> {
-    let mut out = vec![SonarReading::default(); ring.len()];
+fn read(ring: &mut SonarRing, world: &World, posture: Posture) -> Vec<SonarEcho> {
+    let mut out = vec![SonarEcho::default(); ring.len()];
     ring.read(world, &posture, &mut out).unwrap();
     out
 }
@@ -351,7 +351,7 @@ fn grazing_incidence_loses_the_echo() {
 fn non_finite_posture_is_refused() {
     let world = World::new(arena()).unwrap();
     let mut r = SonarRing::thesis_front();
-    let mut out = [SonarReading::default(); 6];
+    let mut out = [SonarEcho::default(); 6];
     let err = r
         .read(&world, &Posture::new(5.0, f64::NAN, 0.0), &mut out)
         .unwrap_err();
@@ -408,7 +408,7 @@ fn world_and_rings_are_shareable_between_threads() {
 fn buffer_too_small_is_reported() {
     let world = World::new(arena()).unwrap();
     let mut r = SonarRing::thesis_front();
-    let mut out = [SonarReading::default(); 5];
+    let mut out = [SonarEcho::default(); 5];
     let err = r
         .read(&world, &Posture::new(5.0, 5.0, 0.0), &mut out)
         .unwrap_err();
@@ -471,7 +471,7 @@ fn noise_sigma_is_proportional_to_range() {
     let out = read(&mut r, &world, Posture::new(15.0, 5.0, 0.0));
     assert_relative_eq!(out[0].true_range_m, 5.0, epsilon = 1e-12);
     // read_exact ignores the noise.
-    let mut exact = [SonarReading::default()];
+    let mut exact = [SonarEcho::default()];
     r.read_exact(&world, &Posture::new(15.0, 5.0, 0.0), &mut exact)
         .unwrap();
     assert_relative_eq!(exact[0].range_m, 5.0, epsilon = 1e-12);
@@ -1109,7 +1109,7 @@ mod properties {
         ]
     }
 
-    fn readings(world: &World, posture: Posture) -> Vec<SonarReading> {
+    fn readings(world: &World, posture: Posture) -> Vec<SonarEcho> {
         let mut all = Vec::new();
         for mut ring in rings() {
             all.extend(read(&mut ring, world, posture));
@@ -1236,8 +1236,8 @@ fn queries_do_not_allocate() {
     })
     .unwrap();
     let targets = world.spec().targets.clone();
-    let mut out = [SonarReading::default(); 6];
-    let mut out3 = [SonarReading::default(); 3];
+    let mut out = [SonarEcho::default(); 6];
+    let mut out3 = [SonarEcho::default(); 3];
     let postures: Vec<Posture> = (0..200)
         .map(|k| {
             let k = f64::from(k);

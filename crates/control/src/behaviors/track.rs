@@ -1,10 +1,11 @@
 //! Track: move-to-goal towards a moving target, with lead (section 2.1.2.4).
 
+use crate::prelude::*;
 use braitenberg_fuzzy::FuzzySystem;
 
 use super::move_to_goal::MoveToGoal;
 use crate::behavior::{Behavior, GoalView, MotionCommand, Perception};
-use crate::error::SimError;
+use crate::error::ControlError;
 
 /// Follows a moving target: the simulator fills [`Perception::goal`] with the target's current
 /// position; this behaviour estimates the target's velocity from successive positions
@@ -15,7 +16,7 @@ use crate::error::SimError;
 /// No target: [`MotionCommand::NONE`] (and the velocity estimate restarts).
 ///
 /// ```
-/// use braitenberg_sim::behaviors::Track;
+/// use braitenberg_control::behaviors::Track;
 /// let track = Track::thesis(1.0, 2.0, 0.2);
 /// assert_eq!(track.estimated_velocity_mps(), [0.0, 0.0]);
 /// ```
@@ -39,13 +40,13 @@ impl Track {
     /// Track with any move-to-goal system (two inputs, two outputs).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `track.system` for other counts.
+    /// [`ControlError::InvalidField`] naming `track.system` for other counts.
     pub fn new(
         system: FuzzySystem<'static, f64>,
         lead_time_s: f64,
         max_lead_m: f64,
         velocity_filter_s: f64,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         let goal = MoveToGoal::named("track", system)?;
         Ok(Self::from_goal(
             goal,

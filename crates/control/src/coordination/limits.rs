@@ -1,12 +1,13 @@
 //! The output stage every coordinator shares: limits on speed, steer and yaw rate.
 
+use crate::prelude::*;
 use core::f64::consts::FRAC_PI_2;
 
 use serde::{Deserialize, Serialize};
 
 use crate::behavior::Coordinated;
-use crate::behaviors::validate::{finite, positive};
-use crate::error::SimError;
+use crate::error::ControlError;
+use crate::validate::{finite, positive};
 
 /// Limits applied to a coordinated command ("the resulting response may need to be limited,
 /// normalized or modified to avoid extreme conditions", section 2.2.1.2).
@@ -49,12 +50,12 @@ impl Limits {
     /// Checks every value; `prefix` starts the field names (`adder.limits`).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming the first bad field.
-    pub fn validate(&self, prefix: &str) -> Result<(), SimError> {
+    /// [`ControlError::InvalidField`] naming the first bad field.
+    pub fn validate(&self, prefix: &str) -> Result<(), ControlError> {
         positive(&format!("{prefix}.max_speed_mps"), self.max_speed_mps)?;
         finite(&format!("{prefix}.min_speed_mps"), self.min_speed_mps)?;
         if self.min_speed_mps > self.max_speed_mps {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{prefix}.min_speed_mps"),
                 format!(
                     "must be <= max_speed_mps ({}) (got {})",
@@ -64,7 +65,7 @@ impl Limits {
         }
         let s = positive(&format!("{prefix}.steer_limit_rad"), self.steer_limit_rad)?;
         if s > core::f64::consts::PI {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{prefix}.steer_limit_rad"),
                 format!("must be <= pi (got {s})"),
             ));
@@ -87,7 +88,7 @@ impl Limits {
     /// Applies every limit; non-finite values become 0 before limiting.
     ///
     /// ```
-    /// use braitenberg_sim::coordination::Limits;
+    /// use braitenberg_control::coordination::Limits;
     /// let c = Limits::default().apply(2.0, -3.0, 0.5);
     /// assert_eq!((c.speed_mps, c.steer_rad, c.yaw_rate_radps), (1.0, -core::f64::consts::FRAC_PI_2, 0.5));
     /// ```

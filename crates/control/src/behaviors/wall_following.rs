@@ -1,10 +1,11 @@
 //! Fuzzy wall following (section 3.4, table 3-3).
 
+use crate::prelude::*;
 use braitenberg_fuzzy::{FuzzySystem, Seq, Universe, thesis};
 
 use super::fuzzy_core::FuzzyCore;
 use crate::behavior::{Behavior, MotionCommand, Perception};
-use crate::error::SimError;
+use crate::error::ControlError;
 
 /// Half-width \[rad\] of the `wallsteer` universe of [`WallFollowing::thesis_whole_hard_turns`]
 /// (`3pi/4`: the outer feet of the hard-turn triangles).
@@ -44,7 +45,7 @@ pub(crate) fn with_whole_hard_turns(
 /// round the corner (figure 3-19).
 ///
 /// ```
-/// use braitenberg_sim::behaviors::WallFollowing;
+/// use braitenberg_control::behaviors::WallFollowing;
 /// let mut wall = WallFollowing::thesis();
 /// // Too close to a wall on the left: go right (negative).
 /// assert!(wall.steer_for([10.0, 0.3, 10.0]).unwrap() < 0.0);
@@ -72,7 +73,7 @@ impl WallFollowing {
     /// whole; see the type's docs). The coordinator's steer limit still applies.
     ///
     /// ```
-    /// use braitenberg_sim::behaviors::WallFollowing;
+    /// use braitenberg_control::behaviors::WallFollowing;
     /// // A corner: wall 1.66 m on the left, 0.36 m ahead, nothing right.
     /// let corner = [0.36, 1.66, 10.0];
     /// let cut = WallFollowing::thesis().steer_for(corner).unwrap();
@@ -91,8 +92,8 @@ impl WallFollowing {
     /// \[rad\], CCW positive).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `wall_following.system` for other counts.
-    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, SimError> {
+    /// [`ControlError::InvalidField`] naming `wall_following.system` for other counts.
+    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, ControlError> {
         Ok(Self {
             name: "wall_following".into(),
             core: FuzzyCore::new("wall_following", system, Self::SONARS, 1)?,
@@ -108,12 +109,12 @@ impl WallFollowing {
     /// Checks that the wall ring has the three sensors this behaviour reads.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `wall_following.wall_sonars`.
-    pub fn check_ring(sonars: usize) -> Result<(), SimError> {
+    /// [`ControlError::InvalidField`] naming `wall_following.wall_sonars`.
+    pub fn check_ring(sonars: usize) -> Result<(), ControlError> {
         if sonars == Self::SONARS {
             Ok(())
         } else {
-            Err(SimError::field(
+            Err(ControlError::field(
                 "wall_following.wall_sonars",
                 format!("the wall ring has {sonars} sensors but wall_following needs 3"),
             ))

@@ -1,6 +1,7 @@
 //! Subsumption (section 2.3.1, Brooks): layers of augmented finite-state machines wired with
 //! inhibition and suppression.
 
+use crate::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{Limits, channels};
@@ -39,7 +40,7 @@ pub enum Trigger {
 impl Trigger {
     /// Whether the trigger fires.
     pub fn fires(&self, perception: &Perception<'_>, response: &MotionCommand) -> bool {
-        let within = |rs: &[crate::sonar::SonarReading], r: f64| {
+        let within = |rs: &[crate::perception::SonarReading], r: f64| {
             rs.iter().any(|x| !x.no_echo && x.range_m < r)
         };
         match *self {
@@ -126,7 +127,7 @@ pub struct LayerState {
 /// [`Limits`] apply. Lower layers never depend on higher ones.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{Layer, Limits, Subsumption, Trigger};
+/// use braitenberg_control::coordination::{Layer, Limits, Subsumption, Trigger};
 /// let s = Subsumption::new(vec![Layer::suppress(0, Trigger::Always {})], Limits::default());
 /// assert_eq!(s.layers().len(), 1);
 /// ```

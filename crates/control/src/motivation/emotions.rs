@@ -15,20 +15,15 @@
 //! The *dominant* emotion is the one with the highest level (a tie keeps the current one);
 //! [`Motivation::update`] returns its index on the tick it changes (an "emotion switch").
 
-// The name-keyed tables of scenario files are sorted maps; this crate links std (no
-// `extern crate alloc`), so `alloc::collections` is not reachable here.
-#![allow(clippy::std_instead_of_alloc)]
-
-use std::collections::BTreeMap;
-use std::path::PathBuf;
+use alloc::collections::BTreeMap;
 
 use braitenberg_fuzzy::{FuzzySystem, MembershipFunction as Mf, Scratch, SystemBuilder};
 use serde::{Deserialize, Serialize};
 
-use crate::behaviors::load_fuzzy_system;
-use crate::behaviors::validate::{in_range, non_negative, positive, resolve_name};
-use crate::error::SimError;
+use crate::error::ControlError;
 use crate::motivation::{FixedGains, Motivation, MotivationInput};
+use crate::prelude::*;
+use crate::validate::{in_range, non_negative, positive, resolve_name};
 
 /// How an emotion's level evolves.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -94,9 +89,9 @@ impl Emotion {
         self
     }
 
-    fn validate(&self, field: &str) -> Result<(), SimError> {
+    fn validate(&self, field: &str) -> Result<(), ControlError> {
         if self.name.is_empty() {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{field}.name"),
                 "must not be empty",
             ));
@@ -109,7 +104,7 @@ impl Emotion {
                 if let Some(u) = until_s {
                     positive(&format!("{field}.rule.until_s"), u)?;
                     if u <= from_s {
-                        return Err(SimError::field(
+                        return Err(ControlError::field(
                             format!("{field}.rule.until_s"),
                             format!("must be > from_s ({from_s}) (got {u})"),
                         ));
@@ -121,10 +116,7 @@ impl Emotion {
                 on_goal,
                 on_collision,
             } => {
-                crate::behaviors::validate::finite(
-                    &format!("{field}.rule.rate_per_s"),
-                    rate_per_s,
-                )?;
+                crate::validate::finite(&format!("{field}.rule.rate_per_s"), rate_per_s)?;
                 if let Some(v) = on_goal {
                     in_range(&format!("{field}.rule.on_goal"), v, 0.0, 1.0)?;
                 }
@@ -134,7 +126,7 @@ impl Emotion {
             }
         }
         for (b, &g) in &self.gains {
-            crate::behaviors::validate::finite(&format!("{field}.gains.{b}"), g)?;
+            crate::validate::finite(&format!("{field}.gains.{b}"), g)?;
         }
         Ok(())
     }
@@ -211,7 +203,7 @@ impl Dominance {
 /// the last reset; the thesis's timers ignore the goal during the 15 s of wander.
 ///
 /// ```
-/// use braitenberg_sim::emotions::EmotionGainer;
+/// use braitenberg_control::motivation::emotions::EmotionGainer;
 /// let names = ["move_to_goal", "avoid_obstacle", "head_on", "wall_following", "wander"];
 /// let g = EmotionGainer::thesis_timers(&names, 15.0).unwrap();
 /// assert_eq!(g.levels(), &[0.0, 1.0]); // hunger, wander
@@ -232,7 +224,7 @@ impl EmotionGainer {
     /// order).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `emotions[i].<field>` for a bad value,
+    /// [`ControlError::InvalidField`] naming `emotions[i].<field>` for a bad value,
     /// `emotions[i].gains.<behaviour>` for an unknown behaviour, or `emotions` when empty or
     /// when two emotions share a name.
     pub fn new<S: AsRef<str>>(
@@ -240,7 +232,7 @@ impl EmotionGainer {
         behavior_names: &[S],
         combine: Combine,
         goal_refractory_s: f64,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         Self::build(emotions, behavior_names, combine, goal_refractory_s, false)
     }
 
@@ -250,9 +242,12 @@ impl EmotionGainer {
         combine: Combine,
         goal_refractory_s: f64,
         skip_unknown: bool,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         if emotions.is_empty() {
-            return Err(SimError::field("emotions", "needs at least one emotion"));
+            return Err(ControlError::field(
+                "emotions",
+                "needs at least one emotion",
+            ));
         }
         non_negative("goal_refractory_s", goal_refractory_s)?;
         let nb = behavior_names.len();
@@ -261,7 +256,7 @@ impl EmotionGainer {
             let field = format!("emotions[{e}]");
             emo.validate(&field)?;
             if emotions[..e].iter().any(|o| o.name == emo.name) {
-                return Err(SimError::field(
+                return Err(ControlError::field(
                     format!("{field}.name"),
                     format!("duplicate emotion name {:?}", emo.name),
                 ));
@@ -320,11 +315,11 @@ impl EmotionGainer {
     /// `behavior_names` are skipped.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `wander_s` unless it is > 0.
+    /// [`ControlError::InvalidField`] naming `wander_s` unless it is > 0.
     pub fn thesis_timers<S: AsRef<str>>(
         behavior_names: &[S],
         wander_s: f64,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         positive("wander_s", wander_s)?;
         let hunger = Emotion::new(
             "hunger",
@@ -357,12 +352,12 @@ impl EmotionGainer {
     /// [`thesis_timers`](Self::thesis_timers).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming the rate unless it is >= 0.
+    /// [`ControlError::InvalidField`] naming the rate unless it is >= 0.
     pub fn thesis_gradual<S: AsRef<str>>(
         behavior_names: &[S],
         hunger_rate_per_s: f64,
         wander_rate_per_s: f64,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         non_negative("hunger_rate_per_s", hunger_rate_per_s)?;
         non_negative("wander_rate_per_s", wander_rate_per_s)?;
         let hunger = Emotion::new(
@@ -500,7 +495,7 @@ impl Motivation for EmotionGainer {
 ///   chasing food and keeps to walls).
 ///
 /// ```
-/// use braitenberg_sim::emotions::FuzzyEmotions;
+/// use braitenberg_control::motivation::emotions::FuzzyEmotions;
 /// let names = ["move_to_goal", "avoid_obstacle", "head_on", "wall_following", "wander"];
 /// let f = FuzzyEmotions::thesis(&names).unwrap();
 /// assert_eq!(f.levels().len(), 2);
@@ -525,9 +520,9 @@ impl FuzzyEmotions {
     ///
     /// # Errors
     /// Never in practice (the definition is fixed).
-    pub fn default_system() -> Result<FuzzySystem<'static, f64>, SimError> {
+    pub fn default_system() -> Result<FuzzySystem<'static, f64>, ControlError> {
         let fz = |e: braitenberg_fuzzy::FuzzyError| {
-            SimError::field("fuzzy_emotions.system", e.to_string())
+            ControlError::field("fuzzy_emotions.system", e.to_string())
         };
         let (ninf, inf) = (f64::NEG_INFINITY, f64::INFINITY);
         let trap = |a, b, c, d| Mf::Trapezoid { a, b, c, d };
@@ -568,7 +563,7 @@ impl FuzzyEmotions {
     ///
     /// # Errors
     /// As [`new`](Self::new).
-    pub fn thesis<S: AsRef<str>>(behavior_names: &[S]) -> Result<Self, SimError> {
+    pub fn thesis<S: AsRef<str>>(behavior_names: &[S]) -> Result<Self, ControlError> {
         let table = EmotionGainer::thesis_table(
             Emotion::new("hunger", 0.0, EmotionRule::Constant {}),
             Emotion::new("wander", 0.0, EmotionRule::Constant {}),
@@ -582,7 +577,7 @@ impl FuzzyEmotions {
     /// (one per emotion); `gains` maps emotion (output) names to behaviour-name gain tables.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `fuzzy_emotions.system` for wrong counts,
+    /// [`ControlError::InvalidField`] naming `fuzzy_emotions.system` for wrong counts,
     /// `fuzzy_emotions.gains.<emotion>` for an emotion that is no output,
     /// `fuzzy_emotions.gains.<emotion>.<behaviour>` for an unknown behaviour, or
     /// `fuzzy_emotions.collision_memory_s` unless it is > 0.
@@ -591,7 +586,7 @@ impl FuzzyEmotions {
         gains: &BTreeMap<String, BTreeMap<String, f64>>,
         behavior_names: &[S],
         collision_memory_s: f64,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         Self::build(system, gains, behavior_names, collision_memory_s, false)
     }
 
@@ -601,11 +596,11 @@ impl FuzzyEmotions {
         behavior_names: &[S],
         collision_memory_s: f64,
         skip_unknown: bool,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         positive("fuzzy_emotions.collision_memory_s", collision_memory_s)?;
         let req = system.requirements();
         if req.inputs != 2 || req.outputs == 0 {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 "fuzzy_emotions.system",
                 format!(
                     "system {:?} has {} inputs and {} outputs but fuzzy_emotions needs 2 inputs \
@@ -626,13 +621,13 @@ impl FuzzyEmotions {
         for (emotion, table) in gains {
             let field = format!("fuzzy_emotions.gains.{emotion}");
             let Some(e) = names.iter().position(|n| n == emotion) else {
-                return Err(SimError::field(
+                return Err(ControlError::field(
                     field,
                     format!("no such emotion (the system's outputs: {names:?})"),
                 ));
             };
             for (b, &g) in table {
-                crate::behaviors::validate::finite(&format!("{field}.{b}"), g)?;
+                crate::validate::finite(&format!("{field}.{b}"), g)?;
                 match resolve_name(&format!("{field}.{b}"), b, behavior_names) {
                     Ok(i) => rows[e * nb + i] = g,
                     Err(_) if skip_unknown => {}
@@ -808,7 +803,7 @@ pub struct FuzzyEmotionsSpec {
     pub system: Option<FuzzySystem<'static, f64>>,
     /// A fuzzy system file.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub system_file: Option<PathBuf>,
+    pub system_file: Option<String>,
     /// Gain tables per emotion (output) name; the thesis table if absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gains: Option<BTreeMap<String, BTreeMap<String, f64>>>,
@@ -872,6 +867,17 @@ impl Default for MotivationSpec {
 }
 
 impl MotivationSpec {
+    /// The fuzzy emotions' system and system file (`None` for the other motivations), for a
+    /// caller that reads files (see `BehaviorSpec::system_slots_mut`).
+    pub fn system_slots_mut(
+        &mut self,
+    ) -> Option<(&mut Option<FuzzySystem<'static, f64>>, &mut Option<String>)> {
+        match self {
+            Self::FuzzyEmotions(s) => Some((&mut s.system, &mut s.system_file)),
+            _ => None,
+        }
+    }
+
     /// The `type` key.
     pub fn type_name(&self) -> &'static str {
         match self {
@@ -887,16 +893,18 @@ impl MotivationSpec {
     /// order) and builds the motivation.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming the field (`<type>.` prefixed, e.g.
+    /// [`ControlError::InvalidField`] naming the field (`<type>.` prefixed, e.g.
     /// `fixed.gains.wandr` for an unknown behaviour).
     pub fn build<S: AsRef<str>>(
         &self,
         behavior_names: &[S],
-    ) -> Result<Box<dyn Motivation>, SimError> {
+    ) -> Result<Box<dyn Motivation>, ControlError> {
         let t = self.type_name();
-        let prefix = |e: SimError| match e {
-            SimError::InvalidField { field, reason } if !field.starts_with(&format!("{t}.")) => {
-                SimError::InvalidField {
+        let prefix = |e: ControlError| match e {
+            ControlError::InvalidField { field, reason }
+                if !field.starts_with(&format!("{t}.")) =>
+            {
+                ControlError::InvalidField {
                     field: format!("{t}.{field}"),
                     reason,
                 }
@@ -905,13 +913,12 @@ impl MotivationSpec {
         };
         Ok(match self {
             Self::Fixed(s) => {
-                let d = crate::behaviors::validate::finite("default_gain", s.default_gain)
-                    .map_err(prefix)?;
+                let d = crate::validate::finite("default_gain", s.default_gain).map_err(prefix)?;
                 let mut gains = vec![d; behavior_names.len()];
                 for (b, &g) in &s.gains {
                     let field = format!("gains.{b}");
                     let i = resolve_name(&field, b, behavior_names).map_err(prefix)?;
-                    gains[i] = crate::behaviors::validate::finite(&field, g).map_err(prefix)?;
+                    gains[i] = crate::validate::finite(&field, g).map_err(prefix)?;
                 }
                 Box::new(FixedGains::new(gains))
             }
@@ -938,13 +945,18 @@ impl MotivationSpec {
             Self::FuzzyEmotions(s) => {
                 let system = match (&s.system, &s.system_file) {
                     (Some(_), Some(_)) => {
-                        return Err(SimError::field(
+                        return Err(ControlError::field(
                             "fuzzy_emotions.system_file",
                             "give either `system` or `system_file`, not both",
                         ));
                     }
                     (Some(sys), None) => sys.clone(),
-                    (None, Some(p)) => load_fuzzy_system(p, "fuzzy_emotions.system_file")?,
+                    (None, Some(p)) => {
+                        return Err(crate::behaviors::unloaded_file(
+                            "fuzzy_emotions.system_file",
+                            p,
+                        ));
+                    }
                     (None, None) => FuzzyEmotions::default_system()?,
                 };
                 if let Some(g) = &s.gains {

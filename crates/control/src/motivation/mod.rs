@@ -5,7 +5,10 @@
 //! (emotions such as Hunger and Wander), and writes one gain per behaviour. Emotions are data:
 //! each has a name and a level in `[0, 1]`, recorded every tick.
 
-use crate::behavior::Perception;
+use crate::perception::Perception;
+use crate::prelude::*;
+
+pub mod emotions;
 
 /// What a motivation may read this tick.
 #[derive(Debug, Clone, Copy)]

@@ -15,8 +15,8 @@ use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
 /// rate the sum of gained yaw rates; then [`Limits`] apply. No steer set: steer 0.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{FuzzyFusion, Limits};
-/// use braitenberg_sim::MotionCommand;
+/// use braitenberg_control::coordination::{FuzzyFusion, Limits};
+/// use braitenberg_control::MotionCommand;
 /// let mut f = FuzzyFusion::new(Limits::default(), 0.3, 2001);
 /// // Two disjoint triangles at -0.5 (height 1) and +0.5 (height 0.5):
 /// // centroid = (1 * -0.5 + 0.5 * 0.5) / 1.5 = -1/6.

@@ -5,13 +5,14 @@
 //! [`VectorSum`](crate::coordination::VectorSum).
 
 use crate::behavior::{Behavior, MotionCommand, Perception};
+use crate::prelude::*;
 
 /// The attractive vector of move-to-goal (section 2.1.2.2, figure 2-7): pointing at the goal,
 /// magnitude `min(gain_per_s * (distance - dead_zone_m), max_speed_mps)`, zero inside the dead
 /// zone. No goal: [`MotionCommand::NONE`].
 ///
 /// ```
-/// use braitenberg_sim::behaviors::PotentialMoveToGoal;
+/// use braitenberg_control::behaviors::PotentialMoveToGoal;
 /// let g = PotentialMoveToGoal::new(0.5, 1.0, 0.0);
 /// assert_eq!(g.magnitude_for(1.0), 0.5);
 /// assert_eq!(g.magnitude_for(10.0), 1.0);
@@ -78,7 +79,7 @@ pub enum ObstacleSource {
 /// `max_speed_mps`. Nothing within the influence distance: [`MotionCommand::NONE`].
 ///
 /// ```
-/// use braitenberg_sim::behaviors::{ObstacleSource, PotentialAvoidObstacle};
+/// use braitenberg_control::behaviors::{ObstacleSource, PotentialAvoidObstacle};
 /// let a = PotentialAvoidObstacle::new(2.0, 1.0, ObstacleSource::Nearest);
 /// assert_eq!(a.magnitude_for(1.0), 0.5);
 /// assert_eq!(a.magnitude_for(3.0), 0.0);

@@ -15,12 +15,12 @@
 //!
 //! The fuzzy behaviours own a [`FuzzySystem`] and its [`Scratch`](braitenberg_fuzzy::Scratch)
 //! and accept any user system with the right numbers of inputs and outputs (for example one
-//! loaded with [`load_fuzzy_system`]). No behaviour allocates in
+//! loaded from a file by braitenberg-sim's `load_fuzzy_system`). No behaviour allocates in
 //! [`respond`](Behavior::respond).
 //!
 //! # Scenario files
 //! ```
-//! use braitenberg_sim::behaviors::BehaviorSpec;
+//! use braitenberg_control::behaviors::BehaviorSpec;
 //! let specs: Vec<BehaviorSpec> = toml::from_str::<toml::Table>(r#"
 //! [[behaviors]]
 //! type = "avoid_obstacle"
@@ -36,6 +36,7 @@
 //! assert_eq!(built[1].name(), "move_to_goal");
 //! ```
 
+use crate::prelude::*;
 mod avoid_obstacle;
 mod back_up;
 mod fuzzy_core;
@@ -43,18 +44,14 @@ mod head_on;
 mod move_to_goal;
 mod potential;
 mod track;
-pub(crate) mod validate;
 mod wall_following;
 mod wander;
-
-use std::path::PathBuf;
 
 use braitenberg_fuzzy::FuzzySystem;
 use serde::{Deserialize, Serialize};
 
 pub use avoid_obstacle::AvoidObstacle;
 pub use back_up::BackUp;
-pub use fuzzy_core::load_fuzzy_system;
 pub use head_on::HeadOn;
 pub use move_to_goal::MoveToGoal;
 pub use potential::{ObstacleSource, PotentialAvoidObstacle, PotentialMoveToGoal};
@@ -63,9 +60,10 @@ pub use wall_following::{WHOLE_HARD_TURNS_RAD, WallFollowing};
 pub use wander::{Wander, WanderParams};
 
 use crate::behavior::Behavior;
-use crate::error::SimError;
+use crate::error::ControlError;
+use crate::validate::{finite, in_range, non_negative, positive};
 use fuzzy_core::resolve_system;
-use validate::{finite, in_range, non_negative, positive};
+pub(crate) use fuzzy_core::unloaded_file;
 
 /// A fuzzy behaviour's system: the thesis's by default, else inline or from a file.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -80,7 +78,7 @@ pub struct FuzzyBehaviorSpec {
     pub system: Option<FuzzySystem<'static, f64>>,
     /// A fuzzy system file (`.toml`, `.json`, `.yaml`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub system_file: Option<PathBuf>,
+    pub system_file: Option<String>,
     /// How the built-in thesis system treats its hard turns (only without `system` and
     /// `system_file`). Absent: [`HardTurns::Whole`] for wall following (robust at corners),
     /// [`HardTurns::Cut`] for avoid obstacle.
@@ -105,10 +103,10 @@ pub enum HardTurns {
 fn resolve_fuzzy(
     behavior: &str,
     s: &FuzzyBehaviorSpec,
-) -> Result<Option<FuzzySystem<'static, f64>>, SimError> {
+) -> Result<Option<FuzzySystem<'static, f64>>, ControlError> {
     let system = resolve_system(behavior, s.system.as_ref(), s.system_file.as_ref())?;
     if system.is_some() && s.hard_turns.is_some() {
-        return Err(SimError::field(
+        return Err(ControlError::field(
             format!("{behavior}.hard_turns"),
             "applies to the built-in thesis system only (remove it, or `system`/`system_file`)",
         ));
@@ -141,7 +139,7 @@ pub struct MoveToGoalSpec {
     pub system: Option<FuzzySystem<'static, f64>>,
     /// A fuzzy system file.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub system_file: Option<PathBuf>,
+    pub system_file: Option<String>,
     /// Multiplies the speed output (finite, >= 0; default 1).
     pub speed_scale: f64,
 }
@@ -172,7 +170,7 @@ pub struct TrackSpec {
     pub system: Option<FuzzySystem<'static, f64>>,
     /// A fuzzy system file.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub system_file: Option<PathBuf>,
+    pub system_file: Option<String>,
     /// Multiplies the speed output (>= 0; default 1).
     pub speed_scale: f64,
     /// How far ahead the target's position is predicted \[s\] (>= 0; default 1).
@@ -399,6 +397,22 @@ impl BehaviorSpec {
         }
     }
 
+    /// The behaviour's fuzzy system and system file (`None` for behaviours without a fuzzy
+    /// system), for a caller that reads files: load the file, put the system in the first
+    /// slot and clear the second (braitenberg-sim's `Scenario` does this before building).
+    pub fn system_slots_mut(
+        &mut self,
+    ) -> Option<(&mut Option<FuzzySystem<'static, f64>>, &mut Option<String>)> {
+        match self {
+            Self::AvoidObstacle(s) | Self::WallFollowing(s) => {
+                Some((&mut s.system, &mut s.system_file))
+            }
+            Self::MoveToGoal(s) => Some((&mut s.system, &mut s.system_file)),
+            Self::Track(s) => Some((&mut s.system, &mut s.system_file)),
+            _ => None,
+        }
+    }
+
     /// The name the built behaviour will have: `name` if given, else the `type`.
     pub fn name(&self) -> &str {
         self.name_override().unwrap_or(self.type_name())
@@ -419,18 +433,22 @@ impl BehaviorSpec {
     /// Checks the robot's rings against [`required_sonars`](Self::required_sonars).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `<name>.obstacle_sonars` or `<name>.wall_sonars`.
-    pub fn check_sonars(&self, obstacle_sonars: usize, wall_sonars: usize) -> Result<(), SimError> {
+    /// [`ControlError::InvalidField`] naming `<name>.obstacle_sonars` or `<name>.wall_sonars`.
+    pub fn check_sonars(
+        &self,
+        obstacle_sonars: usize,
+        wall_sonars: usize,
+    ) -> Result<(), ControlError> {
         let (o, w) = self.required_sonars();
         let name = self.name();
         if let Some(n) = o.filter(|&n| n != obstacle_sonars) {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{name}.obstacle_sonars"),
                 format!("the obstacle ring has {obstacle_sonars} sonars but {name} needs {n}"),
             ));
         }
         if let Some(n) = w.filter(|&n| n != wall_sonars) {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{name}.wall_sonars"),
                 format!("the wall ring has {wall_sonars} sensors but {name} needs {n}"),
             ));
@@ -441,12 +459,12 @@ impl BehaviorSpec {
     /// Checks every value and builds the behaviour.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming the field (`wander.period_s`, `avoid_obstacle.system`),
+    /// [`ControlError::InvalidField`] naming the field (`wander.period_s`, `avoid_obstacle.system`),
     /// or the I/O and parse errors of a `system_file`.
-    pub fn build(&self) -> Result<Box<dyn Behavior>, SimError> {
+    pub fn build(&self) -> Result<Box<dyn Behavior>, ControlError> {
         let name = self.name().to_owned();
         if name.is_empty() {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{}.name", self.type_name()),
                 "must not be empty",
             ));
@@ -528,7 +546,7 @@ impl BehaviorSpec {
                     max_speed_mps: finite(&f("max_speed_mps"), s.max_speed_mps)?,
                 };
                 if params.max_speed_mps < params.min_speed_mps {
-                    return Err(SimError::field(
+                    return Err(ControlError::field(
                         f("max_speed_mps"),
                         format!(
                             "must be >= min_speed_mps ({}) (got {})",

@@ -16,7 +16,7 @@
 //!
 //! # Scenario files
 //! ```
-//! use braitenberg_sim::coordination::CoordinatorSpec;
+//! use braitenberg_control::coordination::CoordinatorSpec;
 //! let spec: CoordinatorSpec = toml::from_str(r#"
 //! type = "adder"
 //! head_on_gain_per_s = 1.0
@@ -27,6 +27,7 @@
 //! assert_eq!(c.name(), "adder");
 //! ```
 
+use crate::prelude::*;
 mod action_selection;
 mod adder;
 mod fuzzy_fusion;
@@ -48,8 +49,8 @@ pub use vector_sum::VectorSum;
 pub use voting::Voting;
 
 use crate::behavior::{Coordinator, MotionCommand};
-use crate::behaviors::validate::{non_negative, positive, resolve_name};
-use crate::error::SimError;
+use crate::error::ControlError;
+use crate::validate::{non_negative, positive, resolve_name};
 
 /// The channels of a command: `[speed, steer, yaw rate]`.
 pub(crate) fn channels(cmd: &MotionCommand) -> [Option<f64>; 3] {
@@ -250,7 +251,7 @@ impl Default for CoordinatorSpec {
     }
 }
 
-fn check_urgency(field: &str, u: &Urgency) -> Result<(), SimError> {
+fn check_urgency(field: &str, u: &Urgency) -> Result<(), ControlError> {
     match *u {
         Urgency::Constant { value } => non_negative(&format!("{field}.value"), value).map(drop),
         Urgency::ObstacleProximity { influence_m } | Urgency::WallProximity { influence_m } => {
@@ -265,7 +266,7 @@ fn check_urgency(field: &str, u: &Urgency) -> Result<(), SimError> {
     }
 }
 
-fn check_trigger(field: &str, t: &Trigger) -> Result<(), SimError> {
+fn check_trigger(field: &str, t: &Trigger) -> Result<(), ControlError> {
     match *t {
         Trigger::Always {} | Trigger::GoalPresent {} => Ok(()),
         Trigger::ObstacleWithin { range_m } | Trigger::WallWithin { range_m } => {
@@ -298,12 +299,12 @@ impl CoordinatorSpec {
     /// order) and builds the coordinator.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming the field (`voting.spread_rad`,
+    /// [`ControlError::InvalidField`] naming the field (`voting.spread_rad`,
     /// `subsumption.layers[1].behavior` for an unknown behaviour).
     pub fn build<S: AsRef<str>>(
         &self,
         behavior_names: &[S],
-    ) -> Result<Box<dyn Coordinator>, SimError> {
+    ) -> Result<Box<dyn Coordinator>, ControlError> {
         let t = self.type_name();
         let f = |field: &str| format!("{t}.{field}");
         Ok(match self {
@@ -313,7 +314,7 @@ impl CoordinatorSpec {
                 let idx = match &s.head_on_behavior {
                     Some(name) => {
                         if k == 0.0 {
-                            return Err(SimError::field(
+                            return Err(ControlError::field(
                                 f("head_on_gain_per_s"),
                                 "must be > 0 when head_on_behavior is set",
                             ));
@@ -337,7 +338,7 @@ impl CoordinatorSpec {
                 s.limits.validate(&f("limits"))?;
                 let w = positive(&f("half_width_rad"), s.half_width_rad)?;
                 if s.resolution < 3 {
-                    return Err(SimError::field(f("resolution"), "must be >= 3"));
+                    return Err(ControlError::field(f("resolution"), "must be >= 3"));
                 }
                 Box::new(FuzzyFusion::new(s.limits, w, s.resolution))
             }
@@ -379,7 +380,7 @@ impl CoordinatorSpec {
             Self::Voting(s) => {
                 s.limits.validate(&f("limits"))?;
                 if s.angles < 2 {
-                    return Err(SimError::field(f("angles"), "must be >= 2"));
+                    return Err(ControlError::field(f("angles"), "must be >= 2"));
                 }
                 let sp = positive(&f("spread_rad"), s.spread_rad)?;
                 Box::new(Voting::new(s.limits, s.angles, sp))
@@ -387,7 +388,7 @@ impl CoordinatorSpec {
             Self::Subsumption(s) => {
                 s.limits.validate(&f("limits"))?;
                 if s.layers.is_empty() {
-                    return Err(SimError::field(f("layers"), "needs at least one layer"));
+                    return Err(ControlError::field(f("layers"), "needs at least one layer"));
                 }
                 let mut layers = Vec::with_capacity(s.layers.len());
                 for (i, l) in s.layers.iter().enumerate() {

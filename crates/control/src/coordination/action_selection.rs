@@ -1,6 +1,7 @@
 //! Action selection (section 2.2.1.1, Maes): no fixed hierarchy; the situation and the
 //! motivation choose.
 
+use crate::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{Limits, channels};
@@ -44,7 +45,7 @@ impl Default for Urgency {
     }
 }
 
-fn closest_echo(readings: &[crate::sonar::SonarReading]) -> Option<f64> {
+fn closest_echo(readings: &[crate::perception::SonarReading]) -> Option<f64> {
     readings
         .iter()
         .filter(|r| !r.no_echo)
@@ -88,7 +89,7 @@ impl Urgency {
 /// beyond the urgency list have urgency 1. Then [`Limits`] apply.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{ActionSelection, Limits, Urgency};
+/// use braitenberg_control::coordination::{ActionSelection, Limits, Urgency};
 /// let s = ActionSelection::new(vec![Urgency::ObstacleProximity { influence_m: 2.0 }], Limits::default());
 /// assert_eq!(s.winner(), None);
 /// ```

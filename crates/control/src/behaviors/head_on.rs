@@ -1,6 +1,7 @@
 //! Head-on (section 2.1.2.5): turn the body so that the steer angle decays to 0.
 
 use crate::behavior::{Behavior, MotionCommand, Perception};
+use crate::prelude::*;
 
 /// Yaw rate `k * steer` \[rad/s\], where `steer` is the coordinated steer of the previous tick
 /// ([`Perception::previous_steer_rad`]); commands yaw rate only.
@@ -12,7 +13,7 @@ use crate::behavior::{Behavior, MotionCommand, Perception};
 /// scaled by this behaviour's gain when named as its `head_on_behavior`).
 ///
 /// ```
-/// use braitenberg_sim::behaviors::HeadOn;
+/// use braitenberg_control::behaviors::HeadOn;
 /// let h = HeadOn::new(2.0);
 /// assert_eq!(h.yaw_rate_for(0.25), 0.5);
 /// ```

@@ -1,11 +1,9 @@
 //! The fuzzy engine a fuzzy behaviour owns: a checked system and its scratch.
 
-use std::path::{Path, PathBuf};
-
 use braitenberg_fuzzy::{FuzzySystem, Scratch};
 
-use crate::error::SimError;
-use crate::world::WorldFormat;
+use crate::error::ControlError;
+use crate::prelude::*;
 
 /// A fuzzy system with its own scratch, evaluated without allocating.
 #[derive(Debug, Clone)]
@@ -22,10 +20,10 @@ impl FuzzyCore {
         system: FuzzySystem<'static, f64>,
         inputs: usize,
         outputs: usize,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         let req = system.requirements();
         if req.inputs != inputs {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{behavior}.system"),
                 format!(
                     "system {:?} has {} inputs but {behavior} needs {inputs}",
@@ -35,7 +33,7 @@ impl FuzzyCore {
             ));
         }
         if req.outputs != outputs {
-            return Err(SimError::field(
+            return Err(ControlError::field(
                 format!("{behavior}.system"),
                 format!(
                     "system {:?} has {} outputs but {behavior} needs {outputs}",
@@ -66,39 +64,31 @@ impl FuzzyCore {
     }
 }
 
-/// Loads a fuzzy system from a TOML/JSON/YAML file (format from the extension).
-///
-/// # Errors
-/// [`SimError::Io`], [`SimError::UnknownFormat`], or [`SimError::InvalidField`] naming `field`
-/// with the parser's or checker's message.
-pub fn load_fuzzy_system(
-    path: impl AsRef<Path>,
-    field: &str,
-) -> Result<FuzzySystem<'static, f64>, SimError> {
-    let path = path.as_ref();
-    let format = WorldFormat::from_path(path)?;
-    let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    format
-        .parse::<FuzzySystem<'static, f64>>(&text)
-        .map_err(|e| SimError::field(field, format!("{}: {e}", path.display())))
-}
-
 /// Resolves the `system` / `system_file` pair of a fuzzy behaviour's spec.
 pub(crate) fn resolve_system(
     behavior: &str,
     system: Option<&FuzzySystem<'static, f64>>,
-    system_file: Option<&PathBuf>,
-) -> Result<Option<FuzzySystem<'static, f64>>, SimError> {
+    system_file: Option<&String>,
+) -> Result<Option<FuzzySystem<'static, f64>>, ControlError> {
     match (system, system_file) {
-        (Some(_), Some(_)) => Err(SimError::field(
+        (Some(_), Some(_)) => Err(ControlError::field(
             format!("{behavior}.system_file"),
             "give either `system` or `system_file`, not both",
         )),
         (Some(s), None) => Ok(Some(s.clone())),
-        (None, Some(p)) => load_fuzzy_system(p, &format!("{behavior}.system_file")).map(Some),
+        (None, Some(p)) => Err(unloaded_file(&format!("{behavior}.system_file"), p)),
         (None, None) => Ok(None),
     }
+}
+
+/// The error for a `system_file` that reached a spec's `build`: this crate reads no files
+/// (it runs without an operating system); the caller loads them first.
+pub(crate) fn unloaded_file(field: &str, path: &str) -> ControlError {
+    ControlError::field(
+        field,
+        format!(
+            "{path:?} was not loaded: braitenberg-control reads no files; load the system \
+             (braitenberg-sim's Scenario does) and give it as `system`"
+        ),
+    )
 }

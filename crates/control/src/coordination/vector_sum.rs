@@ -12,8 +12,8 @@ use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
 /// so with the default `±pi/2` a backward sum becomes a sideways one).
 ///
 /// ```
-/// use braitenberg_sim::coordination::{Limits, VectorSum};
-/// use braitenberg_sim::MotionCommand;
+/// use braitenberg_control::coordination::{Limits, VectorSum};
+/// use braitenberg_control::MotionCommand;
 /// let r = [MotionCommand::speed_steer(0.6, 0.0), MotionCommand::speed_steer(0.6, core::f64::consts::FRAC_PI_2)];
 /// let c = VectorSum::new(Limits::default(), 0.5).sum(&r, &[1.0, 1.0]);
 /// assert!((c.steer_rad - core::f64::consts::FRAC_PI_4).abs() < 1e-12);

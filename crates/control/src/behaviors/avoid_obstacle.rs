@@ -1,10 +1,11 @@
 //! Fuzzy obstacle avoidance (section 3.2, table 3-1).
 
+use crate::prelude::*;
 use braitenberg_fuzzy::{FuzzySystem, thesis};
 
 use super::fuzzy_core::FuzzyCore;
 use crate::behavior::{Behavior, MotionCommand, Perception};
-use crate::error::SimError;
+use crate::error::ControlError;
 
 /// Six obstacle-sonar ranges (left to right: `left`, `mid_left`, `front_left`, `front_right`,
 /// `mid_right`, `right`) to a steer angle; commands steer only (table 3-1).
@@ -14,7 +15,7 @@ use crate::error::SimError;
 /// cannot be evaluated (a NaN range), the response is [`MotionCommand::NONE`].
 ///
 /// ```
-/// use braitenberg_sim::behaviors::AvoidObstacle;
+/// use braitenberg_control::behaviors::AvoidObstacle;
 /// let mut avoid = AvoidObstacle::thesis();
 /// assert_eq!(avoid.steer_for([10.0, 10.0, 1.0, 10.0, 10.0, 10.0]).map(|s| s < -0.2), Some(true));
 /// ```
@@ -42,8 +43,8 @@ impl AvoidObstacle {
     /// \[rad\], CCW positive), such as one loaded from a file.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `avoid_obstacle.system` for other input/output counts.
-    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, SimError> {
+    /// [`ControlError::InvalidField`] naming `avoid_obstacle.system` for other input/output counts.
+    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, ControlError> {
         Ok(Self {
             name: "avoid_obstacle".into(),
             core: FuzzyCore::new("avoid_obstacle", system, Self::SONARS, 1)?,
@@ -60,12 +61,12 @@ impl AvoidObstacle {
     /// Checks that a ring has the six sonars this behaviour reads.
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `avoid_obstacle.obstacle_sonars`.
-    pub fn check_ring(sonars: usize) -> Result<(), SimError> {
+    /// [`ControlError::InvalidField`] naming `avoid_obstacle.obstacle_sonars`.
+    pub fn check_ring(sonars: usize) -> Result<(), ControlError> {
         if sonars == Self::SONARS {
             Ok(())
         } else {
-            Err(SimError::field(
+            Err(ControlError::field(
                 "avoid_obstacle.obstacle_sonars",
                 format!("the obstacle ring has {sonars} sonars but avoid_obstacle needs 6"),
             ))

@@ -1,10 +1,11 @@
 //! Fuzzy move-to-goal (section 3.3, table 3-2, figure 3-15).
 
+use crate::prelude::*;
 use braitenberg_fuzzy::{FuzzySystem, thesis};
 
 use super::fuzzy_core::FuzzyCore;
 use crate::behavior::{Behavior, GoalView, MotionCommand, Perception};
-use crate::error::SimError;
+use crate::error::ControlError;
 
 /// Goal distance \[m\] and bearing \[rad\] to a speed \[m/s\] and a steer \[rad\].
 ///
@@ -17,7 +18,7 @@ use crate::error::SimError;
 /// the thesis's speed universe is `[0, 1]` m/s).
 ///
 /// ```
-/// use braitenberg_sim::behaviors::MoveToGoal;
+/// use braitenberg_control::behaviors::MoveToGoal;
 /// let mut goal = MoveToGoal::thesis_narrow();
 /// let near = goal.command_for(0.3, 0.0).unwrap();
 /// let far = goal.command_for(10.0, 0.0).unwrap();
@@ -55,15 +56,15 @@ impl MoveToGoal {
     /// steer).
     ///
     /// # Errors
-    /// [`SimError::InvalidField`] naming `move_to_goal.system` for other counts.
-    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, SimError> {
+    /// [`ControlError::InvalidField`] naming `move_to_goal.system` for other counts.
+    pub fn new(system: FuzzySystem<'static, f64>) -> Result<Self, ControlError> {
         Self::named("move_to_goal", system)
     }
 
     pub(crate) fn named(
         behavior: &str,
         system: FuzzySystem<'static, f64>,
-    ) -> Result<Self, SimError> {
+    ) -> Result<Self, ControlError> {
         let core = FuzzyCore::new(behavior, system, 2, 2)?;
         let speed_output = core.output_or("speed", 0);
         let mut steer_output = core.output_or("steer", usize::from(speed_output == 0));

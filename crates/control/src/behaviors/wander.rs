@@ -1,6 +1,7 @@
 //! Wander: seeded random steer and positive speed (section 5.1.6).
 
 use crate::behavior::{Behavior, MotionCommand, Perception};
+use crate::prelude::*;
 use crate::rng::SimRng;
 
 /// The parameters of [`Wander`].
@@ -43,7 +44,7 @@ impl Default for WanderParams {
 /// The same seed and tick sequence give the same outputs.
 ///
 /// ```
-/// use braitenberg_sim::behaviors::{Wander, WanderParams};
+/// use braitenberg_control::behaviors::{Wander, WanderParams};
 /// let w = Wander::new(WanderParams { seed: 3, ..WanderParams::default() });
 /// assert_eq!(w.params().seed, 3);
 /// ```

@@ -1,6 +1,7 @@
 //! Back-up: reverse away after a collision (the lowest-level reflex of figure 2-29).
 
 use crate::behavior::{Behavior, MotionCommand, Perception};
+use crate::prelude::*;
 
 /// Drives backwards: speed `-speed_mps`, steer 0 (straight back in the body frame).
 ///
@@ -8,7 +9,7 @@ use crate::behavior::{Behavior, MotionCommand, Perception};
 /// `min_speed_mps` to let the reverse through.
 ///
 /// ```
-/// use braitenberg_sim::behaviors::BackUp;
+/// use braitenberg_control::behaviors::BackUp;
 /// assert_eq!(BackUp::new(0.3).speed_mps(), 0.3);
 /// ```
 #[derive(Debug, Clone, PartialEq)]

@@ -1,5 +1,6 @@
 //! Arbitration (section 2.2.1.1): a strict hierarchy.
 
+use crate::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{Limits, channels};
@@ -64,8 +65,8 @@ impl PriorityLevel {
 /// Behaviours that are on no level never win. Then [`Limits`] apply.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{Limits, PriorityArbiter, PriorityLevel};
-/// use braitenberg_sim::MotionCommand;
+/// use braitenberg_control::coordination::{Limits, PriorityArbiter, PriorityLevel};
+/// use braitenberg_control::MotionCommand;
 /// let mut p = PriorityArbiter::new(
 ///     vec![PriorityLevel::new(0).with_min_abs_steer(0.05), PriorityLevel::new(1)],
 ///     Limits::default(),

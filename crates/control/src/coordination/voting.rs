@@ -2,6 +2,7 @@
 
 use super::Limits;
 use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use crate::prelude::*;
 
 /// A discrete set of `angles` steer angles evenly spread over `[-steer_limit_rad,
 /// steer_limit_rad]`. Every behaviour that commands a steer and has gain > 0 votes for every
@@ -10,8 +11,8 @@ use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
 /// commanded speeds (gain > 0), yaw rate the sum of gained yaw rates. Then [`Limits`] apply.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{Limits, Voting};
-/// use braitenberg_sim::MotionCommand;
+/// use braitenberg_control::coordination::{Limits, Voting};
+/// use braitenberg_control::MotionCommand;
 /// let mut v = Voting::new(Limits::default(), 31, 0.2);
 /// let c = v.vote(&[MotionCommand::steer(0.5), MotionCommand::steer(-0.5)], &[1.0, 2.0]);
 /// assert!((c.steer_rad + core::f64::consts::PI / 6.0).abs() < 1e-12);

@@ -30,8 +30,8 @@ pub enum Normalization {
 /// yaw rate are limited.
 ///
 /// ```
-/// use braitenberg_sim::coordination::{Adder, Limits};
-/// use braitenberg_sim::MotionCommand;
+/// use braitenberg_control::coordination::{Adder, Limits};
+/// use braitenberg_control::MotionCommand;
 /// let r = [MotionCommand::speed_steer(0.5, 0.2), MotionCommand::steer(-0.4)];
 /// let c = Adder::new(Limits::default()).sum(&r, &[1.0, 0.5]);
 /// assert_eq!((c.speed_mps, c.steer_rad), (0.5, 0.0));

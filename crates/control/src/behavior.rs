@@ -18,68 +18,7 @@
 //! Behaviours that do not command a quantity leave it `None` (table 3-1's obstacle avoidance
 //! outputs only a steer; wander and move-to-goal output both).
 
-use braitenberg_robot::Posture;
-
-use crate::sonar::SonarReading;
-
-/// The goal as the robot sees it.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub struct GoalView {
-    /// World position \[m\].
-    pub position_m: [f64; 2],
-    /// Distance from the body origin \[m\] (table 3-2's `del_xy`).
-    pub distance_m: f64,
-    /// Bearing in the body frame, counter-clockwise from body x, in `[-pi, pi]` \[rad\]
-    /// (table 3-2's `del_theta`).
-    pub bearing_rad: f64,
-}
-
-impl GoalView {
-    /// The view of a goal at `position_m` from `posture`.
-    ///
-    /// ```
-    /// use braitenberg_sim::behavior::GoalView;
-    /// use braitenberg_sim::robot::Posture;
-    /// let g = GoalView::from_posture(&Posture::new(0.0, 0.0, core::f64::consts::FRAC_PI_2), [0.0, 2.0]);
-    /// assert!((g.distance_m - 2.0).abs() < 1e-12 && g.bearing_rad.abs() < 1e-12);
-    /// ```
-    pub fn from_posture(posture: &Posture, position_m: [f64; 2]) -> Self {
-        let dx = position_m[0] - posture.x_m;
-        let dy = position_m[1] - posture.y_m;
-        let distance_m = libm::hypot(dx, dy);
-        let bearing_rad = braitenberg_robot::wrap_angle(libm::atan2(dy, dx) - posture.heading_rad);
-        Self {
-            position_m,
-            distance_m,
-            bearing_rad,
-        }
-    }
-}
-
-/// Everything a behaviour may read this tick. Borrowed views; built by the simulator (or by a
-/// real robot's driver) without allocating.
-#[derive(Debug, Clone, Copy)]
-pub struct Perception<'a> {
-    /// Time since the start \[s\].
-    pub t_s: f64,
-    /// Length of this tick \[s\].
-    pub dt_s: f64,
-    /// Posture in the world frame.
-    pub posture: Posture,
-    /// Speed of the body origin in the previous tick \[m/s\].
-    pub speed_mps: f64,
-    /// Readings of the obstacle sonar ring, in ring order (thesis: left to right).
-    pub obstacle_sonars: &'a [SonarReading],
-    /// Readings of the wall-following sensors (thesis: front, left, right).
-    pub wall_sonars: &'a [SonarReading],
-    /// The goal (or the tracked target's current position), if any.
-    pub goal: Option<GoalView>,
-    /// The exact nearest obstacle point in the body frame \[m\], for behaviours that use "the
-    /// relative place of the obstacle directly calculated" (section 5.4.2), if known.
-    pub nearest_obstacle_body_m: Option<[f64; 2]>,
-    /// The steer angle the coordinator produced last tick \[rad\] (head-on reads it).
-    pub previous_steer_rad: f64,
-}
+pub use crate::perception::{GoalView, Perception};
 
 /// What one behaviour asks for, relative to the body (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]

@@ -18,7 +18,7 @@
 //! period of 2^256 − 1 and is not cryptographic (it does not need to be).
 //!
 //! ```
-//! use braitenberg_sim::rng::SimRng;
+//! use braitenberg_control::rng::SimRng;
 //! let mut a = SimRng::seed_from_u64(7);
 //! let mut b = SimRng::seed_from_u64(7);
 //! assert_eq!(a.next_u64(), b.next_u64());
@@ -46,7 +46,7 @@ impl SimRng {
     /// A generator whose whole stream is determined by `seed`.
     ///
     /// ```
-    /// use braitenberg_sim::rng::SimRng;
+    /// use braitenberg_control::rng::SimRng;
     /// // First output of xoshiro256++ seeded with SplitMix64(0).
     /// assert_eq!(SimRng::seed_from_u64(0).next_u64(), 0x53175d61490b23df);
     /// ```
@@ -82,7 +82,7 @@ impl SimRng {
     /// A uniform deviate in `[0, 1)` with 53 random bits.
     ///
     /// ```
-    /// let mut r = braitenberg_sim::rng::SimRng::seed_from_u64(1);
+    /// let mut r = braitenberg_control::rng::SimRng::seed_from_u64(1);
     /// let u = r.next_f64();
     /// assert!((0.0..1.0).contains(&u));
     /// ```
@@ -98,7 +98,7 @@ impl SimRng {
     /// number of calls.
     ///
     /// ```
-    /// let mut r = braitenberg_sim::rng::SimRng::seed_from_u64(3);
+    /// let mut r = braitenberg_control::rng::SimRng::seed_from_u64(3);
     /// let n = 20_000;
     /// let mean = (0..n).map(|_| r.standard_normal()).sum::<f64>() / n as f64;
     /// assert!(mean.abs() < 0.05);
