@@ -37,8 +37,17 @@ rust-test:
 	cargo test -p braitenberg-fuzzy --no-default-features --features libm,alloc
 	cargo bench --no-run
 
+# The no_std crates (fuzzy, robot, control) in a #![no_std] staticlib: built for the host and
+# linked into a C harness that runs one thesis control tick, and built for a Cortex-M4F.
+NOSTD_TARGET := thumbv7em-none-eabihf
 nostd:
 	cargo build --release --manifest-path ci/nostd-check/Cargo.toml
+	$(CC) -O2 -o ci/nostd-check/target/harness ci/nostd-check/harness.c \
+		ci/nostd-check/target/release/libnostd_check.a -lm
+	ci/nostd-check/target/harness
+	rustup target list --installed | grep -qx $(NOSTD_TARGET) || rustup target add $(NOSTD_TARGET)
+	cargo build --release --manifest-path ci/nostd-check/Cargo.toml --target $(NOSTD_TARGET)
+	cargo build -p braitenberg-control -p braitenberg-robot --no-default-features --target $(NOSTD_TARGET)
 
 # The viewer's browser tests drive Debian's chromium through chromedriver (Selenium).
 browser:
