@@ -11,7 +11,7 @@
 //! | behaviours | [`behaviors`] | each [`Behavior`] responds with a [`MotionCommand`] (tables 3-1, 3-2, 3-3, head-on, wander, ...) |
 //! | gains | [`motivation`] | a [`Motivation`] writes one gain per behaviour (fixed gains, the thesis's emotions) |
 //! | coordination | [`coordination`] | a [`Coordinator`] combines gained responses into one [`Coordinated`] command |
-//! | steering | [`steering`] | [`Steering`] turns it into a drive command (crab, turn toward, front wheels toward) |
+//! | steering | [`command_filter`], [`steering`] | a [`CommandFilter`] shapes it (no tick-locked chattering), [`Steering`] turns it into a drive command (crab, turn toward, front wheels toward) |
 //! | (all of it) | [`stack`] | [`ControlStack::tick`] runs the four steps above, allocation-free after set-up |
 //!
 //! Kinematics and dynamics (inverse kinematics to wheel angles and speeds, torques) are
@@ -38,6 +38,7 @@ pub use braitenberg_robot as robot;
 
 pub mod behavior;
 pub mod behaviors;
+pub mod command_filter;
 pub mod coordination;
 pub mod error;
 pub mod motivation;
@@ -49,6 +50,7 @@ mod validate;
 
 pub use behavior::{Behavior, BehaviorGain, Coordinated, Coordinator, MotionCommand};
 pub use behaviors::BehaviorSpec;
+pub use command_filter::CommandFilter;
 pub use coordination::CoordinatorSpec;
 pub use error::ControlError;
 pub use motivation::emotions::{EmotionGainer, FuzzyEmotions, MotivationSpec};

@@ -51,6 +51,7 @@
 //! ```
 
 use crate::behavior::{Behavior, Coordinated, Coordinator, MotionCommand};
+use crate::command_filter::CommandFilter;
 use crate::error::ControlError;
 use crate::motivation::{FixedGains, Motivation, MotivationInput};
 use crate::perception::Perception;
@@ -82,6 +83,9 @@ pub struct TickOutput<'a> {
     pub emotion_switch: Option<usize>,
     /// The coordinator's output.
     pub coordinated: Coordinated,
+    /// What the steering stage passed on: the coordinator's output after the
+    /// [`CommandFilter`] (equal to it when the filter is off).
+    pub command: Coordinated,
     /// What to send to the drive.
     pub drive_command: DriveCommand,
 }
@@ -113,6 +117,7 @@ pub struct ControlStack {
     coordinator: Box<dyn Coordinator>,
     motivation: MotivationSlot,
     steering: Steering,
+    filter: CommandFilter,
     responses: Vec<MotionCommand>,
     gained: Vec<MotionCommand>,
     gains: Vec<f64>,
@@ -213,6 +218,7 @@ impl ControlStack {
             coordinator,
             motivation,
             steering,
+            filter: CommandFilter::OFF,
             responses: vec![MotionCommand::NONE; n],
             gained: vec![MotionCommand::NONE; n],
             gains: initial_gains,
@@ -250,9 +256,10 @@ impl ControlStack {
         let coordinated = self
             .coordinator
             .coordinate(&perception, &self.responses, &self.gains);
-        self.previous = coordinated;
-        // Steering strategy.
-        let drive_command = self.steering.command(&coordinated);
+        // Steering stage: the command filter, then the steering strategy.
+        let command = self.filter.apply(&coordinated, perception.dt_s);
+        self.previous = command;
+        let drive_command = self.steering.command(&command);
         TickOutput {
             responses: &self.responses,
             gained: &self.gained,
@@ -260,6 +267,7 @@ impl ControlStack {
             emotions: &self.emotions,
             emotion_switch,
             coordinated,
+            command,
             drive_command,
         }
     }
@@ -309,6 +317,7 @@ impl ControlStack {
         }
         self.coordinator.reset();
         self.motivation.get_mut().reset();
+        self.filter.reset();
         self.previous = Coordinated::default();
         self.responses.fill(MotionCommand::NONE);
         self.gained.fill(MotionCommand::NONE);
@@ -379,6 +388,23 @@ impl ControlStack {
         self.steering
     }
 
+    /// The same stack with `filter` shaping the coordinated command before the steering
+    /// strategy (off by default: [`CommandFilter::OFF`]).
+    ///
+    /// # Errors
+    /// As [`CommandFilter::validate`].
+    pub fn with_command_filter(mut self, filter: CommandFilter) -> Result<Self, ControlError> {
+        filter.validate()?;
+        self.filter = filter;
+        self.filter.reset();
+        Ok(self)
+    }
+
+    /// The command filter.
+    pub fn command_filter(&self) -> &CommandFilter {
+        &self.filter
+    }
+
     /// The gains of the last tick (the initial fixed gains, or 1, before the first tick).
     pub fn gains(&self) -> &[f64] {
         &self.gains
@@ -401,7 +427,7 @@ impl ControlStack {
         &self.gained
     }
 
-    /// The last coordinated command.
+    /// The last command the steering stage passed on (after the command filter).
     pub fn previous(&self) -> Coordinated {
         self.previous
     }

@@ -60,6 +60,37 @@ impl ChassisConfig {
     }
 }
 
+impl ChassisConfig {
+    /// Table 5-1's robot with the actuator limits a built one has (the thesis gives none;
+    /// chosen here, documented in ARCHITECTURE.md "Physical drive"): steering motors of
+    /// [`THESIS_PHYSICAL_STEER_RATE_RADPS`] and drive motors of
+    /// [`THESIS_PHYSICAL_MAX_TORQUE_NM`] a wheel. Use it with
+    /// [`MotionLimits::thesis_physical`](crate::MotionLimits::thesis_physical).
+    ///
+    /// ```
+    /// let c = braitenberg_robot::ChassisConfig::thesis_physical();
+    /// assert_eq!(c.wheels[0].steer.max_rate_radps, Some(3.0));
+    /// assert_eq!(c.wheels[3].max_torque_nm, Some(10.0));
+    /// ```
+    pub fn thesis_physical() -> Self {
+        let mut c = Self::thesis();
+        for w in &mut c.wheels {
+            w.steer.max_rate_radps = Some(THESIS_PHYSICAL_STEER_RATE_RADPS);
+            w.max_torque_nm = Some(THESIS_PHYSICAL_MAX_TORQUE_NM);
+        }
+        c
+    }
+}
+
+/// Steering-motor rate of the physical thesis robot \[rad/s\]: a quarter turn in about half a
+/// second, what the steering servos of small 4WS platforms give under load (hobby servos do
+/// 5-6 rad/s unloaded; the thesis's "direct drive" steering motors are not specified).
+pub const THESIS_PHYSICAL_STEER_RATE_RADPS: f64 = 3.0;
+
+/// Drive-motor torque of the physical thesis robot \[N m\] a wheel: a small geared hub motor
+/// (the 1 m/s² ramp of `MotionLimits::thesis_physical` needs 1.65 N m).
+pub const THESIS_PHYSICAL_MAX_TORQUE_NM: f64 = 10.0;
+
 impl Default for ChassisConfig {
     fn default() -> Self {
         Self::thesis()

@@ -7,6 +7,7 @@
 use core::f64::consts::FRAC_PI_2;
 
 use crate::dynamics::{TickMotion, WheelSet, tick_torques_one_dof};
+use crate::limits::MotionLimits;
 use crate::error::{check_dt, finite};
 use crate::integrate::{arc, rk4_constant};
 use crate::math;
@@ -106,6 +107,9 @@ pub struct TickRecord {
     pub speed_scale: f64,
     /// A steer-rate limit held some wheel back this tick.
     pub steer_rate_limited: bool,
+    /// The drive's [`MotionLimits`] ramped the command this tick (the body could not speed
+    /// up, brake or change its turn as fast as commanded).
+    pub accel_limited: bool,
     /// A steer-angle limit cut the command (car-like maximum steer).
     pub steer_saturated: bool,
     /// A wheel torque limit cut the torques.
@@ -214,6 +218,8 @@ pub struct FourWheelSteer {
     pub distribution: TorqueDistribution,
     /// Posture integrator.
     pub integrator: Integrator,
+    /// How fast the body may change its motion (none by default, as in the thesis).
+    pub limits: MotionLimits,
 }
 
 impl Default for FourWheelSteer {
@@ -239,6 +245,7 @@ impl FourWheelSteer {
             twist: BodyTwist::ZERO,
             distribution: TorqueDistribution::default(),
             integrator: Integrator::default(),
+            limits: MotionLimits::NONE,
         }
     }
 
@@ -308,6 +315,12 @@ impl Drive for FourWheelSteer {
     fn step(&mut self, command: &DriveCommand, dt_s: f64) -> Result<TickRecord, RobotError> {
         check_dt(dt_s)?;
         let current = self.wheels.map(|w| w.steer_angle_rad);
+        let mut accel_limited = false;
+        let ramp = |target: &BodyTwist, limited: &mut bool| {
+            let (t, l) = self.limits.apply(&self.twist, target, dt_s);
+            *limited = l;
+            t
+        };
         let ik = match *command {
             DriveCommand::Steer {
                 speed_mps,
@@ -318,15 +331,28 @@ impl Drive for FourWheelSteer {
                 finite("beta_1_rad", beta_1_rad)?;
                 finite("beta_2_rad", beta_2_rad)?;
                 let m = self.chassis.pair_motion(beta_1_rad, beta_2_rad);
-                self.chassis.ik_scaled(
-                    &m.unit_twist,
-                    speed_mps,
-                    &current,
-                    Some(dt_s),
-                    Some(m.hint()),
-                )?
+                let target = m.unit_twist.scaled(speed_mps);
+                let ramped = ramp(&target, &mut accel_limited);
+                if accel_limited {
+                    // The ramp moved the twist off the commanded pair: solve for it directly.
+                    self.chassis
+                        .inverse_kinematics(&ramped, &current, Some(dt_s))?
+                } else {
+                    self.chassis.ik_scaled(
+                        &m.unit_twist,
+                        speed_mps,
+                        &current,
+                        Some(dt_s),
+                        Some(m.hint()),
+                    )?
+                }
             }
-            DriveCommand::Twist(t) => self.chassis.inverse_kinematics(&t, &current, Some(dt_s))?,
+            DriveCommand::Twist(t) => {
+                t.check_finite()?;
+                let ramped = ramp(&t, &mut accel_limited);
+                self.chassis
+                    .inverse_kinematics(&ramped, &current, Some(dt_s))?
+            }
             DriveCommand::SteerEta {
                 eta_per_s,
                 beta_1_rad,
@@ -342,13 +368,19 @@ impl Drive for FourWheelSteer {
                 } else {
                     eta_per_s / m.eta_per_mps
                 };
-                self.chassis.ik_scaled(
-                    &m.unit_twist,
-                    scale,
-                    &current,
-                    Some(dt_s),
-                    Some(m.hint()),
-                )?
+                let ramped = ramp(&m.unit_twist.scaled(scale), &mut accel_limited);
+                if accel_limited {
+                    self.chassis
+                        .inverse_kinematics(&ramped, &current, Some(dt_s))?
+                } else {
+                    self.chassis.ik_scaled(
+                        &m.unit_twist,
+                        scale,
+                        &current,
+                        Some(dt_s),
+                        Some(m.hint()),
+                    )?
+                }
             }
         };
         let steer = ik.wheels.map(|w| w.steer_angle_rad);
@@ -395,6 +427,7 @@ impl Drive for FourWheelSteer {
             power_w: power(&split.torques_nm, &spins),
             speed_scale: ik.speed_scale,
             steer_rate_limited: ik.steer_rate_limited,
+            accel_limited,
             steer_saturated: false,
             torque_saturated: split.saturated,
             slip_residual_mps: self.chassis.slip_residual_cs(&ik.dirs, &tw),
@@ -533,6 +566,8 @@ pub struct DifferentialDrive {
     twist: BodyTwist,
     /// Posture integrator.
     pub integrator: Integrator,
+    /// How fast the body may change its motion (none by default).
+    pub limits: MotionLimits,
 }
 
 impl Default for DifferentialDrive {
@@ -543,6 +578,7 @@ impl Default for DifferentialDrive {
             spins: [0.0; 2],
             twist: BodyTwist::ZERO,
             integrator: Integrator::default(),
+            limits: MotionLimits::NONE,
         }
     }
 }
@@ -607,6 +643,7 @@ impl Drive for DifferentialDrive {
             });
         };
         t.check_finite()?;
+        let (t, accel_limited) = self.limits.apply(&self.twist, &t, dt_s);
         if t.vy_mps.abs() > 1e-9 {
             return Err(RobotError::NonHolonomic {
                 drive: "DifferentialDrive",
@@ -675,6 +712,7 @@ impl Drive for DifferentialDrive {
             power_w: power(&torques, &spins4),
             speed_scale: k,
             steer_rate_limited: false,
+            accel_limited,
             steer_saturated: false,
             torque_saturated: saturated,
             slip_residual_mps: 0.0,
@@ -804,6 +842,9 @@ pub struct CarLike {
     twist: BodyTwist,
     /// Posture integrator.
     pub integrator: Integrator,
+    /// How fast the car may change its speed (none by default; its turn follows from speed
+    /// and steer).
+    pub limits: MotionLimits,
 }
 
 impl Default for CarLike {
@@ -864,6 +905,7 @@ impl CarLike {
             wheels: [WheelCommand::default(); 4],
             twist: BodyTwist::ZERO,
             integrator: Integrator::default(),
+            limits: MotionLimits::NONE,
         }
     }
 
@@ -956,6 +998,7 @@ impl Drive for CarLike {
                 }
             }
         };
+        let (speed, accel_limited) = self.limits.apply_speed(self.twist.vx_mps, speed, dt_s);
         let steer_saturated = delta.abs() > c.max_steer_rad;
         let delta = delta.clamp(-c.max_steer_rad, c.max_steer_rad);
         let curvature = math::tan(delta) / c.wheelbase_m;
@@ -1026,6 +1069,7 @@ impl Drive for CarLike {
             power_w: power(&split.torques_nm, &spins),
             speed_scale: k,
             steer_rate_limited: false,
+            accel_limited,
             steer_saturated,
             torque_saturated: split.saturated,
             slip_residual_mps: 0.0,

@@ -85,13 +85,18 @@ mod dynamics;
 mod error;
 mod integrate;
 mod kinematics;
+mod limits;
 mod math;
 mod posture;
 mod steering;
 mod twist;
 mod wheel;
 
-pub use chassis::{ChassisConfig, ChassisGeometry, MIN_WHEEL_SEPARATION_M};
+pub use chassis::{
+    ChassisConfig, ChassisGeometry, MIN_WHEEL_SEPARATION_M, THESIS_PHYSICAL_MAX_TORQUE_NM,
+    THESIS_PHYSICAL_STEER_RATE_RADPS,
+};
+pub use limits::MotionLimits;
 pub use drive::{
     CarLike, CarLikeConfig, DifferentialDrive, DifferentialDriveConfig, Drive, DriveCommand,
     FourWheelSteer, TickRecord,

@@ -15,7 +15,7 @@
 //! | `vx_mps`, `vy_mps`, `yaw_rate_radps` | body twist during the tick |
 //! | `steer_angle_{1..4}_rad`, `wheel_speed_{1..4}_radps`, `wheel_torque_{1..4}_nm` | wheels in table 5-1 order (1 front left, 2 rear left, 3 rear right, 4 front right) |
 //! | `power_w` | mechanical power of the drive torques |
-//! | `cmd.speed_mps`, `cmd.steer_rad`, `cmd.yaw_rate_radps` | coordinated command |
+//! | `cmd.speed_mps`, `cmd.steer_rad`, `cmd.yaw_rate_radps` | the command the steering stage passed on: the coordinated command after the command filter |
 //! | `clearance_m`, `obstacle_clearance_m`, `wall_clearance_m` | footprint distance to the nearest object / obstacle / wall (infinity if none) |
 //! | `goal_distance_m`, `goal_index` | distance to and index of the current goal (NaN without a goal) |
 //! | `sonar.{name}_m`, `wall_sonar.{name}_m` | every sonar range of the obstacle ring and of the wall sensors |
@@ -122,8 +122,79 @@ pub struct RunSummary {
     pub distance_m: f64,
     /// Sum of `|power| dt` \[J\].
     pub energy_j: f64,
+    /// Largest drive torque of any wheel on any tick \[N m\] (0 without ticks).
+    pub peak_wheel_torque_nm: f64,
+    /// Reversals of the commanded steer angle (`cmd.steer_rad`) per second of run: a turn of
+    /// direction counts once the steer has gone back by more than
+    /// [`STEER_REVERSAL_HYSTERESIS_RAD`] from its last extreme (a ripple below that does not
+    /// count). A command flipping every tick gives the tick rate.
+    pub steer_reversals_per_s: f64,
+    /// Reversals of wheel 1's spin per second of run (a sign change between spins of more
+    /// than [`SPIN_REVERSAL_THRESHOLD_RADPS`] each way).
+    pub wheel_reversals_per_s: f64,
     /// Posture at the end.
     pub final_posture: Posture,
+}
+
+/// The hysteresis of [`RunSummary::steer_reversals_per_s`] \[rad\] (about 3 degrees).
+pub const STEER_REVERSAL_HYSTERESIS_RAD: f64 = 0.05;
+
+/// The spin a wheel must pass each way for [`RunSummary::wheel_reversals_per_s`] \[rad/s\].
+pub const SPIN_REVERSAL_THRESHOLD_RADPS: f64 = 0.1;
+
+/// Direction changes of an angle signal by more than `hysteresis` from its last extreme
+/// (followed through its shortest way round, so `pi` to `-pi` is no change).
+fn reversals(angles: &[f64], hysteresis: f64) -> usize {
+    let Some(&first) = angles.first() else {
+        return 0;
+    };
+    let (mut unwrapped, mut previous) = (first, first);
+    let mut extreme = first;
+    let mut direction = 0i8;
+    let mut count = 0;
+    for &x in &angles[1..] {
+        if !x.is_finite() {
+            continue;
+        }
+        unwrapped += braitenberg_robot::wrap_angle(x - previous);
+        previous = x;
+        match direction {
+            1 if unwrapped > extreme => extreme = unwrapped,
+            -1 if unwrapped < extreme => extreme = unwrapped,
+            1 if extreme - unwrapped > hysteresis => {
+                (direction, extreme, count) = (-1, unwrapped, count + 1);
+            }
+            -1 if unwrapped - extreme > hysteresis => {
+                (direction, extreme, count) = (1, unwrapped, count + 1);
+            }
+            0 if (unwrapped - extreme).abs() > hysteresis => {
+                direction = if unwrapped > extreme { 1 } else { -1 };
+                extreme = unwrapped;
+            }
+            _ => {}
+        }
+    }
+    count
+}
+
+/// Sign changes of a spin between values beyond `threshold` each way.
+fn sign_reversals(spins: &[f64], threshold: f64) -> usize {
+    let mut last = 0i8;
+    let mut count = 0;
+    for &w in spins {
+        let sign = if w > threshold {
+            1
+        } else if w < -threshold {
+            -1
+        } else {
+            continue;
+        };
+        if last != 0 && sign != last {
+            count += 1;
+        }
+        last = sign;
+    }
+    count
 }
 
 /// Indices of the fixed columns.
@@ -475,9 +546,22 @@ impl Recording {
         } else {
             Posture::new(c[col::X][n - 1], c[col::Y][n - 1], c[col::HEADING][n - 1])
         };
+        let duration_s = if n == 0 { 0.0 } else { c[col::T][n - 1] };
+        let per_s = |count: usize| {
+            if duration_s > 0.0 {
+                count as f64 / duration_s
+            } else {
+                0.0
+            }
+        };
+        let peak_wheel_torque_nm = (col::TORQUE..col::TORQUE + 4)
+            .flat_map(|i| c[i].iter())
+            .map(|t| t.abs())
+            .filter(|t| !t.is_nan())
+            .fold(0.0, f64::max);
         RunSummary {
             ticks: n,
-            duration_s: if n == 0 { 0.0 } else { c[col::T][n - 1] },
+            duration_s,
             end: self.end,
             collisions: count(is_collision),
             first_collision_s: first(is_collision),
@@ -489,6 +573,15 @@ impl Recording {
             mean_wall_clearance_m: mean_wall,
             distance_m,
             energy_j,
+            peak_wheel_torque_nm,
+            steer_reversals_per_s: per_s(reversals(
+                &c[col::CMD + 1],
+                STEER_REVERSAL_HYSTERESIS_RAD,
+            )),
+            wheel_reversals_per_s: per_s(sign_reversals(
+                &c[col::SPEED],
+                SPIN_REVERSAL_THRESHOLD_RADPS,
+            )),
             final_posture,
         }
     }
@@ -605,5 +698,23 @@ mod tests {
         let columns = r.into_columns();
         assert_eq!(columns.len(), names.len());
         assert_eq!(columns[names.iter().position(|n| n == "x_m").unwrap()], x);
+    }
+
+    #[test]
+    fn reversals_count_turns_beyond_the_hysteresis_only() {
+        // A command flipping every tick: one reversal a tick after the first.
+        let flip: Vec<f64> = (0..10).map(|k| if k % 2 == 0 { -0.48 } else { 0.99 }).collect();
+        assert_eq!(reversals(&flip, STEER_REVERSAL_HYSTERESIS_RAD), 8);
+        // A ripple of 0.04 rad does not count; a slow sweep counts each turn.
+        let ripple: Vec<f64> = (0..100).map(|k| 0.3 + 0.02 * f64::from(k % 2)).collect();
+        assert_eq!(reversals(&ripple, STEER_REVERSAL_HYSTERESIS_RAD), 0);
+        let sweep: Vec<f64> = (0..300)
+            .map(|k| (f64::from(k) * core::f64::consts::TAU / 200.0).sin())
+            .collect();
+        // up, down at k = 50, up at 150, down at 250.
+        assert_eq!(reversals(&sweep, STEER_REVERSAL_HYSTERESIS_RAD), 3);
+        // Crossing pi is no reversal.
+        assert_eq!(reversals(&[3.0, 3.1, -3.1, -3.0, -2.9], 0.05), 0);
+        assert_eq!(sign_reversals(&[1.0, 0.05, -1.0, -0.05, 1.0, 2.0], 0.1), 2);
     }
 }

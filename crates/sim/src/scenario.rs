@@ -53,11 +53,12 @@ use std::path::Path;
 
 use braitenberg_robot::{
     CarLike, CarLikeConfig, ChassisConfig, ChassisGeometry, DifferentialDrive,
-    DifferentialDriveConfig, Drive, FourWheelSteer, Posture,
+    DifferentialDriveConfig, Drive, FourWheelSteer, MotionLimits, Posture,
 };
 use serde::{Deserialize, Serialize};
 
 use crate::behaviors::BehaviorSpec;
+use braitenberg_control::CommandFilter;
 use crate::collision::{Footprint, FootprintSpec, THESIS_ROBOT_RADIUS_M};
 use crate::control::{ControlStack, Steering};
 use crate::coordination::CoordinatorSpec;
@@ -185,6 +186,11 @@ pub enum DriveSpec {
         /// (unlimited in table 5-1, as in the thesis).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         max_steer_rate_radps: Option<f64>,
+        /// The actuators: `"physical"` (default: steering motors, drive-motor torque and a
+        /// ramp; see [`Actuators`]), `"ideal"` (the thesis's robot, which follows every
+        /// command at once), or a ramp of its own `{ max_accel_mps2, max_yaw_accel_radps2 }`.
+        #[serde(default, skip_serializing_if = "Actuators::is_default")]
+        actuators: Actuators,
     },
     /// A differential drive (default configuration if none given); needs twists without
     /// sideways speed (steering [`Steering::TurnToward`] by default).
@@ -192,6 +198,9 @@ pub enum DriveSpec {
         /// Geometry and masses.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         config: Option<DifferentialDriveConfig>,
+        /// The ramp (see [`Actuators`]; `"physical"` by default).
+        #[serde(default, skip_serializing_if = "Actuators::is_default")]
+        actuators: Actuators,
     },
     /// A car-like drive (default configuration if none given); cannot move sideways or turn
     /// in place (steering [`Steering::FrontWheelsToward`] by default).
@@ -199,7 +208,94 @@ pub enum DriveSpec {
         /// Geometry and masses.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         config: Option<CarLikeConfig>,
+        /// The speed ramp (see [`Actuators`]; `"physical"` by default).
+        #[serde(default, skip_serializing_if = "Actuators::is_default")]
+        actuators: Actuators,
     },
+}
+
+/// A drive's actuators in a scenario.
+///
+/// Table 5-1 gives the thesis robot no actuator limits: as printed, it goes from rest to
+/// 0.86 m/s in one 10 ms tick (a 159 N m spike) and reverses its wheels tick after tick. A
+/// built robot cannot, so the default is `"physical"`:
+///
+/// - the 4WS robot: table 5-1's chassis with steering motors of
+///   [`THESIS_PHYSICAL_STEER_RATE_RADPS`](braitenberg_robot::THESIS_PHYSICAL_STEER_RATE_RADPS)
+///   and 10 N m drive motors ([`ChassisConfig::thesis_physical`]; a `chassis` given in the
+///   scenario keeps its own limits), and the body ramp [`MotionLimits::thesis_physical`]
+///   (1 m/s², 3 rad/s²);
+/// - the differential and car-like drives: the same ramp.
+///
+/// `"ideal"` is the thesis's idealised robot (no ramp; table 5-1's chassis without limits).
+/// A table `{ max_accel_mps2 = .., max_yaw_accel_radps2 = .. }` sets a ramp of its own (on
+/// table 5-1's chassis with the physical motors, unless `chassis` is given).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Actuators {
+    /// `"physical"` or `"ideal"`.
+    Preset(ActuatorPreset),
+    /// A ramp of its own.
+    Ramp(MotionLimits),
+}
+
+/// The named actuator sets of [`Actuators`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorPreset {
+    /// Actuators a built robot has (the default).
+    #[default]
+    Physical,
+    /// The thesis's idealised robot: every command followed at once.
+    Ideal,
+}
+
+impl Default for Actuators {
+    fn default() -> Self {
+        Self::Preset(ActuatorPreset::Physical)
+    }
+}
+
+impl Actuators {
+    /// The thesis's idealised robot.
+    pub const IDEAL: Self = Self::Preset(ActuatorPreset::Ideal);
+
+    /// Whether this is the default (`"physical"`).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// Whether this is `"ideal"`.
+    pub fn is_ideal(&self) -> bool {
+        *self == Self::IDEAL
+    }
+
+    /// The body ramp.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] (`robot.drive.actuators.<field>`) for a bad value.
+    pub fn limits(&self) -> Result<MotionLimits, SimError> {
+        let l = match self {
+            Self::Preset(ActuatorPreset::Physical) => MotionLimits::thesis_physical(),
+            Self::Preset(ActuatorPreset::Ideal) => MotionLimits::NONE,
+            Self::Ramp(l) => *l,
+        };
+        l.validate().map_err(|e| match e {
+            braitenberg_robot::RobotError::InvalidParameter {
+                field,
+                value,
+                requirement,
+            } => SimError::field(
+                format!(
+                    "robot.drive.actuators.{}",
+                    field.trim_start_matches("limits.")
+                ),
+                format!("must be {requirement} (got {value})"),
+            ),
+            other => SimError::field("robot.drive.actuators", other.to_string()),
+        })?;
+        Ok(l)
+    }
 }
 
 impl Default for DriveSpec {
@@ -208,6 +304,7 @@ impl Default for DriveSpec {
         DriveSpec::FourWheelSteer {
             chassis: None,
             max_steer_rate_radps: None,
+            actuators: Actuators::default(),
         }
     }
 }
@@ -223,11 +320,16 @@ impl DriveSpec {
             DriveSpec::FourWheelSteer {
                 chassis,
                 max_steer_rate_radps,
+                actuators,
             } => {
-                let mut c = chassis
-                    .as_deref()
-                    .copied()
-                    .unwrap_or_else(ChassisConfig::thesis);
+                let limits = actuators.limits()?;
+                let mut c = chassis.as_deref().copied().unwrap_or_else(|| {
+                    if actuators.is_ideal() {
+                        ChassisConfig::thesis()
+                    } else {
+                        ChassisConfig::thesis_physical()
+                    }
+                });
                 if let Some(rate) = *max_steer_rate_radps {
                     if !(rate.is_finite() && rate > 0.0) {
                         return Err(SimError::field(
@@ -245,13 +347,19 @@ impl DriveSpec {
                     .map_err(|e| SimError::field("robot.drive.chassis", e.to_string()))?;
                 let mut d = FourWheelSteer::new(geometry, posture);
                 d.set_posture(posture).map_err(err)?;
+                d.limits = limits;
                 Box::new(d)
             }
-            DriveSpec::Differential { config } => {
-                Box::new(DifferentialDrive::new(config.unwrap_or_default(), posture).map_err(err)?)
+            DriveSpec::Differential { config, actuators } => {
+                let mut d =
+                    DifferentialDrive::new(config.unwrap_or_default(), posture).map_err(err)?;
+                d.limits = actuators.limits()?;
+                Box::new(d)
             }
-            DriveSpec::CarLike { config } => {
-                Box::new(CarLike::new(config.unwrap_or_default(), posture).map_err(err)?)
+            DriveSpec::CarLike { config, actuators } => {
+                let mut d = CarLike::new(config.unwrap_or_default(), posture).map_err(err)?;
+                d.limits = actuators.limits()?;
+                Box::new(d)
             }
         })
     }
@@ -593,6 +701,12 @@ pub struct Scenario {
     /// sideways is refused at build time, naming `steering`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steering: Option<Steering>,
+    /// The steering stage's command filter (default: two lags of
+    /// [`DEFAULT_COMMAND_FILTER_S`](braitenberg_control::command_filter::DEFAULT_COMMAND_FILTER_S);
+    /// `{ time_constant_s = 0 }` passes the coordinated command on as it is, as the thesis's
+    /// Simulink model did).
+    #[serde(default, skip_serializing_if = "is_default_filter")]
+    pub command_filter: CommandFilter,
     /// The world.
     pub world: WorldSection,
     /// The robot.
@@ -620,6 +734,10 @@ fn finite(field: &str, v: f64) -> Result<(), SimError> {
     } else {
         Err(SimError::field(field, format!("must be finite (got {v})")))
     }
+}
+
+fn is_default_filter(f: &CommandFilter) -> bool {
+    *f == CommandFilter::default()
 }
 
 fn prefixed(prefix: &str, e: impl Into<SimError>) -> SimError {
@@ -867,6 +985,9 @@ impl Scenario {
                 )?
             }
         };
+        let control = control
+            .with_command_filter(self.command_filter)
+            .map_err(SimError::from)?;
         Simulation::new(SimSetup {
             world,
             drive,

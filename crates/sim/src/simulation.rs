@@ -473,6 +473,7 @@ impl Simulation {
                 emotions: &self.unevaluated_emotions,
                 emotion_switch: None,
                 coordinated: c,
+                command: c,
                 drive_command: self.control.external(c),
             }
         } else {
@@ -590,7 +591,7 @@ impl Simulation {
                 gained: out.gained,
                 gains: out.gains,
                 emotions: out.emotions,
-                coordinated: out.coordinated,
+                coordinated: out.command,
                 clearance_m: obstacle_clearance_m.min(wall_clearance_m),
                 obstacle_clearance_m,
                 wall_clearance_m,
