@@ -35,6 +35,8 @@ rust-lint: venv
 rust-test:
 	cargo test
 	cargo test -p braitenberg-fuzzy --no-default-features --features libm,alloc
+	cargo test -p braitenberg-e2e --test golden
+	cargo test -p braitenberg-e2e --test golden --features std-float
 	cargo bench --no-run
 
 # The no_std crates (fuzzy, robot, control) in a #![no_std] staticlib: built for the host and
@@ -48,6 +50,7 @@ nostd:
 	rustup target list --installed | grep -qx $(NOSTD_TARGET) || rustup target add $(NOSTD_TARGET)
 	cargo build --release --manifest-path ci/nostd-check/Cargo.toml --target $(NOSTD_TARGET)
 	cargo build -p braitenberg-control -p braitenberg-robot --no-default-features --target $(NOSTD_TARGET)
+	cargo build --manifest-path ci/robot-loop-check/Cargo.toml && ci/robot-loop-check/target/debug/robot_loop crates/control/examples/data/sonar_log.txt > ci/robot-loop-check/target/wheels.txt && test $$(wc -l < ci/robot-loop-check/target/wheels.txt) -eq 300
 
 # The viewer's browser tests drive Debian's chromium through chromedriver (Selenium).
 browser:

@@ -129,7 +129,8 @@ impl CommandFilter {
         let a = -libm::expm1(-dt_s / self.time_constant_s);
         let lag = |state: &mut Coordinated, input: &Coordinated| {
             state.steer_rad = braitenberg_robot::wrap_angle(
-                state.steer_rad + a * braitenberg_robot::wrap_angle(input.steer_rad - state.steer_rad),
+                state.steer_rad
+                    + a * braitenberg_robot::wrap_angle(input.steer_rad - state.steer_rad),
             );
             state.yaw_rate_radps += a * (input.yaw_rate_radps - state.yaw_rate_radps);
         };

@@ -7,9 +7,9 @@
 use core::f64::consts::FRAC_PI_2;
 
 use crate::dynamics::{TickMotion, WheelSet, tick_torques_one_dof};
-use crate::limits::MotionLimits;
 use crate::error::{check_dt, finite};
 use crate::integrate::{arc, rk4_constant};
+use crate::limits::MotionLimits;
 use crate::math;
 use crate::{
     BodyTwist, ChassisGeometry, Icr, Integrator, Posture, RobotError, SteerLimits,
@@ -77,6 +77,7 @@ pub enum DriveCommand {
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[allow(clippy::struct_excessive_bools)] // independent flags of one tick, not a state machine
 pub struct TickRecord {
     /// Length of the tick \[s\].
     pub dt_s: f64,

@@ -50,8 +50,8 @@ pub mod world;
 
 pub use behaviors::BehaviorSpec;
 pub use braitenberg_control::{
-    Behavior, BehaviorGain, ControlError, Coordinated, Coordinator, GoalView, MotionCommand,
-    Perception, SonarMount, SonarReading,
+    Behavior, BehaviorGain, CommandFilter, ControlError, Coordinated, Coordinator, GoalView,
+    MotionCommand, Perception, SonarMount, SonarReading,
 };
 pub use collision::{Contact, Footprint, FootprintSpec};
 pub use control::{ControlStack, Steering, TickEvents, TickOutput};
