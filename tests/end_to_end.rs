@@ -130,6 +130,17 @@ fn loop_placements() -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The thesis's idealised controller and robot: no command filter, no body ramp, table 5-1's
+/// chassis without motor limits (a steering-rate override in the scenario stays).
+fn idealised(s: &mut Scenario) {
+    if let braitenberg_sim::scenario::DriveSpec::FourWheelSteer { actuators, .. } =
+        &mut s.robot.drive
+    {
+        *actuators = braitenberg_sim::scenario::Actuators::IDEAL;
+    }
+    s.command_filter = braitenberg_sim::CommandFilter::OFF;
+}
+
 fn placed(base: &Scenario, gx: f64, oy: f64) -> Scenario {
     let mut s = base.clone();
     s.world.goals[0].at_m = [gx, 10.0];
@@ -148,9 +159,15 @@ fn placed(base: &Scenario, gx: f64, oy: f64) -> Scenario {
 /// laps, 2.7..3.4 m, about 94 switches a second: the robot is held at the edge of its
 /// +-46 degree sonar cover). With the clear "ahead" it reaches the goal without a collision in
 /// every placement (13.2..13.9 s).
+///
+/// That loop is the idealised controller's: it passes on a command that flips every tick (the
+/// steer reverses at about the tick rate), so the test runs with the command filter off and
+/// the idealised actuators. [`fig_3_14_on_the_physical_drive_the_loop_is_gone`] runs the
+/// scenario as it is, on the physical defaults.
 #[test]
 fn fig_3_14_3_16_narrow_ahead_loops_clear_ahead_reaches() {
-    let base = load("goal_loop");
+    let mut base = load("goal_loop");
+    idealised(&mut base);
     for (gx, oy) in loop_placements() {
         let s = placed(&base, gx, oy);
         let runs = ok(batch::run_all(&[
@@ -183,9 +200,81 @@ fn fig_3_14_3_16_narrow_ahead_loops_clear_ahead_reaches() {
         // Mirrored placements loop the other way round.
         assert_eq!(laps > 0.0, oy > 10.0, "{laps} laps");
         assert!(switches > 10.0, "{switches} switches a second");
+        // The loop is tick chatter: the commanded steer reverses on most ticks.
+        let tick_rate = 1.0 / s.dt_s;
+        assert!(
+            n.steer_reversals_per_s > 0.5 * tick_rate,
+            "{} reversals a second at {tick_rate} ticks a second",
+            n.steer_reversals_per_s
+        );
         assert_eq!(clear.summary.end, EndReason::GoalsReached);
         assert_eq!(clear.summary.collisions, 0);
     }
+}
+
+/// Figure 3-14 on the physical defaults (`scenarios/goal_loop.toml` as it is: the command
+/// filter of 0.1 s, the 1 m/s² ramp, 10 N m motors, its 2 rad/s steering): the narrow-ahead
+/// robot no longer loops. In no placement does it reach the time limit: where the obstacle is
+/// 0.2 m or more off the line it goes round and reaches the goal, and where it is 0.1 m off it
+/// drives into it (the thesis's narrow "ahead" with a cone that loses the obstacle); the commanded steer reverses a few times a second, not at the tick
+/// rate; the peak wheel torque stays within the motors' 10 N m; and halving and quartering
+/// the tick gives the same outcome, its time within 3 % and reversal rates within 10 %.
+#[test]
+fn fig_3_14_on_the_physical_drive_the_loop_is_gone() {
+    let base = load("goal_loop");
+    let mut reached = 0;
+    let mut hit = 0;
+    for (gx, oy) in loop_placements() {
+        let s = placed(&base, gx, oy);
+        let runs = ok(batch::run_all(&[0.01, 0.005, 0.0025].map(|dt| {
+            let mut r = s.clone();
+            r.dt_s = dt;
+            r
+        })));
+        let m: Vec<_> = runs.iter().map(|r| &r.summary).collect();
+        eprintln!(
+            "fig 3-14 physical, goal x {gx}, obstacle y {oy}: {:?} at {:.2} s, {} collisions, \
+             peak {:.2} N m, steer reversals {:.2} {:.2} {:.2} /s, wheel reversals {:.2} /s",
+            m[0].end,
+            m[0].duration_s,
+            m[0].collisions,
+            m[0].peak_wheel_torque_nm,
+            m[0].steer_reversals_per_s,
+            m[1].steer_reversals_per_s,
+            m[2].steer_reversals_per_s,
+            m[0].wheel_reversals_per_s,
+        );
+        match m[0].end {
+            EndReason::GoalsReached => reached += 1,
+            EndReason::Collision => hit += 1,
+            other => panic!("goal x {gx}, obstacle y {oy}: {other:?} (a loop)"),
+        }
+        let (t0, r0) = (m[0].duration_s, m[0].steer_reversals_per_s);
+        for x in &m {
+            assert_eq!(
+                (x.end, x.collisions),
+                (m[0].end, m[0].collisions),
+                "goal x {gx}, obstacle y {oy}: the outcome depends on dt"
+            );
+            assert!(x.peak_wheel_torque_nm < 10.0, "{}", x.peak_wheel_torque_nm);
+            assert!(x.steer_reversals_per_s < 5.0, "{}", x.steer_reversals_per_s);
+            assert_eq!(x.wheel_reversals_per_s, 0.0);
+            assert!(
+                (x.duration_s - t0).abs() < 0.03 * t0,
+                "end {} s vs {t0} s",
+                x.duration_s
+            );
+            assert!(
+                (x.steer_reversals_per_s - r0).abs() <= 0.1 * r0,
+                "reversals {} vs {r0}",
+                x.steer_reversals_per_s
+            );
+        }
+    }
+    eprintln!(
+        "fig 3-14 physical: of 16 placements {reached} reach the goal, {hit} hit the obstacle"
+    );
+    assert_eq!((reached, hit), (12, 4));
 }
 
 /// Figure 3-14's loop needs steering motors that take time to turn the wheels. With table
@@ -203,6 +292,7 @@ fn fig_3_14_3_16_narrow_ahead_loops_clear_ahead_reaches() {
 fn fig_3_14_the_loop_needs_steering_motors_that_take_time() {
     let mut base = load("goal_loop");
     base.robot.drive = braitenberg_sim::scenario::DriveSpec::default();
+    idealised(&mut base);
     base.stop_on_collision = false;
     let list: Vec<Scenario> = loop_placements()
         .into_iter()

@@ -5,15 +5,25 @@
 use std::path::PathBuf;
 
 use braitenberg_robot::ChassisConfig;
+use braitenberg_sim::CommandFilter;
 use braitenberg_sim::WorldFormat;
 use braitenberg_sim::recording::{EndReason, Recording};
-use braitenberg_sim::scenario::{DriveSpec, Scenario};
+use braitenberg_sim::scenario::{Actuators, DriveSpec, Scenario};
 
 fn goal_around_obstacle() -> Scenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join("goal_around_obstacle.toml");
-    Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    // These tests are about table 5-1's parameters: the idealised robot, without the
+    // physical defaults' motors, ramp and command filter (tested at the end).
+    s.robot.drive = DriveSpec::FourWheelSteer {
+        chassis: None,
+        max_steer_rate_radps: None,
+        actuators: Actuators::IDEAL,
+    };
+    s.command_filter = CommandFilter::OFF;
+    s
 }
 
 fn with_chassis(chassis: &ChassisConfig) -> Scenario {
@@ -21,6 +31,7 @@ fn with_chassis(chassis: &ChassisConfig) -> Scenario {
     s.robot.drive = DriveSpec::FourWheelSteer {
         chassis: Some(Box::new(*chassis)),
         max_steer_rate_radps: None,
+        actuators: Actuators::IDEAL,
     };
     s
 }
@@ -144,6 +155,7 @@ fn max_steer_rate_limits_every_wheel_of_the_chassis() {
     s.robot.drive = DriveSpec::FourWheelSteer {
         chassis: None,
         max_steer_rate_radps: Some(rate),
+        actuators: Actuators::IDEAL,
     };
     assert_eq!(first_difference(&per_wheel, &run(&s)), None);
     // Over a chassis of its own, it replaces that chassis's rates.
@@ -152,12 +164,14 @@ fn max_steer_rate_limits_every_wheel_of_the_chassis() {
     s.robot.drive = DriveSpec::FourWheelSteer {
         chassis: Some(Box::new(slow)),
         max_steer_rate_radps: Some(rate),
+        actuators: Actuators::IDEAL,
     };
     assert_eq!(first_difference(&per_wheel, &run(&s)), None);
     for bad in [0.0, -2.0] {
         s.robot.drive = DriveSpec::FourWheelSteer {
             chassis: None,
             max_steer_rate_radps: Some(bad),
+            actuators: Actuators::IDEAL,
         };
         let e = s.build().map(drop).unwrap_err();
         eprintln!("max_steer_rate_radps = {bad}: {e}");
@@ -166,4 +180,32 @@ fn max_steer_rate_limits_every_wheel_of_the_chassis() {
             "{e}"
         );
     }
+}
+
+#[test]
+fn the_physical_default_is_table_5_1_with_motors_a_ramp_and_a_filter() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/goal_around_obstacle.toml");
+    let default = Scenario::load(&path).unwrap();
+    let mut explicit = default.clone();
+    explicit.robot.drive = DriveSpec::FourWheelSteer {
+        chassis: Some(Box::new(ChassisConfig::thesis_physical())),
+        max_steer_rate_radps: None,
+        actuators: Actuators::Ramp(braitenberg_robot::MotionLimits::thesis_physical()),
+    };
+    explicit.command_filter = CommandFilter::new(0.1).unwrap();
+    let (a, b) = (run(&default), run(&explicit));
+    assert_eq!(first_difference(&a, &b), None);
+    // The ramp holds the start: 1 m/s^2 for 10 ms is 0.01 m/s (the idealised robot: 0.86).
+    let v0 = a.signal("vx_mps").unwrap()[0].hypot(a.signal("vy_mps").unwrap()[0]);
+    assert!((v0 - 0.01).abs() < 1e-9, "{v0}");
+    let ideal = run(&goal_around_obstacle());
+    let w0 = ideal.signal("vx_mps").unwrap()[0].hypot(ideal.signal("vy_mps").unwrap()[0]);
+    assert!(w0 > 0.5, "{w0}");
+    // Peak torque: 159 N m idealised, under 2 N m (of the motors' 10) physical.
+    let (pa, pi) = (
+        a.summary().peak_wheel_torque_nm,
+        ideal.summary().peak_wheel_torque_nm,
+    );
+    assert!(pa < 2.0 && pi > 150.0, "physical {pa} N m, ideal {pi} N m");
 }

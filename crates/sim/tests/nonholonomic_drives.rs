@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use braitenberg_sim::control::Steering;
 use braitenberg_sim::recording::{EndReason, RunSummary};
-use braitenberg_sim::scenario::{DriveSpec, Scenario};
+use braitenberg_sim::scenario::{Actuators, DriveSpec, Scenario};
 use braitenberg_sim::{SimError, WorldFormat};
 
 fn goal_around_obstacle() -> Scenario {
@@ -25,11 +25,17 @@ fn with_drive(drive: DriveSpec) -> Scenario {
 }
 
 fn differential() -> DriveSpec {
-    DriveSpec::Differential { config: None }
+    DriveSpec::Differential {
+        config: None,
+        actuators: Actuators::default(),
+    }
 }
 
 fn car_like() -> DriveSpec {
-    DriveSpec::CarLike { config: None }
+    DriveSpec::CarLike {
+        config: None,
+        actuators: Actuators::default(),
+    }
 }
 
 /// Runs `s` to its end; returns the summary and the recorded `vy_mps`.
