@@ -395,7 +395,8 @@ impl Simulation {
     /// let mut sim = Scenario::from_str(text, WorldFormat::Toml)?.build()?;
     /// let cmd = Coordinated { speed_mps: 0.5, steer_rad: 0.0, yaw_rate_radps: 0.0 };
     /// sim.step_command(cmd)?;
-    /// assert!((sim.posture().x_m - 2.005).abs() < 1e-12);
+    /// // The physical drive ramps: 1 m/s² for one 10 ms tick gives 0.01 m/s, 0.1 mm.
+    /// assert!((sim.posture().x_m - 2.0001).abs() < 1e-12);
     /// let nan = Coordinated { speed_mps: f64::NAN, ..cmd };
     /// assert!(sim.step_command(nan).unwrap_err().to_string().starts_with("cmd.speed_mps"));
     /// # Ok::<(), braitenberg_sim::SimError>(())
