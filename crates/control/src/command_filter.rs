@@ -40,7 +40,7 @@ pub const DEFAULT_COMMAND_FILTER_S: f64 = 0.1;
 /// A critically damped second-order low-pass on the coordinated steer and yaw rate (see the
 /// module docs). In a scenario: `command_filter = { time_constant_s = 0.1 }`; 0 switches it
 /// off (the thesis's idealised controller).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CommandFilter {
     /// Time constant of each of the two lags \[s\] (finite, >= 0; 0 passes the command on).
@@ -51,6 +51,16 @@ pub struct CommandFilter {
     /// The second lag's state (the output).
     #[serde(skip)]
     second: Coordinated,
+    /// The tick length and lag factor of the last tick (the factor is computed once per `dt`).
+    #[serde(skip)]
+    factor: (f64, f64),
+}
+
+/// Two filters are equal when they are set alike (their state is not compared).
+impl PartialEq for CommandFilter {
+    fn eq(&self, other: &Self) -> bool {
+        self.time_constant_s == other.time_constant_s
+    }
 }
 
 impl Default for CommandFilter {
@@ -59,6 +69,7 @@ impl Default for CommandFilter {
             time_constant_s: DEFAULT_COMMAND_FILTER_S,
             first: Coordinated::default(),
             second: Coordinated::default(),
+            factor: (f64::NAN, 0.0),
         }
     }
 }
@@ -77,6 +88,7 @@ impl CommandFilter {
             steer_rad: 0.0,
             yaw_rate_radps: 0.0,
         },
+        factor: (f64::NAN, 0.0),
     };
 
     /// A filter with lags of `time_constant_s`, at rest (steer 0, yaw rate 0).
@@ -126,7 +138,10 @@ impl CommandFilter {
         if self.is_off() {
             return *c;
         }
-        let a = -libm::expm1(-dt_s / self.time_constant_s);
+        if self.factor.0 != dt_s {
+            self.factor = (dt_s, -libm::expm1(-dt_s / self.time_constant_s));
+        }
+        let a = self.factor.1;
         let lag = |state: &mut Coordinated, input: &Coordinated| {
             state.steer_rad = braitenberg_robot::wrap_angle(
                 state.steer_rad
