@@ -576,3 +576,82 @@ type = "avoid_obstacle"
     let e = parse(avoid_on_wide_wall_ring).unwrap().build().unwrap_err();
     assert!(field_of(&e).starts_with("behaviors[0]."), "{e}");
 }
+
+/// The physical defaults in every thesis scenario (issue "braitenberg-control"): the peak
+/// wheel torque stays within the motors' 10 N m (the idealised drive: 93-160 N m at 10 ms,
+/// doubling as the tick halves), the commanded steer reverses far below the tick rate (at
+/// most 2 a second against 100-400 ticks a second), the wheels never reverse, and the run does
+/// not depend on the tick: at 10, 5 and 2.5 ms the same end, collisions and goals, the end
+/// within 3 % (2.5 % of a 120 s limit is under a tick's drift), the energy within 5 % and the
+/// reversal rates within 10 % (or 0.05 a second when they are near 0).
+#[test]
+fn physical_drive_is_sane_and_independent_of_the_tick_in_every_thesis_scenario() {
+    let names = [
+        "avoid_gain",
+        "blind_spot",
+        "emotions",
+        "goal_around_obstacle",
+        "goal_loop",
+        "wall_following",
+        "wall_gain",
+        "wander_gain",
+    ];
+    for name in names {
+        let base = load(name);
+        let runs = ok(batch::run_all(&[0.01, 0.005, 0.0025].map(|dt| {
+            let mut s = base.clone();
+            s.dt_s = dt;
+            s
+        })));
+        let m: Vec<_> = runs.iter().map(|r| &r.summary).collect();
+        eprintln!(
+            "{name}: {:?} at {:.2} / {:.2} / {:.2} s, peak {:.2} N m, energy {:.1} / {:.1} / {:.1} J, \
+             steer reversals {:.2} / {:.2} / {:.2} a second",
+            m[0].end,
+            m[0].duration_s,
+            m[1].duration_s,
+            m[2].duration_s,
+            m[0].peak_wheel_torque_nm,
+            m[0].energy_j,
+            m[1].energy_j,
+            m[2].energy_j,
+            m[0].steer_reversals_per_s,
+            m[1].steer_reversals_per_s,
+            m[2].steer_reversals_per_s,
+        );
+        let r0 = m[0];
+        for x in &m {
+            assert_eq!(
+                (x.end, x.collisions, x.goals_reached),
+                (r0.end, r0.collisions, r0.goals_reached),
+                "{name}"
+            );
+            assert!(
+                x.peak_wheel_torque_nm < 10.0,
+                "{name}: {}",
+                x.peak_wheel_torque_nm
+            );
+            assert!(
+                x.steer_reversals_per_s < 2.0,
+                "{name}: {}",
+                x.steer_reversals_per_s
+            );
+            assert_eq!(x.wheel_reversals_per_s, 0.0, "{name}");
+            assert!(
+                (x.duration_s - r0.duration_s).abs() <= 0.03 * r0.duration_s,
+                "{name}"
+            );
+            assert!(
+                (x.energy_j - r0.energy_j).abs() <= 0.05 * r0.energy_j,
+                "{name}"
+            );
+            assert!(
+                (x.steer_reversals_per_s - r0.steer_reversals_per_s).abs()
+                    <= (0.1 * r0.steer_reversals_per_s).max(0.05),
+                "{name}: {} vs {}",
+                x.steer_reversals_per_s,
+                r0.steer_reversals_per_s
+            );
+        }
+    }
+}

@@ -97,13 +97,14 @@ def test_verdicts(results: dict) -> None:
         "fuzzy_systems": "reproduced",
         "avoid_gain": "reproduced",
         "goal_around_obstacle": "reproduced",
-        "goal_loop": "reproduced",
+        "goal_loop": "partly reproduced",
         "wall_following": "reproduced",
         "wall_gain": "reproduced",
         "wander_gain": "reproduced",
         "blind_spot": "reproduced",
         "emotions": "partly reproduced",
         "kinematics": "shown",
+        "physical_drive": "shown",
     }
 
 
@@ -139,6 +140,27 @@ def test_goal_runs_numbers(out: Path, md: str) -> None:
     i = load(out, "goal_loop_instant_steering").summary
     assert i["collisions"] > 0 or i["goals_reached"] > 0
     assert f"goal reached at {c['first_goal_s']:.2f} s" in sec
+    # The idealised loop is tick chatter; the physical drive does not loop.
+    assert n["steer_reversals_per_s"] > 50
+    assert f"reverses {n['steer_reversals_per_s']:.0f} times a second at 100 ticks" in sec
+    p = load(out, "goal_loop_physical").summary
+    assert p["end"] != "time_limit" and p["steer_reversals_per_s"] < 5
+    assert f"end {p['end']} at {p['duration_s']:.2f} s" in sec
+
+
+def test_physical_drive_table(out: Path, md: str, results: dict) -> None:
+    """Every run of the table on the physical drive stays within the motors' 10 N m and
+    reverses its steer far below the tick rate; the idealised loop is the contrast."""
+    sec = section(md, "physical_drive")
+    measured = results["measured"]["physical_drive"]
+    for run_id in th._PHYSICAL_ROWS:
+        s = load(out, run_id).summary
+        assert measured[run_id]["peak_wheel_torque_nm"] == s["peak_wheel_torque_nm"]
+        assert f"peak wheel torque {s['peak_wheel_torque_nm']:.2f} N m" in sec
+        if run_id == "goal_loop_narrow":
+            assert s["peak_wheel_torque_nm"] > 100 and s["steer_reversals_per_s"] > 50
+        else:
+            assert s["peak_wheel_torque_nm"] < 10 and s["steer_reversals_per_s"] < 5, run_id
 
 
 def test_wall_numbers_are_recomputed_from_the_recordings(out: Path, md: str) -> None:

@@ -106,6 +106,14 @@ class Run:
     label: str
 
 
+#: Figure 3-14's loop on the thesis's idealised controller and drive: no command filter, no
+#: ramp or motor limits, only the scenario's 2 rad/s steering motors.
+_IDEALISED_LOOP: Mapping[str, Any] = {
+    "robot.drive": {"kind": "four_wheel_steer", "max_steer_rate_radps": 2.0, "actuators": "ideal"},
+    "command_filter": {"time_constant_s": 0.0},
+}
+
+
 def _runs() -> list[Run]:
     runs: list[Run] = []
     for g in (0.0, 2.0, 3.5):
@@ -113,12 +121,17 @@ def _runs() -> list[Run]:
                         {"gains.avoid_obstacle": g}, f"avoid gain {g:g}"))
     runs.append(Run("goal_around_obstacle", "goal_around_obstacle.toml", {},
                     "avoid + move to goal"))
-    runs.append(Run("goal_loop_narrow", "goal_loop.toml", {}, 'narrow "ahead"'))
+    runs.append(Run("goal_loop_narrow", "goal_loop.toml", dict(_IDEALISED_LOOP),
+                    'narrow "ahead", idealised drive'))
     runs.append(Run("goal_loop_clear", "goal_loop.toml",
-                    {"behaviors[1].variant": "clear_ahead"}, 'clear "ahead"'))
+                    {**_IDEALISED_LOOP, "behaviors[1].variant": "clear_ahead"},
+                    'clear "ahead", idealised drive'))
     runs.append(Run("goal_loop_instant_steering", "goal_loop.toml",
-                    {"robot.drive": {"kind": "four_wheel_steer"}},
+                    {"robot.drive": {"kind": "four_wheel_steer", "actuators": "ideal"},
+                     "command_filter": {"time_constant_s": 0.0}},
                     'narrow "ahead", instant steering'))
+    runs.append(Run("goal_loop_physical", "goal_loop.toml", {},
+                    'narrow "ahead", physical drive'))
     for s in range(6):
         runs.append(Run(f"wall_following_seed{s}", "wall_following.toml", {"seed": s},
                         f"seed {s}"))
@@ -140,7 +153,7 @@ def _runs() -> list[Run]:
 #: Keys of the experiments, in report order.
 EXPERIMENTS = (
     "fuzzy_systems", "avoid_gain", "goal_around_obstacle", "goal_loop", "wall_following",
-    "wall_gain", "wander_gain", "blind_spot", "emotions", "kinematics",
+    "wall_gain", "wander_gain", "blind_spot", "emotions", "kinematics", "physical_drive",
 )
 
 
@@ -373,8 +386,10 @@ def _orbit(rec: Any) -> tuple[float, float, float, float]:
 
 def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
     n, c = ctx.recs["goal_loop_narrow"], ctx.recs["goal_loop_clear"]
-    i = ctx.recs["goal_loop_instant_steering"]
-    sn, sc, si = n.summary, c.summary, i.summary
+    i, ph = ctx.recs["goal_loop_instant_steering"], ctx.recs["goal_loop_physical"]
+    sn, sc, si, sp = n.summary, c.summary, i.summary, ph.summary
+    tick_rate = 1.0 / n.dt_s
+    chatter = float(sn["steer_reversals_per_s"])
     laps, near, far, switches = _orbit(n)
     ctx.measured["goal_loop"] = {
         "narrow": {**{k: sn.get(k) for k in ("end", "duration_s", "goals_reached", "collisions")},
@@ -383,11 +398,15 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
         "clear": {k: sc.get(k) for k in (
             "end", "first_goal_s", "collisions", "min_obstacle_clearance_m")},
         "instant_steering": {k: si.get(k) for k in (
-            "end", "duration_s", "goals_reached", "collisions", "first_collision_s")}}
+            "end", "duration_s", "goals_reached", "collisions", "first_collision_s")},
+        "physical": {k: sp.get(k) for k in (
+            "end", "duration_s", "goals_reached", "collisions", "first_goal_s",
+            "steer_reversals_per_s", "peak_wheel_torque_nm", "energy_j")}}
     narrow_fails = sn["goals_reached"] == 0
     narrow_loops = (narrow_fails and sn["end"] == "time_limit" and sn["collisions"] == 0
                     and abs(laps) > 1.0 / 3.0 and far < 4.0)
     clear_ok = sc["end"] == "goals_reached" and sc["collisions"] == 0
+    physical_loops = sp["end"] == "time_limit" and sp["goals_reached"] == 0
     rows = [
         rp.Row('narrow "ahead" (table 3-2)', "the robot gets into a loop (detect obstacle, "
                "move away, move to the goal, detect obstacle), cannot move away from the "
@@ -395,8 +414,16 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
                f"goal not reached: end {sn['end']} at {_f(sn['duration_s'], 2)} s, "
                f"{sn['collisions']} collision(s); {abs(laps):.2f} of a lap round the obstacle, "
                f"{near:.2f}..{far:.2f} m from it in the second half, avoid switching on and "
-               f"off {switches:.0f} times a second",
+               f"off {switches:.0f} times a second; the commanded steer reverses "
+               f"{chatter:.0f} times a second at {tick_rate:.0f} ticks a second",
                _verdict(narrow_loops, narrow_fails)),
+        rp.Row('narrow "ahead", physical drive (command filter, ramp, motors)', "-",
+               f"end {sp['end']} at {_f(sp['duration_s'], 2)} s, {sp['collisions']} "
+               f"collision(s), {sp['goals_reached']} goal(s); steer reversals "
+               f"{_f(sp['steer_reversals_per_s'], 2)} a second, peak wheel torque "
+               f"{_f(sp['peak_wheel_torque_nm'], 2)} N m (idealised: "
+               f"{_f(sn['peak_wheel_torque_nm'], 1)} N m), energy {_f(sp['energy_j'], 1)} J "
+               f"(idealised: {_f(sn['energy_j'], 0)} J)", "shown"),
         rp.Row('clear "ahead" (figure 3-15)', "the robot reaches the goal",
                f"goal reached at {_f(sc.get('first_goal_s'), 2)} s, {sc['collisions']} "
                f"collisions, min clearance {_f(sc['min_obstacle_clearance_m'])} m",
@@ -420,11 +447,19 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
         f'Narrow "ahead": the robot loops round the obstacle, {near:.2f}..{far:.2f} m from it, '
         f'until the time runs out ({sn["end"]} at {_f(sn["duration_s"], 2)} s, '
         f'{sn["collisions"]} collisions); clear "ahead" reaches the goal at '
-        f'{_f(sc.get("first_goal_s"), 2)} s.',
-        _verdict(narrow_loops and clear_ok, narrow_fails and clear_ok), rows, figs,
+        f'{_f(sc.get("first_goal_s"), 2)} s. The loop is tick chatter of the idealised '
+        f'controller: its steer reverses {chatter:.0f} times a second at {tick_rate:.0f} ticks '
+        f'a second; on the physical drive the narrow robot '
+        + ("loops too." if physical_loops else
+           f'does not loop ({sp["end"]} at {_f(sp["duration_s"], 2)} s).'),
+        _verdict(narrow_loops and clear_ok and physical_loops,
+                 narrow_fails and clear_ok), rows, figs,
         [ctx.replay("goal_loop_narrow"), ctx.replay("goal_loop_clear")],
         "scenarios/goal_loop.toml",
-        notes=["Two settings of the scenario make the loop. The steering motors turn a wheel at "
+        notes=["The loop runs on the idealised drive and controller (`robot.drive.actuators = "
+               "\"ideal\"`, `command_filter.time_constant_s = 0`); the scenario file as it is "
+               "runs on the physical defaults (the fourth row). "
+               "Two settings of the scenario make the loop. The steering motors turn a wheel at "
                "most 2 rad/s (table 5-1 gives no limit; with instant steering, the third row, "
                "the narrow robot reaches the goal or drives into the obstacle, and no search "
                "with instant steering found a loop). The avoid gain is 7, so that avoid "
@@ -435,6 +470,48 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
                "and the robot creeps round the obstacle. The loop persists as the step shrinks "
                "(10, 5 and 2.5 ms), and it appears in 16 of 16 placements with the goal within "
                "1 m behind the obstacle (tests/end_to_end.rs)."])
+
+
+#: One run of each scenario for the physical-drive table, and the idealised loop beside them.
+_PHYSICAL_ROWS = ("avoid_gain_2", "goal_around_obstacle", "goal_loop_physical", "goal_loop_narrow",
+                  "wall_following_seed0", "wall_gain_1.25", "wander_gain_0.2_seed0",
+                  "blind_spot_thesis_ring", "emotions_seed0")
+
+
+def _exp_physical_drive(ctx: _Ctx) -> rp.Experiment:
+    rows = []
+    worst_torque, worst_rate = 0.0, 0.0
+    for run_id in _PHYSICAL_ROWS:
+        rec, run = ctx.recs[run_id], ctx.runs[run_id]
+        s = rec.summary
+        rate = float(s["steer_reversals_per_s"])
+        if run_id != "goal_loop_narrow":
+            worst_torque = max(worst_torque, float(s["peak_wheel_torque_nm"]))
+            worst_rate = max(worst_rate, rate)
+        rows.append(rp.Row(
+            f"{run.scenario} ({run.label})", "-",
+            f"peak wheel torque {_f(s['peak_wheel_torque_nm'], 2)} N m, energy "
+            f"{_f(s['energy_j'], 1)} J, steer reversals {_f(rate, 2)} a second "
+            f"({100 * rate * rec.dt_s:.2f} % of the tick rate), wheel reversals "
+            f"{_f(s['wheel_reversals_per_s'], 2)} a second", "shown"))
+    ctx.measured["physical_drive"] = {
+        r: {k: ctx.recs[r].summary[k] for k in (
+            "peak_wheel_torque_nm", "energy_j", "steer_reversals_per_s",
+            "wheel_reversals_per_s")} for r in _PHYSICAL_ROWS}
+    return rp.Experiment(
+        "physical_drive", "The drive's physics in every run", "table 5-1, section 5.4.4",
+        "Table 5-1 gives no actuator limits.",
+        f"On the physical defaults (steering motors 3 rad/s, 10 N m drive motors, a 1 m/s^2 "
+        f"ramp, the command filter) no run needs more than {worst_torque:.2f} N m at a wheel or "
+        f"reverses its steer more than {worst_rate:.2f} times a second; the idealised figure "
+        f"3-14 run (row 4) is the contrast.",
+        "shown", rows, [], [], None,
+        notes=["Each quantity is from the run's summary: `peak_wheel_torque_nm`, `energy_j`, "
+               "`steer_reversals_per_s` (direction changes of the commanded steer beyond "
+               "0.05 rad) and `wheel_reversals_per_s` (wheel 1's spin changing sign). "
+               "ARCHITECTURE.md \"Physical drive\" gives each limit's reason; "
+               "`cargo run --release -p braitenberg-sim --example physical_drive` runs every "
+               "scenario on both drives at 10, 5 and 2.5 ms."])
 
 
 def _exp_wall_following(ctx: _Ctx) -> rp.Experiment:
@@ -644,11 +721,12 @@ _BUILDERS: dict[str, Callable[[_Ctx], rp.Experiment]] = {
     "blind_spot": _exp_blind_spot,
     "emotions": _exp_emotions,
     "kinematics": _exp_kinematics,
+    "physical_drive": _exp_physical_drive,
 }
 
 _FIGURE_COUNT = {"fuzzy_systems": 7, "avoid_gain": 3, "goal_around_obstacle": 2, "goal_loop": 2,
                  "wall_following": 2, "wall_gain": 1, "wander_gain": 2, "blind_spot": 2,
-                 "emotions": 2, "kinematics": 1}
+                 "emotions": 2, "kinematics": 1, "physical_drive": 0}
 
 
 # --- the whole job ----------------------------------------------------------------------------
