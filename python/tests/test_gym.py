@@ -145,8 +145,9 @@ def test_driving_into_a_wall_terminates_with_the_penalty():
         if term or trunc:
             break
     assert term and not trunc and info["collision"] and not info["goal_reached"]
-    # 1.5 m minus the 0.35 m footprint at ~1 m/s: contact after about 1.15 s (12 steps).
-    assert 10 <= steps <= 14
+    # 1.5 m minus the 0.35 m footprint: the physical drive ramps up at 1 m/s^2 to 1 m/s
+    # (0.5 m in 1 s), then drives the last 0.65 m in 0.65 s: contact after 1.65 s (17 steps).
+    assert 16 <= steps <= 17
     assert info["x_m"] < 10.0 - 0.35 and info["x_m"] > 9.5
     # Moving away from the goal costs the distance driven this step (at most 0.1 m), the
     # contact the penalty.
@@ -158,10 +159,13 @@ def test_the_simulator_drives_senses_and_keeps_time():
     command (no extra sensing tick); the observation is its reading at the posture reached."""
     env = bgym.NavigateEnv(obstacles=3, frame_skip=10, turn_rate_per_s=0.5)
     obs, info = env.reset(seed=5)
-    for k in range(1, 6):
+    turned = []
+    heading = info["heading_rad"]
+    for k in range(1, 9):
         obs, _, term, trunc, info = env.step(np.array([0.5, 0.4], dtype=np.float32))
-        if term or trunc:
-            break
+        assert not (term or trunc)
+        turned.append(wrap_angle(info["heading_rad"] - heading))
+        heading = info["heading_rad"]
         s = env._sim_
         assert s.ticks == 10 * k and info["t_s"] == pytest.approx(0.1 * k)
         assert (info["x_m"], info["y_m"]) == s.posture[:2]
@@ -170,10 +174,15 @@ def test_the_simulator_drives_senses_and_keeps_time():
         assert rec_cmd["speed_mps"] == pytest.approx(0.5)
         assert rec_cmd["steer_rad"] == pytest.approx(0.4 * math.pi / 2, rel=1e-6)
         assert rec_cmd["yaw_rate_radps"] == pytest.approx(0.5 * 0.4 * math.pi / 2, rel=1e-6)
-    # The heading turned at the commanded yaw rate for the 0.5 s driven.
-    assert wrap_angle(info["heading_rad"] - env.reset(seed=5)[1]["heading_rad"]) == pytest.approx(
-        0.5 * 0.4 * math.pi / 2 * 0.5, abs=1e-6
-    )
+    # The physical drive ramps the yaw rate (3 rad/s^2) and turns the wheels at 3 rad/s, so the
+    # first steps turn less; from the fourth step on the heading turns at the commanded yaw
+    # rate, 0.1 s a step, and by the sixth the body moves at the commanded speed and steer.
+    yaw = 0.5 * 0.4 * math.pi / 2
+    assert all(0.0 < t < yaw * 0.1 for t in turned[:3]), turned
+    np.testing.assert_allclose(turned[3:], yaw * 0.1, atol=1e-9)
+    vx, vy, w = env._sim_.state()["twist"]
+    assert (vx, vy, w) == pytest.approx((0.5 * math.cos(0.4 * math.pi / 2),
+                                         0.5 * math.sin(0.4 * math.pi / 2), yaw), abs=1e-7)
 
 
 def test_same_seed_same_trajectory_and_different_seed_different_world():
@@ -240,9 +249,11 @@ limits = { max_speed_mps = 0.5 }
     while not (term or trunc):
         obs, r, term, trunc, info = env.step(goal_seeker(env, info))
         steps += 1
-    # 0.5 m/s for 3 s: 1.5 m of the 9 m; the time limit truncates after 3 s / 0.1 s.
+    # 0.5 m/s for 3 s, after the physical drive's 1 m/s^2 ramp (0.02 m/s more each 20 ms
+    # tick for 25 ticks: 0.13 m), then 2.5 s at 0.5 m/s; the time limit truncates after
+    # 3 s / 0.1 s.
     assert trunc and not term and steps == 30
-    assert info["x_m"] == pytest.approx(2.5, abs=0.05)
+    assert info["x_m"] == pytest.approx(1.0 + 0.13 + 0.5 * 2.5, abs=1e-9)
     # Same scenario object, same result.
     env2 = bgym.NavigateEnv(sim.Scenario.load(str(path)), frame_skip=5)
     o2, _ = env2.reset(seed=0)

@@ -66,7 +66,7 @@ def test_files_exist(out: Path) -> None:
     for name in ("report.md", "report.html", "results.json"):
         assert (out / name).stat().st_size > 1000, name
     ids = [r.id for r in th._runs()]
-    assert len(ids) == len(set(ids)) == 46
+    assert len(ids) == len(set(ids)) == 47
     for i in ids:
         assert (out / "runs" / f"{i}.npz").is_file(), i
     # The replays are compressed (and still load: see the tests below).

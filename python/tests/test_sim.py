@@ -46,6 +46,14 @@ def small() -> sim.Scenario:
     return sim.Scenario.from_str(SMALL)
 
 
+def small_idealised() -> sim.Scenario:
+    """`small` on the thesis's idealised drive and controller: every command followed at once."""
+    d = small().to_dict()
+    d["robot"]["drive"] = {"kind": "four_wheel_steer", "actuators": "ideal"}
+    d["command_filter"] = {"time_constant_s": 0.0}
+    return sim.Scenario.from_dict(d)
+
+
 # --- scenarios ---------------------------------------------------------------------------
 
 
@@ -478,7 +486,7 @@ def test_set_posture_is_applied_and_reset_returns_to_it():
 
 
 def test_step_with_a_command_drives_instead_of_the_behaviours():
-    s = sim.Simulation(small())
+    s = sim.Simulation(small_idealised())
     assert s.step(10, (0.5, 0.0)) == "running"
     x, y, heading = s.posture
     assert x == pytest.approx(2.0 + 10 * 0.5 * 0.01, abs=1e-12) and (y, heading) == (5.0, 0.0)
@@ -498,6 +506,21 @@ def test_step_with_a_command_drives_instead_of_the_behaviours():
     # Then the behaviours take over again.
     s.step(1)
     assert s.recording()["gain.move_to_goal"][-1] == 1.0
+
+
+def test_the_physical_drive_ramps_a_command():
+    # 1 m/s^2 for 10 ms ticks: 0.01 m/s more each tick, so 10 ticks toward 0.5 m/s drive
+    # 0.01 * 0.01 * (1 + ... + 10) = 5.5 mm (the idealised drive: 50 mm).
+    s = sim.Simulation(small())
+    s.step(10, (0.5, 0.0))
+    assert s.posture[0] == pytest.approx(2.0 + 0.0001 * 55, abs=1e-12)
+    rec = s.recording()
+    np.testing.assert_allclose(rec["vx_mps"], 0.01 * np.arange(1, 11), atol=1e-12)
+    np.testing.assert_array_equal(rec["cmd.speed_mps"], 0.5)
+    assert rec.summary["peak_wheel_torque_nm"] < 2.0
+    i = sim.Simulation(small_idealised())
+    i.step(10, (0.5, 0.0))
+    assert i.recording().summary["peak_wheel_torque_nm"] > 50.0
 
 
 def test_replaying_recorded_commands_gives_the_run_bit_for_bit(goal_scn, goal_rec):
@@ -530,7 +553,7 @@ def test_obstacle_and_wall_ranges_at_the_current_posture():
 
 
 def test_contact_under_a_command_is_the_cores_collision():
-    s = sim.Simulation(small())
+    s = sim.Simulation(small_idealised())
     s.set_posture(8.5, 2.0, 0.0)  # 1.5 m from the wall x = 10
     ticks = 0
     while not s.in_contact:
@@ -546,7 +569,7 @@ def test_contact_under_a_command_is_the_cores_collision():
     s.step(1, (-0.5, 0.0))
     assert not s.in_contact
     # until_contact stops after the first tick in contact, in one call.
-    t = sim.Simulation(small())
+    t = sim.Simulation(small_idealised())
     t.set_posture(8.5, 2.0, 0.0)
     assert t.step(500, (1.0, 0.0), until_contact=True) == "running"
     assert t.ticks == ticks and t.in_contact
@@ -765,7 +788,7 @@ def test_the_thesis_chassis_can_be_changed_in_the_scenario():
     for i in range(1, 5):
         step = np.abs(np.diff(rec[f"steer_angle_{i}_rad"]))
         assert step.max() <= 2.0 * dt + 1e-12, (i, step.max())
-    free = sim.run(small())
+    free = sim.run(small_idealised())
     assert np.abs(np.diff(free["steer_angle_1_rad"])).max() > 4.0 * dt
     # The shorthand for every wheel gives the same run.
     d2 = small().to_dict()
