@@ -458,9 +458,10 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
         "scenarios/goal_loop.toml",
         notes=["The loop runs on the idealised drive and controller (`robot.drive.actuators = "
                "\"ideal\"`, `command_filter.time_constant_s = 0`); the scenario file as it is "
-               "runs on the physical defaults (the fourth row). "
+               "runs on the physical defaults (the row 'physical drive'). "
                "Two settings of the scenario make the loop. The steering motors turn a wheel at "
-               "most 2 rad/s (table 5-1 gives no limit; with instant steering, the third row, "
+               "most 2 rad/s (table 5-1 gives no limit; with instant steering, the row "
+               "'instant steering', "
                "the narrow robot reaches the goal or drives into the obstacle, and no search "
                "with instant steering found a loop). The avoid gain is 7, so that avoid "
                "obstacle overrides move to goal near the obstacle.",
@@ -504,7 +505,7 @@ def _exp_physical_drive(ctx: _Ctx) -> rp.Experiment:
         f"On the physical defaults (steering motors 3 rad/s, 10 N m drive motors, a 1 m/s^2 "
         f"ramp, the command filter) no run needs more than {worst_torque:.2f} N m at a wheel or "
         f"reverses its steer more than {worst_rate:.2f} times a second; the idealised figure "
-        f"3-14 run (row 4) is the contrast.",
+        f"3-14 run (goal_loop.toml, idealised drive) is the contrast.",
         "shown", rows, [], [], None,
         notes=["Each quantity is from the run's summary: `peak_wheel_torque_nm`, `energy_j`, "
                "`steer_reversals_per_s` (direction changes of the commanded steer beyond "
