@@ -138,7 +138,7 @@ impl CommandFilter {
         if self.is_off() {
             return *c;
         }
-        if self.factor.0 != dt_s {
+        if self.factor.0.to_bits() != dt_s.to_bits() {
             self.factor = (dt_s, -libm::expm1(-dt_s / self.time_constant_s));
         }
         let a = self.factor.1;

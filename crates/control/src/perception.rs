@@ -117,7 +117,9 @@ pub struct Perception<'a> {
     /// The nearest obstacle point in the body frame \[m\], for behaviours that use "the
     /// relative place of the obstacle directly calculated" (section 5.4.2), if the robot has
     /// such an estimate (a scanning rangefinder, a map); `None` on a sonar-only robot. The
-    /// simulator fills it from its world when a behaviour or coordinator asks for it.
+    /// simulator fills it from its world every tick, as a perfect rangefinder would; only
+    /// section 5.4.2's contrast (potential avoid with `source = "nearest"`) and the proximity
+    /// triggers of action selection and subsumption read it.
     pub nearest_obstacle_body_m: Option<[f64; 2]>,
     /// The steer angle the coordinator produced last tick \[rad\] (head-on reads it).
     pub previous_steer_rad: f64,
