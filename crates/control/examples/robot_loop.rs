@@ -58,13 +58,15 @@
 //! readings straight from the sonar driver) and send each [`WheelTick`] to the motor
 //! controllers. [`main`] is the std part: reading lines and printing.
 //!
-//! This is the thesis's idealised controller: wheels that turn to any angle within one tick.
-//! For steering motors with a limited rate, build the chassis from
-//! `ChassisGeometry::new(ChassisConfig::thesis_physical())` (or your own `ChassisConfig`): the
-//! inverse kinematics then stops each wheel where it can get to within the tick, which is why
-//! the wheel angles are carried and the tick length is measured. To keep a behaviour switching
-//! on and off at the edge of a sonar beam from reversing the wheels every tick, add
-//! `.with_command_filter(CommandFilter::default())` to the stack.
+//! The binary runs [`RobotLoop::physical`], what a built robot needs: the command filter
+//! (so that a behaviour switching on and off at the edge of a sonar beam does not reverse the
+//! wheels every tick), the body ramp of 1 m/s² and 3 rad/s² (so that the motors are never asked
+//! for more torque than they have), and the inverse kinematics of table 5-1's chassis with
+//! steering motors of 3 rad/s (each wheel stops where it can get to within the tick, which is
+//! why the wheel angles are carried and the tick length is measured). Put your own robot's
+//! `ChassisConfig` and `MotionLimits` there. `--idealised` runs [`RobotLoop::thesis`], the
+//! thesis's idealised controller (wheels that turn to any angle and speed within one tick), on
+//! which the sample log was recorded.
 
 extern crate alloc;
 
@@ -76,10 +78,13 @@ use core::fmt;
 use braitenberg_control::behaviors::{AvoidObstacle, MoveToGoal};
 use braitenberg_control::coordination::Adder;
 use braitenberg_control::fuzzy::Real;
-use braitenberg_control::robot::{ChassisGeometry, DriveCommand, Posture, RobotError, wrap_angle};
+use braitenberg_control::robot::{
+    BodyTwist, ChassisConfig, ChassisGeometry, DriveCommand, MotionLimits, Posture, RobotError,
+    wrap_angle,
+};
 use braitenberg_control::{
-    ControlError, ControlStack, FixedGains, GoalView, Perception, SonarReading, Steering,
-    TickEvents,
+    CommandFilter, ControlError, ControlStack, FixedGains, GoalView, Perception, SonarReading,
+    Steering, TickEvents,
 };
 
 /// The number of obstacle sonars (left to right).
@@ -338,6 +343,8 @@ pub fn parse_line(text: &str) -> Result<Option<Sweep>, Problem> {
 pub struct RobotLoop {
     stack: ControlStack,
     chassis: ChassisGeometry,
+    limits: MotionLimits,
+    twist: BodyTwist,
     steer_rad: [f64; 4],
     previous_t_s: Option<f64>,
     speed_mps: f64,
@@ -362,10 +369,27 @@ impl RobotLoop {
         Ok(Self {
             stack,
             chassis: ChassisGeometry::thesis(),
+            limits: MotionLimits::NONE,
+            twist: BodyTwist::ZERO,
             steer_rad: [0.0; 4],
             previous_t_s: None,
             speed_mps: 0.0,
         })
+    }
+
+    /// [`RobotLoop::thesis`] on a built robot: the command filter's default two lags of 0.1 s,
+    /// the body ramp [`MotionLimits::thesis_physical`] and table 5-1's chassis with steering
+    /// motors of 3 rad/s ([`ChassisConfig::thesis_physical`]).
+    ///
+    /// # Errors
+    /// Only if the set-up were invalid (it is not).
+    pub fn physical() -> Result<Self, ControlError> {
+        let mut r = Self::thesis()?;
+        r.stack = r.stack.with_command_filter(CommandFilter::default())?;
+        r.chassis = ChassisGeometry::new(ChassisConfig::thesis_physical())
+            .map_err(|e| ControlError::field("chassis", e.to_string()))?;
+        r.limits = MotionLimits::thesis_physical();
+        Ok(r)
     }
 
     /// The wheel angles the last tick commanded \[rad\] (0 before the first).
@@ -411,6 +435,8 @@ impl RobotLoop {
         let DriveCommand::Twist(twist) = out.drive_command else {
             return Err(Problem::NotATwist);
         };
+        // The ramp: no faster change of the body's motion than the motors can give.
+        let (twist, _) = self.limits.apply(&self.twist, &twist, dt_s);
         let ik = self
             .chassis
             .inverse_kinematics(&twist, &self.steer_rad, Some(dt_s))
@@ -429,6 +455,7 @@ impl RobotLoop {
             return Err(Problem::NonFiniteOutput);
         }
         self.steer_rad = tick.steer_rad;
+        self.twist = ik.twist;
         self.previous_t_s = Some(sweep.t_s);
         // `Real::sqrt` (libm) rather than `f64::sqrt`, which needs std.
         self.speed_mps =
@@ -457,8 +484,23 @@ impl RobotLoop {
 ///
 /// # Panics
 /// Never: the thesis set-up is valid.
-pub fn run_log(text: &str, mut emit: impl FnMut(&WheelTick)) -> Result<usize, LineError> {
-    let mut robot = RobotLoop::thesis().expect("the thesis controller is valid");
+pub fn run_log(text: &str, emit: impl FnMut(&WheelTick)) -> Result<usize, LineError> {
+    run_log_on(
+        RobotLoop::thesis().expect("the thesis controller is valid"),
+        text,
+        emit,
+    )
+}
+
+/// [`run_log`] on the controller `robot` (e.g. [`RobotLoop::physical`]).
+///
+/// # Errors
+/// The first bad line's [`LineError`] (the ticks before it were emitted).
+pub fn run_log_on(
+    mut robot: RobotLoop,
+    text: &str,
+    mut emit: impl FnMut(&WheelTick),
+) -> Result<usize, LineError> {
     let mut ticks = 0;
     for (i, line) in text.lines().enumerate() {
         if let Some(tick) = robot.line(i + 1, line)? {
@@ -474,8 +516,11 @@ fn main() -> std::process::ExitCode {
     use std::io::{BufRead, Write};
     use std::process::ExitCode;
 
-    const USAGE: &str = "usage: robot_loop [SONAR_LOG]   (reads stdin when no file is given)";
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    const USAGE: &str = "usage: robot_loop [--idealised] [SONAR_LOG]   (reads stdin when no \
+                         file is given; --idealised: the thesis's idealised controller)";
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let idealised = args.iter().any(|a| a == "--idealised");
+    args.retain(|a| a != "--idealised");
     if args.iter().any(|a| a == "-h" || a == "--help") {
         eprintln!("{USAGE}\ninput lines: t_s r1 r2 r3 r4 r5 r6 goal_distance_m goal_bearing_rad");
         return ExitCode::SUCCESS;
@@ -497,7 +542,12 @@ fn main() -> std::process::ExitCode {
         },
         None => ("<stdin>", Box::new(std::io::stdin().lock())),
     };
-    let mut robot = match RobotLoop::thesis() {
+    let built = if idealised {
+        RobotLoop::thesis()
+    } else {
+        RobotLoop::physical()
+    };
+    let mut robot = match built {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: cannot build the controller: {e}");

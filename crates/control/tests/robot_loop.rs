@@ -7,7 +7,7 @@
 #[allow(dead_code, unreachable_pub)]
 mod robot_loop;
 
-use robot_loop::{LineError, Problem, RobotLoop, WheelTick, parse_line, run_log};
+use robot_loop::{LineError, Problem, RobotLoop, WheelTick, parse_line, run_log, run_log_on};
 
 const SAMPLE: &str = include_str!("../examples/data/sonar_log.txt");
 
@@ -236,4 +236,49 @@ fn a_refused_line_changes_nothing() {
     // The next good line continues from the first one's time and wheel angles.
     let next = robot.line(4, "0.01 - 1.2 1.0 - - - 3 0").unwrap().unwrap();
     assert_eq!(next, WheelTick { t_s: 0.01, ..first });
+}
+
+/// The largest wheel-angle rate of a run \[rad/s\].
+fn peak_steer_rate(t: &[WheelTick]) -> f64 {
+    t.windows(2)
+        .flat_map(|w| {
+            let dt = w[1].t_s - w[0].t_s;
+            (0..4).map(move |i| (w[1].steer_rad[i] - w[0].steer_rad[i]).abs() / dt)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_physical_loop_ramps_the_speed_and_turns_the_wheels_at_the_motors_rate() {
+    let mut physical = Vec::new();
+    run_log_on(RobotLoop::physical().unwrap(), SAMPLE, |t| {
+        physical.push(*t);
+    })
+    .unwrap();
+    let idealised = ticks(SAMPLE).unwrap();
+    assert_eq!(physical.len(), 300);
+    // 1 m/s^2: 0.01 m/s after the first 10 ms tick, 0.05 m/s after the next 40 ms one, on
+    // 0.2 m wheels (the idealised loop: move to goal's 0.86 m/s at once).
+    for (k, spin) in [(0, 0.05), (1, 0.25), (2, 0.45)] {
+        assert!(
+            physical[k]
+                .spin_radps
+                .iter()
+                .all(|w| (w - spin).abs() < 1e-12),
+            "{}",
+            physical[k]
+        );
+    }
+    assert!((idealised[0].spin_radps[0] - 4.3).abs() < 1e-9);
+    // Steering motors of 3 rad/s: no wheel turns faster (measured 1.52 rad/s with the command
+    // filter); the idealised loop turns them at up to 8.7 rad/s.
+    let (p, i) = (peak_steer_rate(&physical), peak_steer_rate(&idealised));
+    assert!(p <= 3.0 + 1e-9 && p > 1.0, "physical {p} rad/s");
+    assert!(i > 8.0, "idealised {i} rad/s");
+    // Both turn away from the obstacle ahead-left: every wheel right on some ticks.
+    assert!(
+        physical
+            .iter()
+            .any(|w| w.steer_rad.iter().all(|&b| b < -0.1))
+    );
 }
