@@ -300,6 +300,9 @@ def _print_summary(name: str, rec: Any, wall_s: float) -> None:
         ("mean wall clearance", f"{_num(s.get('mean_wall_clearance_m'))} m"),
         ("distance", f"{_num(s.get('distance_m'), 2)} m"),
         ("energy", f"{_num(s.get('energy_j'), 2)} J"),
+        ("peak wheel torque", f"{_num(s.get('peak_wheel_torque_nm'), 2)} N m"),
+        ("reversals", f"steer {_num(s.get('steer_reversals_per_s'), 2)} /s, "
+                      f"wheels {_num(s.get('wheel_reversals_per_s'), 2)} /s"),
     ]
     emotions = s.get("emotion_activations") or {}
     if emotions:
