@@ -191,6 +191,10 @@ def test_run_prints_summary_exports_and_plots(tmp_path: Path) -> None:
     assert summary_value(p.stdout, "collisions").startswith(f"{s['collisions']} ")
     assert f"{s['first_goal_s']:.2f} s" in summary_value(p.stdout, "goals reached")
     assert f"{s['min_obstacle_clearance_m']:.3f} m" in summary_value(p.stdout, "min clearance")
+    assert summary_value(p.stdout, "peak wheel torque") == f"{s['peak_wheel_torque_nm']:.2f} N m"
+    assert s["peak_wheel_torque_nm"] < 10.0  # the physical drive's motors
+    assert summary_value(p.stdout, "reversals") == (
+        f"steer {s['steer_reversals_per_s']:.2f} /s, wheels {s['wheel_reversals_per_s']:.2f} /s")
     assert f"{s['distance_m']:.2f} m" == summary_value(p.stdout, "distance")
     pngs = sorted((tmp_path / "plots").glob("*.png"))
     assert {q.name for q in pngs} >= {"goal_around_obstacle_world.png",
