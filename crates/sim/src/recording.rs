@@ -703,7 +703,9 @@ mod tests {
     #[test]
     fn reversals_count_turns_beyond_the_hysteresis_only() {
         // A command flipping every tick: one reversal a tick after the first.
-        let flip: Vec<f64> = (0..10).map(|k| if k % 2 == 0 { -0.48 } else { 0.99 }).collect();
+        let flip: Vec<f64> = (0..10)
+            .map(|k| if k % 2 == 0 { -0.48 } else { 0.99 })
+            .collect();
         assert_eq!(reversals(&flip, STEER_REVERSAL_HYSTERESIS_RAD), 8);
         // A ripple of 0.04 rad does not count; a slow sweep counts each turn.
         let ripple: Vec<f64> = (0..100).map(|k| 0.3 + 0.02 * f64::from(k % 2)).collect();

@@ -58,7 +58,6 @@ use braitenberg_robot::{
 use serde::{Deserialize, Serialize};
 
 use crate::behaviors::BehaviorSpec;
-use braitenberg_control::CommandFilter;
 use crate::collision::{Footprint, FootprintSpec, THESIS_ROBOT_RADIUS_M};
 use crate::control::{ControlStack, Steering};
 use crate::coordination::CoordinatorSpec;
@@ -68,6 +67,7 @@ use crate::motivation::FixedGains;
 use crate::simulation::{AfterGoal, SimConfig, SimSetup, Simulation};
 use crate::sonar::{Sonar, SonarRing, SonarRingSpec, THESIS_MAX_RANGE_M};
 use crate::world::{Goal, Obstacle, Target, Wall, World, WorldFormat, WorldSpec};
+use braitenberg_control::CommandFilter;
 
 /// The four walls of an axis-aligned arena.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -694,6 +694,11 @@ pub struct Scenario {
     /// Reach radius of a tracked target \[m\] (> 0; default 0.5).
     #[serde(default = "default_target_reach")]
     pub target_reach_radius_m: f64,
+    /// Most ticks the run may have (`duration_s / dt_s`); absent:
+    /// [`DEFAULT_MAX_TICKS`](crate::simulation::DEFAULT_MAX_TICKS) (10^7). Raise it for runs
+    /// longer than 27.8 hours at 10 ms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_ticks: Option<u64>,
     /// How the coordinated command becomes a drive command; `None` (not given): the drive's
     /// [`DriveSpec::default_steering`] (`body_twist` for the thesis robot, `turn_toward` for a
     /// differential drive, `front_wheels_toward` for a car-like one). A strategy with
@@ -875,6 +880,9 @@ impl Scenario {
             track_target: self.track_target,
             target_reach_radius_m: self.target_reach_radius_m,
             record: true,
+            max_ticks: self
+                .max_ticks
+                .unwrap_or(crate::simulation::DEFAULT_MAX_TICKS),
         }
     }
 

@@ -97,7 +97,31 @@ pub struct SimConfig {
     pub target_reach_radius_m: f64,
     /// Record every tick (default true).
     pub record: bool,
+    /// Most ticks a run may have (`duration_s / dt_s`; default [`DEFAULT_MAX_TICKS`]): a
+    /// mistyped duration or tick is an error before anything is allocated, not an abort.
+    pub max_ticks: u64,
 }
+
+/// `x` in plain notation when it is of a readable size, else in scientific notation.
+fn readable(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The default of [`SimConfig::max_ticks`]: 10^7 ticks (27.8 hours at the thesis's 10 ms).
+pub const DEFAULT_MAX_TICKS: u64 = 10_000_000;
+
+/// The longest tick the simulator accepts \[s\]: at 1 m/s the robot moves 0.1 m a tick, under a
+/// third of the thesis footprint's radius, so it cannot pass through a wall or a thin obstacle
+/// between two collision checks (at 1.2 s and more it did).
+pub const MAX_SIM_DT_S: f64 = 0.1;
+
+/// The recording reserves at most this many ticks up front; a longer run's columns grow as it
+/// goes (so `duration_s` alone never reserves memory the run may not use).
+pub const MAX_RESERVED_TICKS: usize = 1 << 16;
 
 impl Default for SimConfig {
     fn default() -> Self {
@@ -110,6 +134,7 @@ impl Default for SimConfig {
             track_target: None,
             target_reach_radius_m: 0.5,
             record: true,
+            max_ticks: DEFAULT_MAX_TICKS,
         }
     }
 }
@@ -138,6 +163,34 @@ impl SimConfig {
                     format!("must be finite and > 0 (got {v})"),
                 ));
             }
+        }
+        if self.dt_s > MAX_SIM_DT_S {
+            return Err(SimError::field(
+                "dt_s",
+                format!(
+                    "must be at most {MAX_SIM_DT_S} s (got {}): with longer ticks the robot can \
+                     pass through thin obstacles between two collision checks; the thesis \
+                     uses 0.01",
+                    self.dt_s
+                ),
+            ));
+        }
+        if self.max_ticks == 0 {
+            return Err(SimError::field("max_ticks", "must be at least 1"));
+        }
+        let ticks = (self.duration_s / self.dt_s).round();
+        if ticks > self.max_ticks as f64 {
+            return Err(SimError::field(
+                "duration_s",
+                format!(
+                    "{} s at dt_s = {} s is {} ticks, more than max_ticks = {}: shorten \
+                     the run, lengthen the tick, or raise max_ticks",
+                    readable(self.duration_s),
+                    readable(self.dt_s),
+                    readable(ticks),
+                    self.max_ticks
+                ),
+            ));
         }
         Ok(())
     }
@@ -306,7 +359,11 @@ impl Simulation {
             .map(|b| b.name().to_string())
             .collect();
         let max_ticks = config.ticks() as u64;
-        let capacity = if config.record { config.ticks() } else { 0 };
+        let capacity = if config.record {
+            config.ticks().min(MAX_RESERVED_TICKS)
+        } else {
+            0
+        };
         let recording = Recording::new(
             &behaviors,
             control.motivation().emotion_names(),

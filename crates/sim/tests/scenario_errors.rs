@@ -286,3 +286,50 @@ fn a_robot_starting_inside_an_obstacle_is_refused() {
         "{e}"
     );
 }
+
+/// Issue "hostile input": a mistyped duration or tick is an error naming the field and the
+/// limit before anything is allocated (it was an allocation abort or a `capacity overflow`
+/// panic), and a tick long enough to tunnel through obstacles is refused.
+#[test]
+fn run_lengths_and_ticks_beyond_the_limits_are_refused_before_allocating() {
+    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    for (duration_s, dt_s, field, words) in [
+        (1e9, 0.01, "duration_s", "more than max_ticks = 10000000"),
+        (1e30, 0.01, "duration_s", "raise max_ticks"),
+        (1e308, 0.01, "duration_s", "max_ticks"),
+        (5.0, 1e-300, "duration_s", "max_ticks"),
+        (5.0, 5e-324, "duration_s", "max_ticks"),
+        (60.0, 1.2, "dt_s", "must be at most 0.1 s"),
+        (1000.0, 1000.0, "dt_s", "pass through thin obstacles"),
+    ] {
+        let mut s = base.clone();
+        s.duration_s = duration_s;
+        s.dt_s = dt_s;
+        let e = s.build().map(drop).unwrap_err();
+        eprintln!("duration {duration_s} s, dt {dt_s} s: {e}");
+        assert_eq!(field_of(&e), field, "{e}");
+        assert!(e.to_string().contains(words), "{e}");
+    }
+    // max_ticks raises (or lowers) the limit, and is checked itself.
+    let mut s = base.clone();
+    s.duration_s = 2e5; // 2e7 ticks
+    assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "duration_s");
+    s.max_ticks = Some(20_000_000);
+    s.validate().unwrap();
+    s.max_ticks = Some(100);
+    let e = s.build().map(drop).unwrap_err();
+    assert!(e.to_string().contains("more than max_ticks = 100"), "{e}");
+    s.max_ticks = Some(0);
+    assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "max_ticks");
+    // The limits are scenario keys.
+    let text = TOML.replace("duration_s = 5.0", "duration_s = 5.0\nmax_ticks = 400");
+    let e = Scenario::from_str(&text, WorldFormat::Toml)
+        .unwrap()
+        .build()
+        .map(drop)
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("500 ticks") || e.to_string().contains("5e2 ticks"),
+        "{e}"
+    );
+}
