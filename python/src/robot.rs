@@ -1137,8 +1137,11 @@ impl PyChassis {
     }
 
     /// ``(mobility, steerability)`` of Campion et al. at four wheel angles.
-    fn robot_type(&self, angles: &Bound<'_, PyAny>) -> PyResult<(u8, u8)> {
-        let t = self.inner.robot_type(&Self::angles(angles)?);
+    fn robot_type(&self, py: Python<'_>, angles: &Bound<'_, PyAny>) -> PyResult<(u8, u8)> {
+        let t = self
+            .inner
+            .robot_type(&Self::angles(angles)?)
+            .map_err(|e| robot_err(py, &e))?;
         Ok((t.mobility, t.steerability))
     }
 

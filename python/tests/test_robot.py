@@ -792,3 +792,13 @@ def test_every_public_name_has_a_docstring():
                 if not attr.startswith("_"):
                     assert getattr(value, "__doc__", None), f"{name}.{attr}"
     assert braitenberg.robot.__doc__ and "RobotValueError" in braitenberg.robot.__doc__
+
+
+def test_robot_type_refuses_non_finite_angles_instead_of_hanging():
+    # NaN or inf angles made the SVD loop forever, holding the GIL.
+    chassis = Chassis.thesis()
+    for bad in (float("nan"), float("inf"), -float("inf")):
+        with pytest.raises(RobotError) as e:
+            chassis.robot_type([bad, 0.0, 0.0, 0.0])
+        assert "beta_rad[0]" in str(e.value)
+    assert chassis.robot_type([0.0] * 4) == (1, 2)

@@ -21,7 +21,7 @@ use core::f64::consts::{FRAC_PI_2, PI};
 use nalgebra::{Matrix3x2, Matrix4, Matrix4x3, Vector3, Vector4};
 
 use crate::math;
-use crate::{BodyTwist, ChassisGeometry, WheelId, wrap_angle};
+use crate::{BodyTwist, ChassisGeometry, RobotError, WheelId, wrap_angle};
 
 /// Instantaneous centre of rotation, in the body frame.
 ///
@@ -55,7 +55,7 @@ pub enum Icr {
 /// Degree of mobility and steerability (Campion et al.; section 4.2.1).
 ///
 /// ```
-/// let t = braitenberg_robot::ChassisGeometry::thesis().robot_type(&[0.0; 4]);
+/// let t = braitenberg_robot::ChassisGeometry::thesis().robot_type(&[0.0; 4]).unwrap();
 /// assert_eq!((t.mobility, t.steerability), (1, 2));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -427,20 +427,29 @@ impl ChassisGeometry {
     /// Mobility and steerability at wheel angles `beta` (ranks by SVD, tolerance 1e-9).
     /// Consistent angles (axles meeting at one ICR) give Type(1,2).
     ///
+    /// # Errors
+    /// [`RobotError::NonFinite`] naming `beta_rad[i]` for a NaN or infinite angle (the SVD
+    /// would never converge on it).
+    ///
     /// ```
     /// let c = braitenberg_robot::ChassisGeometry::thesis();
     /// // Inconsistent angles: no motion possible.
-    /// assert_eq!(c.robot_type(&[0.0, 1.0, 0.0, 2.0]).mobility, 0);
+    /// assert_eq!(c.robot_type(&[0.0, 1.0, 0.0, 2.0]).unwrap().mobility, 0);
+    /// assert!(c.robot_type(&[f64::NAN, 0.0, 0.0, 0.0]).is_err());
     /// ```
-    pub fn robot_type(&self, beta_rad: &[f64; 4]) -> RobotType {
+    pub fn robot_type(&self, beta_rad: &[f64; 4]) -> Result<RobotType, RobotError> {
+        const NAMES: [&str; 4] = ["beta_rad[0]", "beta_rad[1]", "beta_rad[2]", "beta_rad[3]"];
+        for (name, &b) in NAMES.iter().zip(beta_rad) {
+            crate::error::finite_any(name, b)?;
+        }
         let rank = self.c1(beta_rad).rank(1e-9);
         let mobility = 3u8.saturating_sub(rank as u8);
         // No fixed wheels: C1s = C1.
         let steerability = (rank as u8).min(2);
-        RobotType {
+        Ok(RobotType {
             mobility,
             steerability,
-        }
+        })
     }
 
     /// The motion asked for by the pair `(beta_1, beta_2)`, normalised so the fastest wheel

@@ -96,7 +96,6 @@ pub use chassis::{
     ChassisConfig, ChassisGeometry, MIN_WHEEL_SEPARATION_M, THESIS_PHYSICAL_MAX_TORQUE_NM,
     THESIS_PHYSICAL_STEER_RATE_RADPS,
 };
-pub use limits::MotionLimits;
 pub use drive::{
     CarLike, CarLikeConfig, DifferentialDrive, DifferentialDriveConfig, Drive, DriveCommand,
     FourWheelSteer, TickRecord,
@@ -105,6 +104,7 @@ pub use dynamics::{TorqueDistribution, TorqueSplit, distribute_torque, printed_e
 pub use error::{MAX_DT_S, MAX_INPUT_MAGNITUDE, RobotError};
 pub use integrate::{Integrator, integrate_arc, integrate_rk4};
 pub use kinematics::{ETA_SIGMA_MIN, Icr, PairMotion, RobotType};
+pub use limits::MotionLimits;
 pub use posture::{Posture, wrap_angle};
 pub use steering::{ForwardKinematics, HOLD_THRESHOLD_MPS, IkSolution, SteeringStrategy};
 pub use twist::BodyTwist;

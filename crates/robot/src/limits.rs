@@ -28,16 +28,10 @@ use crate::twist::BodyTwist;
 pub struct MotionLimits {
     /// Largest change of the body origin's velocity vector per second \[m/s²\] (finite, > 0),
     /// speeding up, braking and turning the travel direction alike.
-    #[cfg_attr(
-        feature = "serde",
-        serde(skip_serializing_if = "Option::is_none")
-    )]
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub max_accel_mps2: Option<f64>,
     /// Largest change of the yaw rate per second \[rad/s²\] (finite, > 0).
-    #[cfg_attr(
-        feature = "serde",
-        serde(skip_serializing_if = "Option::is_none")
-    )]
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub max_yaw_accel_radps2: Option<f64>,
 }
 

@@ -206,7 +206,7 @@ fn mobility_and_steerability() {
     let ik = c
         .inverse_kinematics(&BodyTwist::new(0.4, 0.1, 0.8), &[0.0; 4], None)
         .unwrap();
-    let t = c.robot_type(&ik.wheels.map(|w| w.steer_angle_rad));
+    let t = c.robot_type(&ik.wheels.map(|w| w.steer_angle_rad)).unwrap();
     assert_eq!((t.mobility, t.steerability), (1, 2));
 }
 
