@@ -811,3 +811,24 @@ def test_from_dict_refuses_what_is_not_a_mapping():
         with pytest.raises(TypeError, match="takes a mapping .* not ") as e:
             sim.Scenario.from_dict(bad)  # type: ignore[arg-type]
         assert "Scenario.load" in str(e.value)
+
+
+def test_stepping_ends_at_the_time_limit():
+    # `while s.step(137) == "running"` used to run forever past the scenario's duration.
+    s = sim.Simulation(small_idealised())
+    calls = 0
+    while s.step(137) == "running":
+        calls += 1
+        assert calls < 10
+    assert s.ended == "time_limit" and s.ticks == 500  # 5 s at 10 ms
+    assert s.step(10) == "ended" and s.ticks == 500
+
+
+def test_a_run_too_long_to_hold_is_a_scenario_error_not_an_abort():
+    d = small().to_dict()
+    for key, value, field in (("duration_s", 1e9, "duration_s"), ("dt_s", 5e-324, "duration_s"),
+                              ("dt_s", 1.2, "dt_s")):
+        bad = dict(d, **{key: value})
+        with pytest.raises(ScenarioError) as e:
+            sim.run(sim.Scenario.from_dict(bad))
+        assert e.value.field == field, e.value

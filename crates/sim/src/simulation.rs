@@ -414,7 +414,8 @@ impl Simulation {
         })
     }
 
-    /// One tick. Does nothing once the run has ended.
+    /// One tick. Does nothing once the run has ended; the tick that reaches the time limit
+    /// ([`SimConfig::duration_s`]) ends the run with [`EndReason::TimeLimit`], as [`Simulation::run`] does.
     ///
     /// # Errors
     /// [`SimError::Robot`] when the drive refuses the command (a car-like drive asked to move
@@ -658,6 +659,10 @@ impl Simulation {
             });
         }
         self.tick += 1;
+        if self.ended.is_none() && self.tick >= self.max_ticks {
+            // The time limit ends a stepped run as it ends `run` (`step` after it does nothing).
+            self.ended = Some(EndReason::TimeLimit);
+        }
         match self.ended {
             Some(end) => {
                 self.recording.set_end(end);

@@ -333,3 +333,35 @@ fn run_lengths_and_ticks_beyond_the_limits_are_refused_before_allocating() {
         "{e}"
     );
 }
+
+/// Stepping honours the time limit: `while step() is running` ends, at the tick `run` ends.
+#[test]
+fn stepping_ends_at_the_time_limit_as_run_does() {
+    use braitenberg_sim::recording::EndReason;
+    use braitenberg_sim::simulation::StepOutcome;
+    let mut s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    s.world.goals.clear();
+    s.duration_s = 1.0;
+    let mut stepped = s.build().unwrap();
+    let mut steps = 0;
+    while stepped.step().unwrap() == StepOutcome::Running {
+        steps += 1;
+        assert!(steps <= 100, "stepping ran past the 1 s limit");
+    }
+    assert_eq!((steps + 1, stepped.ticks()), (100, 100));
+    assert_eq!(stepped.ended(), Some(EndReason::TimeLimit));
+    assert_eq!(
+        stepped.step().unwrap(),
+        StepOutcome::Ended(EndReason::TimeLimit)
+    );
+    assert_eq!(stepped.ticks(), 100);
+    let mut ran = s.build().unwrap();
+    assert_eq!(ran.run().unwrap(), EndReason::TimeLimit);
+    let bits = |r: &braitenberg_sim::recording::Recording| -> Vec<Vec<u64>> {
+        r.columns()
+            .iter()
+            .map(|c| c.iter().map(|x| x.to_bits()).collect())
+            .collect()
+    };
+    assert!(bits(ran.recording()) == bits(stepped.recording()));
+}
