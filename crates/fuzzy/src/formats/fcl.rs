@@ -90,7 +90,18 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
     let b = text.as_bytes();
     let mut out = Vec::new();
     let (mut i, mut line, mut ls) = (0usize, 1usize, 0usize);
-    let colof = |i: usize, ls: usize| text[ls..i].chars().count() + 1;
+    // The column (in characters, from 1) of byte `i` on the line starting at byte `ls`,
+    // counted on from the last position asked for on that line: linear in the line's length
+    // (recounting from the line start for every token was quadratic on long lines).
+    let mut cursor = (usize::MAX, 0usize, 1usize); // (line start, byte, its column)
+    let mut colof = |i: usize, ls: usize| -> usize {
+        if cursor.0 != ls || i < cursor.1 {
+            cursor = (ls, ls, 1);
+        }
+        cursor.2 += text[cursor.1..i].chars().count();
+        cursor.1 = i;
+        cursor.2
+    };
     while i < b.len() {
         let c = b[i];
         if c == b'\n' {
