@@ -1285,3 +1285,26 @@ fn mutated_files_never_panic_and_what_reads_round_trips() {
     }
     assert!(read_ok > 0, "some mutations (e.g. of a number) still read");
 }
+
+/// A UTF-8 byte-order mark (Excel's and Notepad's "UTF-8") is not part of any format: a file
+/// that starts with one reads as the same system (it was refused at line 1), and errors keep
+/// their line and column.
+#[test]
+fn a_byte_order_mark_is_skipped_in_every_format() {
+    let def = braitenberg_fuzzy::thesis::obstacle_avoidance::<f64>()
+        .unwrap()
+        .definition()
+        .clone();
+    let cases: [(&str, fn(&str) -> Result<_, FormatError>, String); 3] = [
+        ("fis", fis::read, fis::write(&def).unwrap()),
+        ("fll", fll::read, fll::write(&def).unwrap()),
+        ("fcl", fcl::read, fcl::write(&def).unwrap()),
+    ];
+    for (name, read, text) in cases {
+        let plain = read(&text).unwrap();
+        let marked = read(&format!("\u{FEFF}{text}")).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(marked, plain, "{name}");
+        // A second mark is not a mark but a stray character: still an error.
+        assert!(read(&format!("\u{FEFF}\u{FEFF}{text}")).is_err(), "{name}");
+    }
+}

@@ -58,7 +58,7 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
 
-use super::{Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, tree, validate};
+use super::{Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, tree, validate, without_bom};
 use crate::defuzz::Defuzzifier;
 use crate::membership::MembershipFunction as Mf;
 use crate::operators::{SNorm, TNorm};
@@ -405,6 +405,7 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// As [`read`].
 #[allow(clippy::too_many_lines)]
 pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatError> {
+    let text = without_bom(text);
     check_text(F, text)?;
     let mut p = P {
         toks: lex(text)?,

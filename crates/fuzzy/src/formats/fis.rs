@@ -82,7 +82,7 @@ use alloc::{format, vec};
 
 use super::{
     Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, parse_num, tree, validate,
-    with_char_columns, words,
+    with_char_columns, without_bom, words,
 };
 use crate::Hedge;
 use crate::defuzz::Defuzzifier;
@@ -356,6 +356,7 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// # Errors
 /// As [`read`].
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
+    let text = without_bom(text);
     check_text(F, text)?;
     parse(text).map_err(|e| with_char_columns(e, text))
 }

@@ -69,7 +69,8 @@ use alloc::vec::Vec;
 use alloc::{format, vec};
 
 use super::{
-    Expr, FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, tree, validate, words,
+    Expr, FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, tree, validate,
+    without_bom, words,
 };
 use crate::defuzz::Defuzzifier;
 use crate::membership::MembershipFunction as Mf;
@@ -474,6 +475,7 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// As [`read`].
 #[allow(clippy::too_many_lines)]
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
+    let text = without_bom(text);
     check_text(F, text)?;
     let kvs = lines(text)?;
     let mut name = String::new();

@@ -335,6 +335,12 @@ pub fn text_of<'b>(format: &'static str, bytes: &'b [u8]) -> Result<&'b str, For
 }
 
 /// Size and NUL checks on text already in memory.
+/// `text` without a leading UTF-8 byte-order mark (Excel's and Notepad's "UTF-8" files start
+/// with one); the mark is not part of any format.
+pub(crate) fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{FEFF}').unwrap_or(text)
+}
+
 pub(crate) fn check_text(format: &'static str, text: &str) -> Result<(), FormatError> {
     if text.len() > MAX_INPUT_BYTES {
         return Err(too_large(format, text.len()));
