@@ -314,6 +314,8 @@ fn blame_child<T: DeserializeOwned>(
 /// Deserialises `text`; every error names the field path and, where the format gives it,
 /// the line and column.
 pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, SimError> {
+    // A UTF-8 byte-order mark (Excel's and Notepad's "UTF-8") is not part of any format.
+    let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
     let (failure, syntax) = match attempt::<T>(format, text) {
         Ok(v) => return Ok(v),
         Err(f) => f,

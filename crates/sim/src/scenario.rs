@@ -809,6 +809,7 @@ impl Scenario {
     /// for a non-finite number.
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
     pub fn from_str(text: &str, format: WorldFormat) -> Result<Self, SimError> {
+        let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
         let bad = match format {
             WorldFormat::Toml => {
                 let v: toml::Value = format.parse(text)?;

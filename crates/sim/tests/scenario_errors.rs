@@ -365,3 +365,15 @@ fn stepping_ends_at_the_time_limit_as_run_does() {
     };
     assert!(bits(ran.recording()) == bits(stepped.recording()));
 }
+
+/// A scenario file saved as "UTF-8 with BOM" reads as the same scenario in every format (YAML
+/// took the mark for a second document, TOML and JSON refused it).
+#[test]
+fn a_byte_order_mark_is_skipped_in_every_format() {
+    for (format, text) in formats() {
+        let plain = Scenario::from_str(&text, format).unwrap();
+        let marked = Scenario::from_str(&format!("\u{FEFF}{text}"), format)
+            .unwrap_or_else(|e| panic!("{format}: {e}"));
+        assert_eq!(marked, plain, "{format}");
+    }
+}
