@@ -242,6 +242,8 @@ def test_malformed_messages_get_json_errors_and_the_server_keeps_serving(viewer)
 def test_commands_drive_the_core(viewer):
     url = viewer.url
     assert command(url, type="step", n=5)[1]["status"]["ticks"] == 5
+    # The page is fed from state samples: the live core keeps no recording that would grow.
+    assert viewer.inspect(lambda s: len(s.recording())) == 0
     status, body = command(url, type="start")
     assert status == 200
     assert command(url, type="step", n=1)[0] == 409  # running: pause first

@@ -313,9 +313,67 @@ fn blame_child<T: DeserializeOwned>(
 
 /// Deserialises `text`; every error names the field path and, where the format gives it,
 /// the line and column.
+/// The deepest nesting of YAML flow collections (`[` and `{`) a scenario may have: far more
+/// than any scenario needs, far less than what makes the YAML parser slow (10^5 nested `[`
+/// took 85 s).
+pub(crate) const MAX_YAML_NESTING: usize = 64;
+
+/// Refuses YAML text whose flow collections nest deeper than [`MAX_YAML_NESTING`], in one
+/// linear pass (quoted scalars and comments are skipped).
+fn check_yaml_nesting(text: &str) -> Result<(), SimError> {
+    let (mut depth, mut line, mut column) = (0usize, 1usize, 0usize);
+    let mut quote: Option<char> = None;
+    let mut comment = false;
+    let mut previous = '\n';
+    let mut escaped = false;
+    for c in text.chars() {
+        column += 1;
+        if c == '\n' {
+            (line, column, comment) = (line + 1, 0, false);
+            if quote.is_none() {
+                previous = c;
+                continue;
+            }
+        }
+        if comment {
+            continue;
+        }
+        match quote {
+            Some('"') if escaped => escaped = false,
+            Some('"') if c == '\\' => escaped = true,
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None => match c {
+                '"' | '\'' => quote = Some(c),
+                '#' if previous.is_whitespace() => comment = true,
+                '[' | '{' => {
+                    depth += 1;
+                    if depth > MAX_YAML_NESTING {
+                        return Err(SimError::Parse {
+                            format: WorldFormat::Yaml,
+                            message: format!(
+                                "collections nested more than {MAX_YAML_NESTING} deep (yaml \
+                                 line {line}, column {column}): no scenario needs that; \
+                                 flatten the value"
+                            ),
+                        });
+                    }
+                }
+                ']' | '}' => depth = depth.saturating_sub(1),
+                _ => {}
+            },
+        }
+        previous = c;
+    }
+    Ok(())
+}
+
 pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, SimError> {
     // A UTF-8 byte-order mark (Excel's and Notepad's "UTF-8") is not part of any format.
     let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
+    if format == WorldFormat::Yaml {
+        check_yaml_nesting(text)?;
+    }
     let (failure, syntax) = match attempt::<T>(format, text) {
         Ok(v) => return Ok(v),
         Err(f) => f,

@@ -377,3 +377,31 @@ fn a_byte_order_mark_is_skipped_in_every_format() {
         assert_eq!(marked, plain, "{format}");
     }
 }
+
+/// Deeply nested YAML is refused in one pass with the line and column where it goes too deep
+/// (10^5 nested `[` took the YAML parser 85 s); brackets inside quotes and comments do not
+/// count, and 64 levels are still read.
+#[test]
+fn deeply_nested_yaml_is_refused_quickly() {
+    let deep = format!("name: {}", "[".repeat(100_000));
+    let e = Scenario::from_str(&deep, WorldFormat::Yaml).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("nested more than 64 deep (yaml line 1, column 71)"),
+        "{msg}"
+    );
+    // Quoted and commented brackets are text.
+    let text = format!(
+        "{}\nnotes: \"{}\" # {}\n",
+        Scenario::from_str(TOML, WorldFormat::Toml)
+            .unwrap()
+            .to_string(WorldFormat::Yaml)
+            .unwrap(),
+        "[".repeat(100),
+        "{".repeat(100)
+    );
+    let e = Scenario::from_str(&text, WorldFormat::Yaml).unwrap_err();
+    // The stray key is the error now, not the nesting.
+    assert!(!e.to_string().contains("nested"), "{e}");
+    assert!(e.to_string().contains("notes"), "{e}");
+}

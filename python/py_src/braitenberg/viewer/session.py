@@ -275,7 +275,9 @@ class LiveSession:
         from braitenberg import sim
 
         self.scenario = scenario
-        self._sim = sim.Simulation(scenario)
+        # The page is fed from `state()` samples; a recording of every tick would only grow
+        # (4 GB in 70 s at full speed on a long scenario).
+        self._sim = sim.Simulation(scenario, record=False)
         self.dt_s = float(scenario.dt_s)
         self.max_ticks = max(1, round(float(scenario.duration_s) / self.dt_s))
         self.run = "stopped"
