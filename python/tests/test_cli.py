@@ -16,6 +16,7 @@ from braitenberg import cli, sim
 from braitenberg.fuzzy import FuzzySystem, thesis
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+REPO = SCENARIOS.parent
 
 
 def bt(
@@ -247,8 +248,21 @@ def test_sweep_table_and_overlay(tmp_path: Path) -> None:
     assert (tmp_path / "avoid_gain_sweep.png").stat().st_size > 2000
     assert_clean_error(bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid",
                           "gains.avoid_obstacle="), "no values")
-    assert_clean_error(bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid",
-                          "gains.avoid_obstacle=1", "--threads", "0"), "at least 1")
+    for bad in ("0", "-3", "100000", "99999999999999999999"):
+        assert_clean_error(bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid",
+                              "gains.avoid_obstacle=1", "--threads", bad),
+                           "--threads", f"{bad} must be from 1 to 1024")
+    assert_clean_error(bt("thesis", "--out", str(tmp_path / "t"), "--threads", "2.5"),
+                       "'2.5' is not a whole number")
+
+
+def test_fuzzy_convert_refuses_to_overwrite_its_input(tmp_path: Path) -> None:
+    src = tmp_path / "two.fis"
+    src.write_bytes((REPO / "crates/fuzzy/data/thesis/two_sensor_example.fis").read_bytes())
+    before = src.read_bytes()
+    for out in (str(src), str(tmp_path / "." / "two.fis")):
+        assert_clean_error(bt("fuzzy", "convert", str(src), out), "the output is the input")
+    assert src.read_bytes() == before
 
 
 # --- thesis and view --------------------------------------------------------------------------

@@ -29,6 +29,7 @@ import io
 import itertools
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Mapping, Sequence
@@ -58,6 +59,25 @@ _THESIS_SYSTEMS = (
 
 class CliError(ValueError):
     """A user error found by the command line itself (printed as one line, exit status 2)."""
+
+
+#: The most worker threads ``--threads`` takes: far more than any machine's cores, far fewer
+#: than would exhaust the process's threads.
+MAX_THREADS = 1024
+
+
+def _threads(text: str) -> int:
+    """``--threads``: a whole number in 1..MAX_THREADS (argparse prints the message)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not 1 <= n <= MAX_THREADS:
+        cores = os.cpu_count() or 1
+        raise argparse.ArgumentTypeError(
+            f"{text} must be from 1 to {MAX_THREADS} (this machine has {cores} cores; leave "
+            "it out to use them all)")
+    return n
 
 
 # --- values and assignments -------------------------------------------------------------------
@@ -250,6 +270,10 @@ def _is_float(s: str) -> bool:
 
 
 def _fuzzy_convert(args: argparse.Namespace) -> int:
+    src, dst = Path(args.input), Path(args.output)
+    if src.resolve() == dst.resolve() or (dst.exists() and src.exists() and src.samefile(dst)):
+        raise CliError(f"fuzzy convert {args.input} {args.output}: the output is the input "
+                       "file; give another output name")
     system = load_system(args.input)
     save_system(system, args.output)
     print(f"{args.input} -> {args.output} ({system.name}: {len(system.inputs)} inputs, "
@@ -400,8 +424,6 @@ def _sweep(args: argparse.Namespace) -> int:
 
     sets = _assignments(args.set, "--set")
     grid = _grid(args.grid)
-    if args.threads is not None and args.threads < 1:
-        raise CliError(f"--threads {args.threads}: must be at least 1")
     base = _load_scenario(args.scenario, sets)
     keys = list(grid)
     params = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
@@ -509,7 +531,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="values of one scenario path; several --grid make a Cartesian grid")
     s.add_argument("--set", action="append", metavar="PATH=VALUE",
                    help="override a scenario value for every run")
-    s.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    s.add_argument("--threads", type=_threads, metavar="N",
+                   help="worker threads, 1..1024 (default: all cores)")
     s.add_argument("--out", metavar="DIR", help="write the table (CSV) and an overlay plot")
     s.set_defaults(func=_sweep)
 
@@ -536,7 +559,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--scenarios", metavar="DIR",
                    help="folder of the thesis scenario files (default: ./scenarios, the "
                         "repository's, or the copies built into the package)")
-    t.add_argument("--threads", type=int, metavar="N", help="worker threads (default: all cores)")
+    t.add_argument("--threads", type=_threads, metavar="N",
+                   help="worker threads, 1..1024 (default: all cores)")
     t.set_defaults(func=_thesis)
 
     v = sub.add_parser("view", help="open the browser viewer")
