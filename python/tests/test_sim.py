@@ -832,3 +832,23 @@ def test_a_run_too_long_to_hold_is_a_scenario_error_not_an_abort():
         with pytest.raises(ScenarioError) as e:
             sim.run(sim.Scenario.from_dict(bad))
         assert e.value.field == field, e.value
+
+
+def test_a_damaged_recording_file_is_a_clear_value_error(tmp_path, goal_rec):
+    import zipfile
+
+    good = tmp_path / "run.npz"
+    goal_rec.save(good)
+    data = good.read_bytes()
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(data[: len(data) // 2])
+    missing = tmp_path / "missing.npz"
+    with zipfile.ZipFile(good) as z, zipfile.ZipFile(missing, "w") as out:
+        for name in z.namelist():
+            if not name.startswith("signal:x_m"):
+                out.writestr(name, z.read(name))
+    for path, what in ((truncated, "BadZipFile"), (missing, "signal:x_m")):
+        with pytest.raises(ValueError, match="not a readable braitenberg recording") as e:
+            sim.Recording.load(path)
+        assert str(path) in str(e.value) and what in str(e.value)
+    assert len(sim.Recording.load(good)) == len(goal_rec)

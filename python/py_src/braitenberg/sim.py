@@ -471,12 +471,23 @@ class Recording:
         p = os.fspath(path)
         ext = os.path.splitext(p)[1].lower()
         if ext == ".npz":
-            with np.load(p, allow_pickle=False) as z:
-                if "__meta__" not in z.files:
-                    raise ValueError(f"{p}: not a braitenberg recording (no __meta__ entry)")
-                meta = json.loads(str(z["__meta__"]))
-                text = str(z["__scenario__"]) if "__scenario__" in z.files else ""
-                signals = {n: z[f"signal:{n}"] for n in meta["names"]}
+            import zipfile
+
+            try:
+                with np.load(p, allow_pickle=False) as z:
+                    if "__meta__" not in z.files:
+                        raise ValueError(
+                            f"{p}: not a braitenberg recording (no __meta__ entry)")
+                    meta = json.loads(str(z["__meta__"]))
+                    text = str(z["__scenario__"]) if "__scenario__" in z.files else ""
+                    signals = {n: z[f"signal:{n}"] for n in meta["names"]}
+            except (EOFError, KeyError, TypeError, zipfile.BadZipFile,
+                    json.JSONDecodeError) as e:
+                # A truncated or edited file: say which file and what is wrong, not numpy's
+                # internals.
+                raise ValueError(
+                    f"{p}: not a readable braitenberg recording ({type(e).__name__}: {e}); "
+                    "it is damaged or was not written by Recording.save") from e
         elif ext == ".parquet":
             pq = _optional("pyarrow.parquet", "Recording.load(*.parquet)")
             table = pq.read_table(p)
