@@ -474,7 +474,8 @@ class Recording:
             import zipfile
 
             try:
-                with np.load(p, allow_pickle=False) as z:
+                # Our own handle: numpy leaves its file open when the archive is damaged.
+                with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as z:
                     if "__meta__" not in z.files:
                         raise ValueError(
                             f"{p}: not a braitenberg recording (no __meta__ entry)")
