@@ -90,6 +90,22 @@ pub struct TickOutput<'a> {
     pub drive_command: DriveCommand,
 }
 
+/// The largest gain magnitude a stack takes: section 2.1.3's gains are of order 1 (the thesis
+/// uses 0 to 7); 10^6 leaves room for any scaling while a gain of 10^308 (which turns every
+/// response into infinity) is refused.
+pub const MAX_GAIN: f64 = 1e6;
+
+fn gain_ok(g: f64) -> bool {
+    g.is_finite() && g.abs() <= MAX_GAIN
+}
+
+fn bad_gain(index: usize, gain: f64) -> ControlError {
+    ControlError::field(
+        format!("gains[{index}]"),
+        format!("must be finite and within +-{MAX_GAIN:e} (got {gain})"),
+    )
+}
+
 /// The motivation, kept concrete when it is [`FixedGains`] so that gains can be set live.
 enum MotivationSlot {
     Fixed(FixedGains),
@@ -183,11 +199,8 @@ impl ControlStack {
                 ),
             ));
         }
-        if let Some(i) = gains.gains().iter().position(|g| !g.is_finite()) {
-            return Err(ControlError::field(
-                format!("gains[{i}]"),
-                format!("must be finite (got {})", gains.gains()[i]),
-            ));
+        if let Some(i) = gains.gains().iter().position(|g| !gain_ok(*g)) {
+            return Err(bad_gain(i, gains.gains()[i]));
         }
         Self::build(
             behaviors,
@@ -341,11 +354,8 @@ impl ControlStack {
                 count: n,
             });
         }
-        if !gain.is_finite() {
-            return Err(ControlError::field(
-                format!("gains[{index}]"),
-                format!("must be finite (got {gain})"),
-            ));
+        if !gain_ok(gain) {
+            return Err(bad_gain(index, gain));
         }
         match &mut self.motivation {
             MotivationSlot::Fixed(f) => {

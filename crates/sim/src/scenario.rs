@@ -925,6 +925,26 @@ impl Scenario {
         config.validate()?;
         let world = World::new(self.world.to_spec()).map_err(|e| prefixed("world", e))?;
         let start = self.robot.start.posture()?;
+        if let Some(a) = self.world.arena {
+            let [ox, oy] = a.origin_m;
+            let inside = start.x_m > ox
+                && start.x_m < ox + a.width_m
+                && start.y_m > oy
+                && start.y_m < oy + a.height_m;
+            if !inside {
+                return Err(SimError::field(
+                    "robot.start",
+                    format!(
+                        "({}, {}) is outside world.arena ({ox}..{} x {oy}..{} m): start the \
+                         robot inside its walls",
+                        start.x_m,
+                        start.y_m,
+                        ox + a.width_m,
+                        oy + a.height_m
+                    ),
+                ));
+            }
+        }
         let footprint =
             Footprint::new(self.robot.footprint.clone()).map_err(|e| prefixed("robot", e))?;
         world.check_start(&footprint, &start)?;
@@ -984,6 +1004,13 @@ impl Scenario {
                         )
                     })?;
                     finite(&format!("gains.{k}"), g)?;
+                    let max = braitenberg_control::stack::MAX_GAIN;
+                    if g.abs() > max {
+                        return Err(SimError::field(
+                            format!("gains.{k}"),
+                            format!("must be within +-{max:e} (got {g})"),
+                        ));
+                    }
                     gains[i] = g;
                 }
                 ControlStack::with_fixed_gains(

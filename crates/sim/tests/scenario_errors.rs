@@ -405,3 +405,30 @@ fn deeply_nested_yaml_is_refused_quickly() {
     assert!(!e.to_string().contains("nested"), "{e}");
     assert!(e.to_string().contains("notes"), "{e}");
 }
+
+/// Values that make no sense are refused naming the field: a start outside the arena's
+/// walls (it was accepted and the robot drove in empty space), an arena too thin to hold it,
+/// and a gain that turns every response into infinity.
+#[test]
+fn a_start_outside_the_arena_and_absurd_gains_are_refused() {
+    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let mut s = base.clone();
+    s.robot.start.x_m = 25.0;
+    let e = s.build().map(drop).unwrap_err();
+    assert_eq!(field_of(&e), "robot.start", "{e}");
+    assert!(
+        e.to_string()
+            .contains("outside world.arena (0..20 x 0..20 m)"),
+        "{e}"
+    );
+    let mut s = base.clone();
+    s.world.arena.as_mut().unwrap().width_m = 5e-324;
+    assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "robot.start");
+    let mut s = base.clone();
+    s.gains.insert("avoid_obstacle".into(), 1e308);
+    let e = s.build().map(drop).unwrap_err();
+    assert_eq!(field_of(&e), "gains.avoid_obstacle", "{e}");
+    assert!(e.to_string().contains("within +-1e6"), "{e}");
+    s.gains.insert("avoid_obstacle".into(), -1e6);
+    s.validate().unwrap();
+}
