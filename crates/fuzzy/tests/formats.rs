@@ -1286,6 +1286,9 @@ fn mutated_files_never_panic_and_what_reads_round_trips() {
     assert!(read_ok > 0, "some mutations (e.g. of a number) still read");
 }
 
+/// A format's reader.
+type Reader = fn(&str) -> Result<braitenberg_fuzzy::Definition<'static, f64>, FormatError>;
+
 /// A UTF-8 byte-order mark (Excel's and Notepad's "UTF-8") is not part of any format: a file
 /// that starts with one reads as the same system (it was refused at line 1), and errors keep
 /// their line and column.
@@ -1295,7 +1298,7 @@ fn a_byte_order_mark_is_skipped_in_every_format() {
         .unwrap()
         .definition()
         .clone();
-    let cases: [(&str, fn(&str) -> Result<_, FormatError>, String); 3] = [
+    let cases: [(&str, Reader, String); 3] = [
         ("fis", fis::read, fis::write(&def).unwrap()),
         ("fll", fll::read, fll::write(&def).unwrap()),
         ("fcl", fcl::read, fcl::write(&def).unwrap()),
