@@ -394,6 +394,10 @@ def test_introspection():
     # Centroid of the sampled aggregate is close to the exact one.
     assert np.sum(xs * mu) / np.sum(mu) == pytest.approx(-0.8686, abs=0.01)
     assert s.aggregated_set("steer", [0.0])[0] == pytest.approx(0.4)
+    # A degree at NaN or infinity is an error naming the output (NaN read 1.0).
+    for bad in (math.nan, math.inf):
+        with pytest.raises(braitenberg.InputError, match="steer"):
+            s.aggregated_set("steer", [0.0, bad])
 
 
 def test_repr_copy_pickle_eq():

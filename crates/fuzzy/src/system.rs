@@ -562,7 +562,8 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
     /// The degree of `output`'s aggregated set at `x` in the last evaluation (for plots).
     ///
     /// # Errors
-    /// [`FuzzyError::UnknownName`] if `output` is out of range.
+    /// [`FuzzyError::UnknownName`] if `output` is out of range, [`FuzzyError::InputNotFinite`]
+    /// (naming the output) if `x` is NaN or infinite.
     pub fn aggregated_degree<S: ScratchSpace<T> + ?Sized>(
         &self,
         scratch: &S,
@@ -577,6 +578,12 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 kind: "output",
                 name: Name::new("?"),
             })?;
+        if !x.is_finite() {
+            // A degree at NaN is no degree: it read 1.0 (every comparison false).
+            return Err(FuzzyError::InputNotFinite {
+                variable: Name::new(&var.name),
+            });
+        }
         if var.defuzzifier.is_sugeno() {
             return Ok(T::ZERO);
         }
