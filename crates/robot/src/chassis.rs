@@ -182,6 +182,13 @@ impl ChassisGeometry {
                 requirement: "finite and > 0 (or absent for m_f l^2 / 2)",
             });
         }
+        if !config.wheels.iter().any(|w| w.driven) {
+            return Err(RobotError::InvalidParameter {
+                field: "wheels[..].driven",
+                value: 0.0,
+                requirement: "at least one driven wheel (with none, no torque moves the robot)",
+            });
+        }
         for a in 0..4 {
             for b in (a + 1)..4 {
                 let (xa, ya) = config.wheels[a].position_m();

@@ -40,6 +40,14 @@ fn geometry_errors_name_the_wheel_and_value() {
     let e = ChassisGeometry::new(cfg).unwrap_err();
     assert!(e.to_string().contains("steer.max_rad"));
     let mut cfg = ChassisConfig::thesis();
+    for w in &mut cfg.wheels {
+        w.driven = false;
+    }
+    let e = ChassisGeometry::new(cfg).unwrap_err();
+    assert!(e.to_string().contains("at least one driven wheel"), "{e}");
+    cfg.wheels[2].driven = true;
+    ChassisGeometry::new(cfg).unwrap();
+    let mut cfg = ChassisConfig::thesis();
     cfg.wheels[3].mount_distance_m = 0.0;
     cfg.wheels[0].mount_distance_m = 0.0;
     assert!(matches!(
