@@ -6,6 +6,7 @@
 
 use core::f64::consts::FRAC_PI_2;
 
+use crate::PairMotion;
 use crate::dynamics::{TickMotion, WheelSet, tick_torques_one_dof};
 use crate::error::{check_dt, finite};
 use crate::integrate::{arc, rk4_constant};
@@ -322,6 +323,18 @@ impl Drive for FourWheelSteer {
             *limited = l;
             t
         };
+        // A wheel-pair command `scale` times `m.unit_twist`: through the pair's own solution,
+        // unless the ramp moved the twist off the pair (then solved for directly).
+        let pair_ik = |m: &PairMotion, scale: f64, limited: &mut bool| {
+            let ramped = ramp(&m.unit_twist.scaled(scale), limited);
+            if *limited {
+                self.chassis
+                    .inverse_kinematics(&ramped, &current, Some(dt_s))
+            } else {
+                self.chassis
+                    .ik_scaled(&m.unit_twist, scale, &current, Some(dt_s), Some(m.hint()))
+            }
+        };
         let ik = match *command {
             DriveCommand::Steer {
                 speed_mps,
@@ -332,21 +345,7 @@ impl Drive for FourWheelSteer {
                 finite("beta_1_rad", beta_1_rad)?;
                 finite("beta_2_rad", beta_2_rad)?;
                 let m = self.chassis.pair_motion(beta_1_rad, beta_2_rad);
-                let target = m.unit_twist.scaled(speed_mps);
-                let ramped = ramp(&target, &mut accel_limited);
-                if accel_limited {
-                    // The ramp moved the twist off the commanded pair: solve for it directly.
-                    self.chassis
-                        .inverse_kinematics(&ramped, &current, Some(dt_s))?
-                } else {
-                    self.chassis.ik_scaled(
-                        &m.unit_twist,
-                        speed_mps,
-                        &current,
-                        Some(dt_s),
-                        Some(m.hint()),
-                    )?
-                }
+                pair_ik(&m, speed_mps, &mut accel_limited)?
             }
             DriveCommand::Twist(t) => {
                 t.check_finite()?;
@@ -369,19 +368,7 @@ impl Drive for FourWheelSteer {
                 } else {
                     eta_per_s / m.eta_per_mps
                 };
-                let ramped = ramp(&m.unit_twist.scaled(scale), &mut accel_limited);
-                if accel_limited {
-                    self.chassis
-                        .inverse_kinematics(&ramped, &current, Some(dt_s))?
-                } else {
-                    self.chassis.ik_scaled(
-                        &m.unit_twist,
-                        scale,
-                        &current,
-                        Some(dt_s),
-                        Some(m.hint()),
-                    )?
-                }
+                pair_ik(&m, scale, &mut accel_limited)?
             }
         };
         let steer = ik.wheels.map(|w| w.steer_angle_rad);
