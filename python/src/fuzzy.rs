@@ -610,15 +610,11 @@ impl PyFuzzySystem {
     fn to_json(
         &self,
         py: Python<'_>,
-        indent: Option<usize>,
+        indent: Option<&Bound<'_, PyAny>>,
         rule_format: &str,
     ) -> PyResult<String> {
         let d = self.to_dict(py, rule_format)?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("indent", indent)?;
-        py.import("json")?
-            .call_method("dumps", (d,), Some(&kwargs))?
-            .extract()
+        crate::dumps_json(py, d.as_any(), indent)
     }
 
     /// Reads a system from a file, in the format its extension names: ``.fis`` (MATLAB Fuzzy

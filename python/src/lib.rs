@@ -12,6 +12,30 @@ mod fuzzy;
 mod robot;
 mod sim;
 
+/// `json.dumps(value, indent=indent)`, with `indent` taken as `json.dumps` takes it (an int,
+/// negative ones included, or a str); anything else is a `TypeError` that names `indent`.
+pub(crate) fn dumps_json(
+    py: Python<'_>,
+    value: &Bound<'_, PyAny>,
+    indent: Option<&Bound<'_, PyAny>>,
+) -> PyResult<String> {
+    let kwargs = pyo3::types::PyDict::new(py);
+    if let Some(i) = indent.filter(|i| !i.is_none()) {
+        let is_int = i.is_instance_of::<pyo3::types::PyInt>()
+            && !i.is_instance_of::<pyo3::types::PyBool>();
+        if !(is_int || i.is_instance_of::<pyo3::types::PyString>()) {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "indent must be an int or a str, as for json.dumps (got {})",
+                i.get_type().name()?
+            )));
+        }
+        kwargs.set_item("indent", i)?;
+    }
+    py.import("json")?
+        .call_method("dumps", (value,), Some(&kwargs))?
+        .extract()
+}
+
 /// The native extension module `braitenberg._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -925,13 +925,9 @@ impl PyChassis {
 
     /// The configuration as JSON text (``indent`` as for ``json.dumps``).
     #[pyo3(signature = (indent = None))]
-    fn to_json(&self, py: Python<'_>, indent: Option<usize>) -> PyResult<String> {
+    fn to_json(&self, py: Python<'_>, indent: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
         let d = self.to_dict(py)?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("indent", indent)?;
-        py.import("json")?
-            .call_method("dumps", (d,), Some(&kwargs))?
-            .extract()
+        crate::dumps_json(py, d.as_any(), indent)
     }
 
     fn __reduce__<'py>(

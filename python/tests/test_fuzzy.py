@@ -125,6 +125,11 @@ def test_all_thesis_systems_build_and_round_trip():
         for text_form in (s.to_dict(), s.to_dict(rule_format="postfix")):
             assert FuzzySystem.from_dict(text_form) == s
         assert FuzzySystem.from_json(s.to_json(indent=2)) == s
+        # indent as json.dumps takes it: negative ints and strings too; other types named.
+        assert FuzzySystem.from_json(s.to_json(indent=-1)) == s
+        assert s.to_json(indent="\t").splitlines()[1].startswith("\t")
+        with pytest.raises(TypeError, match="indent must be an int or a str"):
+            s.to_json(indent=[2])
         assert make() is not make()
 
 

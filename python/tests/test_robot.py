@@ -124,6 +124,9 @@ def test_configuration_round_trips(chassis):
     assert Chassis.from_dict(chassis.to_dict()) == chassis
     assert Chassis.from_toml(chassis.to_toml()) == chassis
     assert Chassis.from_json(chassis.to_json(indent=2)) == chassis
+    assert Chassis.from_json(chassis.to_json(indent=-1)) == chassis  # as json.dumps takes it
+    with pytest.raises(TypeError, match="indent must be an int or a str"):
+        chassis.to_json(indent=2.5)
     assert pickle.loads(pickle.dumps(chassis)) == chassis
     cfg = chassis.to_dict()
     cfg["frame_mass_kg"] = 12.0

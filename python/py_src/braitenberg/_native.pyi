@@ -142,7 +142,7 @@ class FuzzySystem:
     def to_dict(self, rule_format: Literal["text", "postfix"] = "text") -> dict[str, Any]:
         """The description of this system."""
     def to_json(
-        self, indent: int | None = None, rule_format: Literal["text", "postfix"] = "text"
+        self, indent: int | str | None = None, rule_format: Literal["text", "postfix"] = "text"
     ) -> str:
         """The description as JSON text."""
     def evaluate(self, *args: Any, **kwargs: float) -> dict[str, float]:
@@ -403,7 +403,7 @@ class Chassis:
         """The configuration as a dict."""
     def to_toml(self) -> str:
         """The configuration as TOML text."""
-    def to_json(self, indent: int | None = None) -> str:
+    def to_json(self, indent: int | str | None = None) -> str:
         """The configuration as JSON text."""
     def __reduce__(self) -> tuple[Any, tuple[dict[str, Any]]]: ...
     def __eq__(self, other: object, /) -> bool: ...
