@@ -21,8 +21,8 @@ pub(crate) fn dumps_json(
 ) -> PyResult<String> {
     let kwargs = pyo3::types::PyDict::new(py);
     if let Some(i) = indent.filter(|i| !i.is_none()) {
-        let is_int = i.is_instance_of::<pyo3::types::PyInt>()
-            && !i.is_instance_of::<pyo3::types::PyBool>();
+        let is_int =
+            i.is_instance_of::<pyo3::types::PyInt>() && !i.is_instance_of::<pyo3::types::PyBool>();
         if !(is_int || i.is_instance_of::<pyo3::types::PyString>()) {
             return Err(pyo3::exceptions::PyTypeError::new_err(format!(
                 "indent must be an int or a str, as for json.dumps (got {})",
