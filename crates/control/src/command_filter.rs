@@ -65,41 +65,37 @@ impl PartialEq for CommandFilter {
 
 impl Default for CommandFilter {
     fn default() -> Self {
-        Self {
-            time_constant_s: DEFAULT_COMMAND_FILTER_S,
-            first: Coordinated::default(),
-            second: Coordinated::default(),
-            factor: (f64::NAN, 0.0),
-        }
+        Self::at_rest(DEFAULT_COMMAND_FILTER_S)
     }
 }
 
+/// Steer 0, yaw rate 0.
+const REST: Coordinated = Coordinated {
+    speed_mps: 0.0,
+    steer_rad: 0.0,
+    yaw_rate_radps: 0.0,
+};
+
 impl CommandFilter {
     /// No filter: the command is passed on as it is.
-    pub const OFF: Self = Self {
-        time_constant_s: 0.0,
-        first: Coordinated {
-            speed_mps: 0.0,
-            steer_rad: 0.0,
-            yaw_rate_radps: 0.0,
-        },
-        second: Coordinated {
-            speed_mps: 0.0,
-            steer_rad: 0.0,
-            yaw_rate_radps: 0.0,
-        },
-        factor: (f64::NAN, 0.0),
-    };
+    pub const OFF: Self = Self::at_rest(0.0);
+
+    /// Lags of `time_constant_s` at rest, unchecked.
+    const fn at_rest(time_constant_s: f64) -> Self {
+        Self {
+            time_constant_s,
+            first: REST,
+            second: REST,
+            factor: (f64::NAN, 0.0),
+        }
+    }
 
     /// A filter with lags of `time_constant_s`, at rest (steer 0, yaw rate 0).
     ///
     /// # Errors
     /// As [`CommandFilter::validate`].
     pub fn new(time_constant_s: f64) -> Result<Self, ControlError> {
-        let f = Self {
-            time_constant_s,
-            ..Self::default()
-        };
+        let f = Self::at_rest(time_constant_s);
         f.validate()?;
         Ok(f)
     }
@@ -128,8 +124,8 @@ impl CommandFilter {
 
     /// Back to rest.
     pub fn reset(&mut self) {
-        self.first = Coordinated::default();
-        self.second = Coordinated::default();
+        self.first = REST;
+        self.second = REST;
     }
 
     /// The filtered command for this tick of `dt_s` \[s\].

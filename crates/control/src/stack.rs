@@ -95,15 +95,20 @@ pub struct TickOutput<'a> {
 /// response into infinity) is refused.
 pub const MAX_GAIN: f64 = 1e6;
 
-fn gain_ok(g: f64) -> bool {
-    g.is_finite() && g.abs() <= MAX_GAIN
-}
-
-fn bad_gain(index: usize, gain: f64) -> ControlError {
-    ControlError::field(
-        format!("gains[{index}]"),
-        format!("must be finite and within +-{MAX_GAIN:e} (got {gain})"),
-    )
+/// `gain` if it is finite and within [`MAX_GAIN`] (`field` is formatted only for the error, so
+/// live changes allocate nothing: `check_gain(format_args!("gains[{i}]"), g)`).
+///
+/// # Errors
+/// [`ControlError::InvalidField`] naming `field`.
+pub fn check_gain(field: core::fmt::Arguments<'_>, gain: f64) -> Result<f64, ControlError> {
+    if gain.is_finite() && gain.abs() <= MAX_GAIN {
+        Ok(gain)
+    } else {
+        Err(ControlError::field(
+            field.to_string(),
+            format!("must be finite and within +-{MAX_GAIN:e} (got {gain})"),
+        ))
+    }
 }
 
 /// The motivation, kept concrete when it is [`FixedGains`] so that gains can be set live.
@@ -199,8 +204,8 @@ impl ControlStack {
                 ),
             ));
         }
-        if let Some(i) = gains.gains().iter().position(|g| !gain_ok(*g)) {
-            return Err(bad_gain(i, gains.gains()[i]));
+        for (i, &g) in gains.gains().iter().enumerate() {
+            check_gain(format_args!("gains[{i}]"), g)?;
         }
         Self::build(
             behaviors,
@@ -354,9 +359,7 @@ impl ControlStack {
                 count: n,
             });
         }
-        if !gain_ok(gain) {
-            return Err(bad_gain(index, gain));
-        }
+        check_gain(format_args!("gains[{index}]"), gain)?;
         match &mut self.motivation {
             MotivationSlot::Fixed(f) => {
                 f.set_gain(index, gain);

@@ -809,7 +809,6 @@ impl Scenario {
     /// for a non-finite number.
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
     pub fn from_str(text: &str, format: WorldFormat) -> Result<Self, SimError> {
-        let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
         let bad = match format {
             WorldFormat::Toml => {
                 let v: toml::Value = format.parse(text)?;
@@ -1003,14 +1002,7 @@ impl Scenario {
                             format!("unknown behaviour {k:?} (behaviours: {names:?})"),
                         )
                     })?;
-                    finite(&format!("gains.{k}"), g)?;
-                    let max = braitenberg_control::stack::MAX_GAIN;
-                    if g.abs() > max {
-                        return Err(SimError::field(
-                            format!("gains.{k}"),
-                            format!("must be within +-{max:e} (got {g})"),
-                        ));
-                    }
+                    braitenberg_control::stack::check_gain(format_args!("gains.{k}"), g)?;
                     gains[i] = g;
                 }
                 ControlStack::with_fixed_gains(

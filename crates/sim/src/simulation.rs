@@ -278,7 +278,8 @@ pub struct Simulation {
     control: ControlStack,
     start: Posture,
     tick: u64,
-    max_ticks: u64,
+    /// Ticks to the time limit (`duration_s / dt_s`).
+    run_ticks: u64,
     goal_index: usize,
     inside_goal: bool,
     in_contact: bool,
@@ -358,7 +359,7 @@ impl Simulation {
             .iter()
             .map(|b| b.name().to_string())
             .collect();
-        let max_ticks = config.ticks() as u64;
+        let run_ticks = config.ticks() as u64;
         let capacity = if config.record {
             config.ticks().min(MAX_RESERVED_TICKS)
         } else {
@@ -399,7 +400,7 @@ impl Simulation {
             control,
             start,
             tick: 0,
-            max_ticks,
+            run_ticks,
             goal_index: 0,
             inside_goal: false,
             in_contact: false,
@@ -659,7 +660,7 @@ impl Simulation {
             });
         }
         self.tick += 1;
-        if self.ended.is_none() && self.tick >= self.max_ticks {
+        if self.ended.is_none() && self.tick >= self.run_ticks {
             // The time limit ends a stepped run as it ends `run` (`step` after it does nothing).
             self.ended = Some(EndReason::TimeLimit);
         }
@@ -694,14 +695,12 @@ impl Simulation {
     /// # Errors
     /// As [`Simulation::step`].
     pub fn run(&mut self) -> Result<EndReason, SimError> {
-        while self.tick < self.max_ticks {
+        // `step` ends the run at the time limit at the latest.
+        loop {
             if let StepOutcome::Ended(end) = self.step()? {
                 return Ok(end);
             }
         }
-        self.ended = Some(EndReason::TimeLimit);
-        self.recording.set_end(EndReason::TimeLimit);
-        Ok(EndReason::TimeLimit)
     }
 
     /// Back to the start: posture, time, goals, control stack, sonar noise and recording.
