@@ -41,6 +41,7 @@ pub mod control {
 pub mod error;
 mod files;
 pub mod geometry;
+pub mod nav;
 mod parse;
 pub mod recording;
 pub mod scenario;

@@ -475,6 +475,10 @@ pub enum RingPreset {
     WideFront,
     /// The thesis's front/left/right wall sensors ([`SonarRingSpec::thesis_wall_following`]).
     ThesisWallFollowing,
+    /// A Pioneer-style ring of 16 sonars around the body ([`SonarRingSpec::ring16`]).
+    Ring16,
+    /// A 2D lidar, 270 degrees in 0.5 degree steps, 30 m, 20 Hz ([`SonarRingSpec::lidar`]).
+    Lidar,
     /// No sensors.
     None,
 }
@@ -566,6 +570,8 @@ impl RingChoice {
                 SonarRingSpec::thesis_wall_following()
             }
             RingChoice::Preset(RingPreset::None) => SonarRingSpec::default(),
+            RingChoice::Preset(RingPreset::Ring16) => SonarRingSpec::ring16(),
+            RingChoice::Preset(RingPreset::Lidar) => SonarRingSpec::lidar(),
             RingChoice::Preset(RingPreset::WideFront) => fan_spec(&Fan {
                 count: 6,
                 spread_deg: 150.0,
@@ -622,6 +628,7 @@ fn fan_spec(fan: &Fan) -> SonarRingSpec {
     SonarRingSpec {
         sonars,
         noise_seed: 0,
+        update_hz: None,
     }
 }
 
@@ -642,6 +649,13 @@ pub struct SensorsSection {
     /// Wall sensors (default `"thesis_wall_following"`).
     #[serde(default = "default_wall_ring")]
     pub wall: RingChoice,
+    /// Scan rate of the obstacle ring \[Hz\], in place of its own `update_hz` (a preset's
+    /// included).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_update_hz: Option<f64>,
+    /// Scan rate of the wall sensors \[Hz\], in place of their own `update_hz`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wall_update_hz: Option<f64>,
 }
 
 impl Default for SensorsSection {
@@ -649,6 +663,8 @@ impl Default for SensorsSection {
         Self {
             obstacle: default_obstacle_ring(),
             wall: default_wall_ring(),
+            obstacle_update_hz: None,
+            wall_update_hz: None,
         }
     }
 }
@@ -949,10 +965,23 @@ impl Scenario {
         world.check_start(&footprint, &start)?;
         let drive = self.robot.drive.build(start)?;
         let steering = self.robot.drive.steering(self.steering)?;
-        let obstacle_sonars = SonarRing::new(self.sensors.obstacle.to_spec("sensors.obstacle")?)
-            .map_err(|e| prefixed("sensors.obstacle", e))?;
-        let wall_sonars = SonarRing::new(self.sensors.wall.to_spec("sensors.wall")?)
-            .map_err(|e| prefixed("sensors.wall", e))?;
+        let ring = |choice: &RingChoice, rate: Option<f64>, field: &str| {
+            let mut spec = choice.to_spec(field)?;
+            if rate.is_some() {
+                spec.update_hz = rate;
+            }
+            SonarRing::new(spec).map_err(|e| prefixed(field, e))
+        };
+        let obstacle_sonars = ring(
+            &self.sensors.obstacle,
+            self.sensors.obstacle_update_hz,
+            "sensors.obstacle",
+        )?;
+        let wall_sonars = ring(
+            &self.sensors.wall,
+            self.sensors.wall_update_hz,
+            "sensors.wall",
+        )?;
 
         if self.behaviors.is_empty() {
             return Err(SimError::field("behaviors", "at least one behaviour"));

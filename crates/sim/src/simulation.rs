@@ -284,6 +284,11 @@ pub struct Simulation {
     inside_goal: bool,
     in_contact: bool,
     sensed: bool,
+    /// Ticks between scans of the obstacle ring and of the wall sensors (>= 1).
+    scan_period_ticks: [u64; 2],
+    /// The tick the held scans were taken at; `None` after a reset or a change by hand,
+    /// which makes the rings scan again whatever their rate.
+    scanned_at: Option<u64>,
     unevaluated_responses: Vec<MotionCommand>,
     unevaluated_gains: Vec<f64>,
     unevaluated_emotions: Vec<f64>,
@@ -360,6 +365,18 @@ impl Simulation {
             .map(|b| b.name().to_string())
             .collect();
         let run_ticks = config.ticks() as u64;
+        let period = |r: &SonarRing| {
+            r.spec().update_hz.map_or(1, |hz| {
+                // At least one tick; a rate below one scan per run scans once.
+                let ticks = (1.0 / (hz * config.dt_s)).round();
+                if ticks.is_finite() && ticks >= 1.0 {
+                    (ticks as u64).min(u64::MAX / 2)
+                } else {
+                    1
+                }
+            })
+        };
+        let scan_period_ticks = [period(&obstacle_sonars), period(&wall_sonars)];
         let capacity = if config.record {
             config.ticks().min(MAX_RESERVED_TICKS)
         } else {
@@ -405,6 +422,8 @@ impl Simulation {
             inside_goal: false,
             in_contact: false,
             sensed: false,
+            scan_period_ticks,
+            scanned_at: None,
             unevaluated_responses,
             unevaluated_gains,
             unevaluated_emotions,
@@ -489,18 +508,25 @@ impl Simulation {
     pub fn sense(&mut self) -> Result<(), SimError> {
         if !self.sensed {
             let posture = self.drive.posture();
-            self.obstacle_sonars
-                .read(&self.world, &posture, &mut self.obstacle_echoes)?;
-            self.wall_sonars
-                .read(&self.world, &posture, &mut self.wall_echoes)?;
-            // What the robot measures; the ground truth stays in the echoes.
-            for (r, e) in self.obstacle_readings.iter_mut().zip(&self.obstacle_echoes) {
-                *r = e.reading();
+            let due = |period: u64| self.scanned_at.is_none() || self.tick % period == 0;
+            let [obstacle_due, wall_due] = self.scan_period_ticks.map(due);
+            if obstacle_due {
+                self.obstacle_sonars
+                    .read(&self.world, &posture, &mut self.obstacle_echoes)?;
+                // What the robot measures; the ground truth stays in the echoes.
+                for (r, e) in self.obstacle_readings.iter_mut().zip(&self.obstacle_echoes) {
+                    *r = e.reading();
+                }
             }
-            for (r, e) in self.wall_readings.iter_mut().zip(&self.wall_echoes) {
-                *r = e.reading();
+            if wall_due {
+                self.wall_sonars
+                    .read(&self.world, &posture, &mut self.wall_echoes)?;
+                for (r, e) in self.wall_readings.iter_mut().zip(&self.wall_echoes) {
+                    *r = e.reading();
+                }
             }
             self.sensed = true;
+            self.scanned_at = Some(self.tick);
         }
         Ok(())
     }
@@ -720,6 +746,7 @@ impl Simulation {
         self.inside_goal = false;
         self.in_contact = false;
         self.sensed = false;
+        self.scanned_at = None;
         self.pending = TickEvents::default();
         self.last_drive = TickRecord::default();
         self.ended = None;
@@ -737,6 +764,7 @@ impl Simulation {
         self.drive.set_posture(posture)?;
         self.in_contact = false;
         self.sensed = false;
+        self.scanned_at = None;
         Ok(())
     }
 
@@ -747,6 +775,7 @@ impl Simulation {
     pub fn move_obstacle(&mut self, index: usize, at_m: [f64; 2]) -> Result<(), SimError> {
         self.world.move_obstacle_to(index, at_m)?;
         self.sensed = false;
+        self.scanned_at = None;
         self.obstacles_world.move_obstacle_to(index, at_m)
     }
 

@@ -211,6 +211,11 @@ pub struct SonarRingSpec {
     /// Seed of the noise stream (used only by sonars with noise).
     #[serde(default)]
     pub noise_seed: u64,
+    /// How often the ring delivers a new scan \[Hz\] (`None`: every control tick). Between
+    /// scans the control stack reads the last one, as from a lidar at 10-20 Hz under a
+    /// faster control loop. The simulator rounds the period to whole ticks (at least one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub update_hz: Option<f64>,
 }
 
 /// The thesis's beam width of the six front sonars: 16 degrees.
@@ -251,6 +256,47 @@ impl SonarRingSpec {
         Self {
             sonars,
             noise_seed: 0,
+            update_hz: None,
+        }
+    }
+
+    /// A Pioneer-style ring of 16 sonars around the whole body: axes every 22.5 degrees
+    /// from straight ahead (`s0`, counter-clockwise), 25 degree beams (neighbours overlap a
+    /// little), 5 m range, 8 rays per beam, read every tick.
+    pub fn ring16() -> Self {
+        let sonars = (0..16)
+            .map(|i| {
+                let deg = 22.5 * f64::from(i);
+                let deg = if deg > 180.0 { deg - 360.0 } else { deg };
+                Sonar::new(
+                    format!("s{i}"),
+                    deg.to_radians(),
+                    25f64.to_radians(),
+                    5.0,
+                    8,
+                )
+            })
+            .collect();
+        Self {
+            sonars,
+            noise_seed: 0,
+            update_hz: None,
+        }
+    }
+
+    /// A 2D lidar: 541 single-ray beams over 270 degrees in 0.5 degree steps (`b0` at
+    /// +135 degrees, left, to `b540` at -135 degrees), 30 m range, a scan at 20 Hz.
+    pub fn lidar() -> Self {
+        let sonars = (0..=540)
+            .map(|i| {
+                let deg = 135.0 - 0.5 * f64::from(i);
+                Sonar::new(format!("b{i}"), deg.to_radians(), 0.0, 30.0, 1)
+            })
+            .collect();
+        Self {
+            sonars,
+            noise_seed: 0,
+            update_hz: Some(20.0),
         }
     }
 
@@ -272,6 +318,7 @@ impl SonarRingSpec {
         Self {
             sonars,
             noise_seed: 0,
+            update_hz: None,
         }
     }
 
@@ -283,9 +330,18 @@ impl SonarRingSpec {
     /// number, a beam width outside `[0, pi)`, a non-positive range, zero rays, a
     /// grazing limit outside `(0, pi/2]` or negative noise.
     pub fn validate(&self) -> Result<(), SimError> {
+        if let Some(hz) = self.update_hz {
+            if !(hz.is_finite() && hz > 0.0) {
+                return Err(SimError::field(
+                    "update_hz",
+                    format!("must be finite and > 0 (got {hz}); leave it out to read every tick"),
+                ));
+            }
+        }
+        let mut names = std::collections::HashSet::with_capacity(self.sonars.len());
         for (i, s) in self.sonars.iter().enumerate() {
             s.validate(&format!("sonars[{i}]"))?;
-            if self.sonars[..i].iter().any(|o| o.name == s.name) {
+            if !names.insert(s.name.as_str()) {
                 return Err(SimError::field(
                     format!("sonars[{i}].name"),
                     format!("duplicate sonar name {:?}", s.name),

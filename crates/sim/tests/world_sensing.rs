@@ -66,6 +66,7 @@ fn ring(sonars: Vec<Sonar>, seed: u64) -> SonarRing {
     SonarRing::new(SonarRingSpec {
         sonars,
         noise_seed: seed,
+        update_hz: None,
     })
     .unwrap()
 }

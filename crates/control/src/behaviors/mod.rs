@@ -39,6 +39,7 @@
 use crate::prelude::*;
 mod avoid_obstacle;
 mod back_up;
+mod free_direction;
 mod fuzzy_core;
 mod head_on;
 mod move_to_goal;
@@ -52,6 +53,9 @@ use serde::{Deserialize, Serialize};
 
 pub use avoid_obstacle::AvoidObstacle;
 pub use back_up::BackUp;
+pub use free_direction::{
+    DIRECTIONS as FREE_DIRECTIONS, FreeDirection, FreeDirectionParams, default_speed_system,
+};
 pub use head_on::HeadOn;
 pub use move_to_goal::MoveToGoal;
 pub use potential::{ObstacleSource, PotentialAvoidObstacle, PotentialMoveToGoal};
@@ -328,6 +332,86 @@ impl Default for PotentialAvoidObstacleSpec {
     }
 }
 
+/// [`FreeDirection`]'s spec: its parameters (as [`FreeDirectionParams`], same names and
+/// defaults) and an optional speed system.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FreeDirectionSpec {
+    /// The behaviour's name; `free_direction` if absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// An inline speed system (inputs free distance, turn, goal distance; output speed as a
+    /// fraction of `max_speed_mps`); [`default_speed_system`] if absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub system: Option<FuzzySystem<'static, f64>>,
+    /// A speed system file.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub system_file: Option<String>,
+    /// [`FreeDirectionParams::robot_radius_m`].
+    pub robot_radius_m: f64,
+    /// [`FreeDirectionParams::hard_margin_m`].
+    pub hard_margin_m: f64,
+    /// [`FreeDirectionParams::soft_margin_m`].
+    pub soft_margin_m: f64,
+    /// [`FreeDirectionParams::stop_m`].
+    pub stop_m: f64,
+    /// [`FreeDirectionParams::clear_m`].
+    pub clear_m: f64,
+    /// [`FreeDirectionParams::soft_weight`].
+    pub soft_weight: f64,
+    /// [`FreeDirectionParams::goal_weight`].
+    pub goal_weight: f64,
+    /// [`FreeDirectionParams::steady_weight`].
+    pub steady_weight: f64,
+    /// [`FreeDirectionParams::max_speed_mps`].
+    pub max_speed_mps: f64,
+    /// [`FreeDirectionParams::brake_mps2`].
+    pub brake_mps2: f64,
+    /// [`FreeDirectionParams::memory_s`].
+    pub memory_s: f64,
+}
+
+impl Default for FreeDirectionSpec {
+    fn default() -> Self {
+        let p = FreeDirectionParams::default();
+        Self {
+            name: None,
+            system: None,
+            system_file: None,
+            robot_radius_m: p.robot_radius_m,
+            hard_margin_m: p.hard_margin_m,
+            soft_margin_m: p.soft_margin_m,
+            stop_m: p.stop_m,
+            clear_m: p.clear_m,
+            soft_weight: p.soft_weight,
+            goal_weight: p.goal_weight,
+            steady_weight: p.steady_weight,
+            max_speed_mps: p.max_speed_mps,
+            brake_mps2: p.brake_mps2,
+            memory_s: p.memory_s,
+        }
+    }
+}
+
+impl FreeDirectionSpec {
+    /// The parameters.
+    pub fn params(&self) -> FreeDirectionParams {
+        FreeDirectionParams {
+            robot_radius_m: self.robot_radius_m,
+            hard_margin_m: self.hard_margin_m,
+            soft_margin_m: self.soft_margin_m,
+            stop_m: self.stop_m,
+            clear_m: self.clear_m,
+            soft_weight: self.soft_weight,
+            goal_weight: self.goal_weight,
+            steady_weight: self.steady_weight,
+            max_speed_mps: self.max_speed_mps,
+            brake_mps2: self.brake_mps2,
+            memory_s: self.memory_s,
+        }
+    }
+}
+
 /// A behaviour as a scenario file names it: `type` is the behaviour (snake case), the other
 /// keys its parameters (all optional).
 ///
@@ -366,6 +450,8 @@ pub enum BehaviorSpec {
     PotentialMoveToGoal(PotentialMoveToGoalSpec),
     /// [`PotentialAvoidObstacle`].
     PotentialAvoidObstacle(PotentialAvoidObstacleSpec),
+    /// [`FreeDirection`].
+    FreeDirection(FreeDirectionSpec),
 }
 
 impl BehaviorSpec {
@@ -381,6 +467,7 @@ impl BehaviorSpec {
             Self::BackUp(_) => "back_up",
             Self::PotentialMoveToGoal(_) => "potential_move_to_goal",
             Self::PotentialAvoidObstacle(_) => "potential_avoid_obstacle",
+            Self::FreeDirection(_) => "free_direction",
         }
     }
 
@@ -394,6 +481,7 @@ impl BehaviorSpec {
             Self::BackUp(s) => s.name.as_deref(),
             Self::PotentialMoveToGoal(s) => s.name.as_deref(),
             Self::PotentialAvoidObstacle(s) => s.name.as_deref(),
+            Self::FreeDirection(s) => s.name.as_deref(),
         }
     }
 
@@ -409,6 +497,7 @@ impl BehaviorSpec {
             }
             Self::MoveToGoal(s) => Some((&mut s.system, &mut s.system_file)),
             Self::Track(s) => Some((&mut s.system, &mut s.system_file)),
+            Self::FreeDirection(s) => Some((&mut s.system, &mut s.system_file)),
             _ => None,
         }
     }
@@ -582,6 +671,13 @@ impl BehaviorSpec {
                     b = b.with_sonar_axes(axes.clone());
                 }
                 Box::new(b)
+            }
+            Self::FreeDirection(s) => {
+                let b = match resolve_system(t, s.system.as_ref(), s.system_file.as_ref())? {
+                    Some(sys) => FreeDirection::with_speed_system(s.params(), sys)?,
+                    None => FreeDirection::new(s.params())?,
+                };
+                Box::new(b.with_name(name))
             }
         })
     }
