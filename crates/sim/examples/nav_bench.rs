@@ -14,7 +14,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let family = Family::from_name(args.get(1).map_or("barn", String::as_str))?;
     let count: usize = args.get(2).map_or(Ok(50), |s| s.parse())?;
     let seed: u64 = args.get(3).map_or(Ok(0), |s| s.parse())?;
-    let params = NavParams::default();
+    let params = NavParams {
+        footprint_radius_m: std::env::var("NAV_RADIUS").map_or(Ok(0.3), |v| v.parse())?,
+        ..NavParams::default()
+    };
     let t0 = std::time::Instant::now();
     let worlds = nav::worlds(family, count, seed, &params)?;
     let t1 = std::time::Instant::now();

@@ -52,9 +52,9 @@ pub struct FreeDirectionParams {
     pub soft_margin_m: f64,
     /// Free distance at which a direction is blocked \[m\] (>= 0; default 0.1).
     pub stop_m: f64,
-    /// Free distance at which a direction is wholly free \[m\] (> `stop_m`; default 2).
+    /// Free distance at which a direction is wholly free \[m\] (> `stop_m`; default 0.7).
     pub clear_m: f64,
-    /// What a direction keeps that is free for the hard margin only, in `[0, 1]` (default 0.3).
+    /// What a direction keeps that is free for the hard margin only, in `[0, 1]` (default 0.7).
     pub soft_weight: f64,
     /// How much a direction loses per half-turn away from the goal, in `[0, 1]` (default 0.8).
     pub goal_weight: f64,
@@ -70,6 +70,28 @@ pub struct FreeDirectionParams {
     /// How long echoes are remembered for the directions the sensors do not cover now \[s\]
     /// (>= 0; default 3; 0 forgets at once).
     pub memory_s: f64,
+    /// Progress toward the goal that counts \[m\] (> 0; default 0.25).
+    pub progress_m: f64,
+    /// Frustration rises once the goal distance has not improved by `progress_m` for this
+    /// long \[s\] (> 0; default 4), and is full `patience_s` later; full frustration
+    /// releases boundary following (see [`Mode`]).
+    pub patience_s: f64,
+    /// Longest boundary following before the side is switched \[s\] (> 0; default 30).
+    pub follow_max_s: f64,
+}
+
+/// What the direction choice is after (the frustration motivation switches it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// The goal: desirability falls with the angle from the goal's bearing.
+    Goal,
+    /// Boundary following with the obstacle on the left (`side = 1`) or right (`-1`): the
+    /// most desirable direction is the first free one met turning from the goal's bearing
+    /// toward `side`, so the robot goes round the obstacle that keeps it from the goal.
+    /// Left when the goal is nearer than where following began by `progress_m` twice and
+    /// its bearing is free, as Bug2 leaves an obstacle.
+    Follow,
 }
 
 impl Default for FreeDirectionParams {
@@ -79,13 +101,16 @@ impl Default for FreeDirectionParams {
             hard_margin_m: 0.05,
             soft_margin_m: 0.2,
             stop_m: 0.1,
-            clear_m: 2.0,
-            soft_weight: 0.3,
+            clear_m: 0.7,
+            soft_weight: 0.7,
             goal_weight: 0.8,
             steady_weight: 0.5,
             max_speed_mps: 1.0,
             brake_mps2: 0.8,
             memory_s: 3.0,
+            progress_m: 0.25,
+            patience_s: 4.0,
+            follow_max_s: 30.0,
         }
     }
 }
@@ -113,6 +138,9 @@ impl FreeDirectionParams {
         positive(&f("max_speed_mps"), self.max_speed_mps)?;
         positive(&f("brake_mps2"), self.brake_mps2)?;
         in_range(&f("memory_s"), self.memory_s, 0.0, 60.0)?;
+        positive(&f("progress_m"), self.progress_m)?;
+        positive(&f("patience_s"), self.patience_s)?;
+        positive(&f("follow_max_s"), self.follow_max_s)?;
         Ok(())
     }
 }
@@ -277,6 +305,37 @@ pub struct FreeDirection {
     seen_world_t: [f64; DIRECTIONS],
     /// This tick's nearest echo per body direction bin (scratch).
     nearest: [[f64; 2]; DIRECTIONS],
+    motive: Motive,
+}
+
+/// The frustration motivation's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Motive {
+    mode: Mode,
+    /// Side of boundary following: 1 left, -1 right.
+    side: f64,
+    /// Best goal distance since the last progress \[m\].
+    best_goal_m: f64,
+    /// When the goal distance last improved by `progress_m` \[s\].
+    progress_t: f64,
+    /// Goal distance when following began \[m\].
+    entry_goal_m: f64,
+    /// When following began \[s\].
+    entry_t: f64,
+    /// Frustration in `[0, 1]`.
+    frustration: f64,
+}
+
+impl Motive {
+    const START: Self = Self {
+        mode: Mode::Goal,
+        side: 1.0,
+        best_goal_m: f64::INFINITY,
+        progress_t: 0.0,
+        entry_goal_m: f64::INFINITY,
+        entry_t: 0.0,
+        frustration: 0.0,
+    };
 }
 
 /// Memory slots (one every [`MEMORY_PERIOD_S`]).
@@ -328,6 +387,7 @@ impl FreeDirection {
             memory_next: 0,
             seen_world_t: [f64::NEG_INFINITY; DIRECTIONS],
             nearest: [[f64::NAN; 2]; DIRECTIONS],
+            motive: Motive::START,
         })
     }
 
@@ -340,6 +400,52 @@ impl FreeDirection {
     /// The parameters.
     pub fn params(&self) -> &FreeDirectionParams {
         &self.params
+    }
+
+    /// What the direction choice is after now.
+    pub fn mode(&self) -> Mode {
+        self.motive.mode
+    }
+
+    /// Frustration in `[0, 1]`: 0 while the goal distance improves, rising after
+    /// `patience_s` without progress.
+    pub fn frustration(&self) -> f64 {
+        self.motive.frustration
+    }
+
+    /// Updates the frustration motivation and the mode (before the direction choice).
+    fn motivate(&mut self, t_s: f64, goal_m: f64, bearing_free: bool) {
+        let prm = self.params;
+        let m = &mut self.motive;
+        if !goal_m.is_finite() {
+            *m = Motive::START;
+            return;
+        }
+        if goal_m < m.best_goal_m - prm.progress_m || !m.best_goal_m.is_finite() {
+            m.best_goal_m = goal_m;
+            m.progress_t = t_s;
+        }
+        m.frustration = ((t_s - m.progress_t - prm.patience_s) / prm.patience_s).clamp(0.0, 1.0);
+        match m.mode {
+            Mode::Goal if m.frustration >= 1.0 => {
+                m.mode = Mode::Follow;
+                m.entry_goal_m = goal_m;
+                m.entry_t = t_s;
+            }
+            Mode::Follow => {
+                if goal_m < m.entry_goal_m - 2.0 * prm.progress_m && bearing_free {
+                    m.mode = Mode::Goal;
+                    m.best_goal_m = goal_m;
+                    m.progress_t = t_s;
+                    m.frustration = 0.0;
+                } else if t_s - m.entry_t > prm.follow_max_s {
+                    // Tie-break: this side has not led anywhere; try the other.
+                    m.side = -m.side;
+                    m.entry_t = t_s;
+                }
+            }
+            Mode::Goal => {}
+        }
     }
 
     /// The speed system.
@@ -517,7 +623,6 @@ impl Behavior for FreeDirection {
         let mut freest = (f64::NEG_INFINITY, 0usize);
         let heading_bin = |k: usize| (k + direction_index(heading)) % DIRECTIONS;
         for k in 0..DIRECTIONS {
-            let phi = direction(k);
             if !self.seen[k] {
                 // Not covered now: what memory holds if this direction was seen lately,
                 // else unknown (short).
@@ -527,10 +632,24 @@ impl Behavior for FreeDirection {
                     self.soft[k] = self.soft[k].min(UNKNOWN_M);
                 }
             }
+        }
+        let g = direction_index(bearing);
+        let bearing_free = self.seen[g] && self.hard[g] >= goal_m.min(prm.clear_m);
+        self.motivate(p.t_s, goal_m, bearing_free);
+        let (mode, side) = (self.motive.mode, self.motive.side);
+        for k in 0..DIRECTIONS {
+            let phi = direction(k);
             let free_hard = self.free_membership(self.hard[k], goal_m);
             let free_soft = self.free_membership(self.soft[k], goal_m);
             let free = free_hard * (prm.soft_weight + (1.0 - prm.soft_weight) * free_soft);
-            let toward = 1.0 - prm.goal_weight * wrap(phi - bearing).abs() / PI;
+            let toward = match mode {
+                Mode::Goal => 1.0 - prm.goal_weight * wrap(phi - bearing).abs() / PI,
+                // The angle turned from the bearing toward `side`, in [0, 2 pi).
+                Mode::Follow => {
+                    let turned = (side * (phi - bearing)).rem_euclid(TAU);
+                    1.0 - prm.goal_weight * turned / TAU
+                }
+            };
             let steady =
                 previous.map_or(1.0, |q| 1.0 - prm.steady_weight * wrap(phi - q).abs() / PI);
             let desirable = free * toward * steady;
@@ -577,6 +696,7 @@ impl Behavior for FreeDirection {
 
     fn reset(&mut self) {
         self.previous_world_rad = None;
+        self.motive = Motive::START;
         self.memory_t.fill(f64::NAN);
         self.memory_next = 0;
         self.seen_world_t = [f64::NEG_INFINITY; DIRECTIONS];
@@ -668,18 +788,22 @@ mod tests {
 
     #[test]
     fn a_wall_ahead_with_a_gap_to_the_left_sends_the_robot_through_the_gap() {
-        // Wall at x = 1.5 m from y = -3 to y = 0.2, open above: the goal straight ahead is
-        // blocked, the gap starts 0.2 m left of the axis; the robot (0.3 m radius) must aim
-        // left, and slow (the free distance along the choice is short or the turn sharp).
+        // Wall at x = 0.9 m from y = -3 to y = 0.2, open above: the goal straight ahead is
+        // blocked within `clear_m`, the gap starts 0.2 m left of the axis; the robot (0.3 m
+        // radius) must aim left.
         let mounts = lidar();
-        let ranges = wall_scan(&mounts, 1.5, -3.0, 0.2);
+        let ranges = wall_scan(&mounts, 0.9, -3.0, 0.2);
         let mut b = FreeDirection::new(FreeDirectionParams::default()).unwrap();
         let c = respond(&mut b, &ranges, &mounts, [4.0, 0.0]);
         let steer = c.steer_rad.unwrap();
         assert!(steer > 0.2 && steer < 1.2, "{steer}");
-        // The blocked axis direction has a short free distance.
-        assert!(b.free_distances()[0] < 1.5);
-        assert!(b.free_distances()[0] > 1.0);
+        // Straight ahead the disc of 0.3 + 0.05 m touches the wall after 0.9 - 0.35 m.
+        let d = b.free_distances()[0];
+        assert!((d - 0.55).abs() < 0.01, "{d}");
+        // With the goal nearer than the wall, straight ahead is the choice.
+        let mut b = FreeDirection::new(FreeDirectionParams::default()).unwrap();
+        let c = respond(&mut b, &ranges, &mounts, [0.4, 0.0]);
+        assert_eq!(c.steer_rad, Some(0.0));
     }
 
     #[test]

@@ -54,7 +54,8 @@ use serde::{Deserialize, Serialize};
 pub use avoid_obstacle::AvoidObstacle;
 pub use back_up::BackUp;
 pub use free_direction::{
-    DIRECTIONS as FREE_DIRECTIONS, FreeDirection, FreeDirectionParams, default_speed_system,
+    DIRECTIONS as FREE_DIRECTIONS, FreeDirection, FreeDirectionParams, Mode as FreeDirectionMode,
+    default_speed_system,
 };
 pub use head_on::HeadOn;
 pub use move_to_goal::MoveToGoal;
@@ -369,6 +370,12 @@ pub struct FreeDirectionSpec {
     pub brake_mps2: f64,
     /// [`FreeDirectionParams::memory_s`].
     pub memory_s: f64,
+    /// [`FreeDirectionParams::progress_m`].
+    pub progress_m: f64,
+    /// [`FreeDirectionParams::patience_s`].
+    pub patience_s: f64,
+    /// [`FreeDirectionParams::follow_max_s`].
+    pub follow_max_s: f64,
 }
 
 impl Default for FreeDirectionSpec {
@@ -389,6 +396,9 @@ impl Default for FreeDirectionSpec {
             max_speed_mps: p.max_speed_mps,
             brake_mps2: p.brake_mps2,
             memory_s: p.memory_s,
+            progress_m: p.progress_m,
+            patience_s: p.patience_s,
+            follow_max_s: p.follow_max_s,
         }
     }
 }
@@ -408,6 +418,9 @@ impl FreeDirectionSpec {
             max_speed_mps: self.max_speed_mps,
             brake_mps2: self.brake_mps2,
             memory_s: self.memory_s,
+            progress_m: self.progress_m,
+            patience_s: self.patience_s,
+            follow_max_s: self.follow_max_s,
         }
     }
 }

@@ -31,6 +31,7 @@ pub use grid::{ClearanceGrid, GridPath, MAX_GRID_CELLS};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::behaviors::BehaviorSpec;
 use crate::collision::FootprintSpec;
 use crate::error::SimError;
 use crate::recording::EndReason;
@@ -128,9 +129,15 @@ pub fn barn_metric(success: bool, path_length_m: f64, time_s: f64) -> f64 {
 }
 
 /// `preset` with its world, start, goal, time limit and footprint replaced by `world`'s (the
-/// behaviours, gains, sensors, drive and steering stay the preset's).
+/// behaviours, gains, sensors, drive and steering stay the preset's, except that a
+/// free-direction behaviour is told the footprint's radius: the robot knows its own size).
 pub fn scenario_for(preset: &Scenario, world: &NavWorld, params: &NavParams) -> Scenario {
     let mut s = preset.clone();
+    for b in &mut s.behaviors {
+        if let BehaviorSpec::FreeDirection(f) = b {
+            f.robot_radius_m = params.footprint_radius_m;
+        }
+    }
     s.name = format!("{}-{}-{}", preset.name, world.family.name(), world.seed);
     s.world = world.world.clone();
     s.robot.start = world.start;
