@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 
 mod errors;
 mod fuzzy;
+mod nav;
 mod robot;
 mod sim;
 
@@ -44,5 +45,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     fuzzy::register(m)?;
     robot::register(m)?;
     sim::register(m)?;
+    nav::register(m)?;
     Ok(())
 }

@@ -1139,7 +1139,7 @@ fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> 
 
 /// The repository's `scenarios/*.toml` files, built into the module so that an installed
 /// package (which has no checkout beside it) can run the thesis report.
-const SCENARIO_FILES: [(&str, &str); 8] = [
+const SCENARIO_FILES: [(&str, &str); 9] = [
     (
         "avoid_gain.toml",
         include_str!("../../scenarios/avoid_gain.toml"),
@@ -1172,6 +1172,7 @@ const SCENARIO_FILES: [(&str, &str); 8] = [
         "wander_gain.toml",
         include_str!("../../scenarios/wander_gain.toml"),
     ),
+    ("navigate.toml", include_str!("../../scenarios/navigate.toml")),
 ];
 
 /// The scenario files of the repository's ``scenarios/`` folder as they were when this

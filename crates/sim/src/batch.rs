@@ -61,6 +61,15 @@ pub fn run_all_on(
     threads: usize,
     scenarios: &[Scenario],
 ) -> Result<Vec<Result<RunOutput, SimError>>, SimError> {
+    on_pool(threads, || run_all(scenarios))
+}
+
+/// Runs `work` on a dedicated pool of `threads` threads (rayon's parallel iterators inside it
+/// use that pool).
+///
+/// # Errors
+/// [`SimError::InvalidField`] (`threads`) when `threads` is 0 or the pool cannot be created.
+pub fn on_pool<R: Send>(threads: usize, work: impl FnOnce() -> R + Send) -> Result<R, SimError> {
     if threads == 0 {
         return Err(SimError::field("threads", "must be >= 1"));
     }
@@ -68,7 +77,7 @@ pub fn run_all_on(
         .num_threads(threads)
         .build()
         .map_err(|e| SimError::field("threads", e.to_string()))?;
-    Ok(pool.install(|| run_all(scenarios)))
+    Ok(pool.install(work))
 }
 
 /// A copy of `base` with the value at `path` replaced.

@@ -36,12 +36,17 @@ __all__ = [
     "NoRuleFiredError",
     "ParseError",
     "__version__",
+    "barn_metric",
     "builtin_scenarios",
     "distribute_torque",
     "integrate_arc",
     "integrate_rk4",
     "move_to_goal",
     "move_to_goal_clear_ahead",
+    "nav_run",
+    "nav_scenario",
+    "nav_table",
+    "nav_worlds",
     "obstacle_avoidance",
     "printed_even_distribution",
     "run_batch_raw",
@@ -743,6 +748,34 @@ def run_batch_raw(
 
 def builtin_scenarios() -> dict[str, str]:
     """The repository's scenario files built into the module: ``{file name: TOML text}``."""
+
+def nav_worlds(
+    family: str,
+    count: int,
+    seed: int = 0,
+    params: Mapping[str, float] | None = None,
+    threads: int | None = None,
+) -> list[dict[str, Any]]:
+    """Generated worlds of a navigation family (``barn``, ``clutter``, ``traps``)."""
+
+def nav_run(
+    preset: Scenario,
+    worlds: Sequence[Mapping[str, Any]],
+    params: Mapping[str, float] | None = None,
+    threads: int | None = None,
+) -> list[dict[str, Any]]:
+    """Runs a preset in every world; one scored run dict each."""
+
+def nav_scenario(
+    preset: Scenario, world: Mapping[str, Any], params: Mapping[str, float] | None = None
+) -> Scenario:
+    """The preset placed in one world, as ``nav_run`` runs it."""
+
+def nav_table(runs: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """Success, collision and timeout rates, mean metric and time of successes."""
+
+def barn_metric(success: bool, path_length_m: float, time_s: float) -> float:
+    """BARN's metric of one run."""
 
 @final
 class Simulation:

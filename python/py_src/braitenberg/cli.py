@@ -474,6 +474,45 @@ def _thesis(args: argparse.Namespace) -> int:
     return 0
 
 
+def _positive_int(text: str) -> int:
+    """A whole number >= 1 (argparse prints the message)."""
+    try:
+        n = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"{text} must be >= 1")
+    return n
+
+
+def _bench_nav(args: argparse.Namespace) -> int:
+    from braitenberg import nav
+
+    if args.preset is None:
+        preset = nav.navigate_preset()
+    else:
+        preset = _load_scenario(args.preset, {})
+    preset = nav.variant(preset, drive=args.drive, sensors=args.sensors)
+    chosen = args.family or ["barn"]
+    families = list(nav.FAMILIES) if "all" in chosen else list(dict.fromkeys(chosen))
+    out = Path(args.out)
+    if not args.overwrite:
+        taken = [n for n in ("runs.csv", "table.md", "summary.json", "difficulty.png",
+                             "samples.png") if (out / n).exists()]
+        if taken:
+            raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
+                           "folder or pass --overwrite")
+    started = time.perf_counter()
+    result = nav.bench(preset, families=families, count=args.worlds, seed=args.seed,
+                       footprint_radius_m=args.footprint_radius, threads=args.threads)
+    wall = time.perf_counter() - started
+    paths = nav.write(preset, result, out, samples=args.samples, overwrite=True)
+    print(nav.table_markdown(result), end="")
+    print(f"{len(result.runs)} runs in {wall:.2f} s wall time; "
+          f"table -> {paths['table.md']}, runs -> {paths['runs.csv']}")
+    return 0
+
+
 def _view(args: argparse.Namespace) -> int:
     if args.scenario is not None:
         _existing_file(args.scenario, "scenario file")
@@ -562,6 +601,34 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--threads", type=_threads, metavar="N",
                    help="worker threads, 1..1024 (default: all cores)")
     t.set_defaults(func=_thesis)
+
+    b = sub.add_parser("bench", help="benchmarks of the controllers")
+    bsub = b.add_subparsers(dest="bench_command", metavar="BENCHMARK")
+    bsub.required = True
+    bn = bsub.add_parser("nav", help="navigation over generated worlds, scored as BARN does")
+    bn.add_argument("--family", action="append", choices=["barn", "clutter", "traps", "all"],
+                    help="world family; repeatable, 'all' for the three (default: barn)")
+    bn.add_argument("--worlds", type=_positive_int, default=300, metavar="N",
+                    help="worlds per family (default 300)")
+    bn.add_argument("--seed", type=int, default=0, metavar="S",
+                    help="seed of the world set (default 0; the preset was tuned on seed 1)")
+    bn.add_argument("--preset", metavar="SCENARIO",
+                    help="controller preset (default: the built-in scenarios/navigate.toml); "
+                         "any scenario: its world, start and goal are replaced")
+    bn.add_argument("--drive", choices=["4ws", "differential"],
+                    help="replace the preset's drive")
+    bn.add_argument("--sensors", choices=["lidar", "ring16", "thesis"],
+                    help="replace the preset's obstacle sensors")
+    bn.add_argument("--footprint-radius", type=float, default=0.3, metavar="M",
+                    help="robot footprint disc radius (default 0.3 m)")
+    bn.add_argument("--samples", type=int, default=8, metavar="N",
+                    help="sample runs drawn in samples.png, failures first (default 8)")
+    bn.add_argument("--threads", type=_threads, metavar="N",
+                    help="worker threads, 1..1024 (default: all cores)")
+    bn.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
+    bn.add_argument("--overwrite", action="store_true",
+                    help="replace results already in --out")
+    bn.set_defaults(func=_bench_nav, family=None)
 
     v = sub.add_parser("view", help="open the browser viewer")
     v.add_argument("scenario", nargs="?", metavar="SCENARIO")

@@ -1,0 +1,322 @@
+"""The navigation benchmark: generated worlds, BARN's scoring, tables and pictures.
+
+The worlds, the runs and the scores come from the Rust core (``braitenberg_sim::nav``); this
+module adds the robot variants a user names on the command line, the tables and the plots.
+
+>>> from braitenberg import nav
+>>> result = nav.bench(families=["barn"], count=20, seed=2)      # doctest: +SKIP
+>>> result.tables["barn"]["success"]                              # doctest: +SKIP
+0.95
+
+Families (each seeded and reproducible): ``barn`` (BARN's cellular-automaton worlds of 0.075 m
+cylinders, start (-2.25, 3) heading north, goal 10 m ahead), ``clutter`` (walled arenas with
+5-40 discs and polygons), ``traps`` (U-shaped and box canyons, walls with a doorway, bent
+corridors). A run succeeds when the robot comes within 1 m of the goal within 100 s without a
+collision; its metric is BARN's ``success * (L/2) / clip(t, L, 4 L)``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import time
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from braitenberg import _native, sim
+
+FAMILIES = ("barn", "clutter", "traps")
+#: ``--sensors`` names and the obstacle ring preset each selects.
+SENSORS = {"lidar": "lidar", "ring16": "ring16", "thesis": "thesis_front"}
+#: ``--drive`` names and the drive each selects.
+DRIVES = {"4ws": {"kind": "four_wheel_steer"}, "differential": {"kind": "differential"}}
+#: BARN's reference (Perille et al. 2020, ROS move_base with DWA, 50 worlds x 10 runs).
+DWA_REFERENCE = {"success": 0.88, "collision": 0.048, "timeout": 0.072, "metric": 0.1693}
+#: The difficulty metrics, and whether a larger value makes a world harder.
+DIFFICULTY = {
+    "closest_obstacle_m": False,
+    "visibility_m": False,
+    "dispersion": True,
+    "characteristic_dimension_m": False,
+    "tortuosity": True,
+}
+
+
+def navigate_preset() -> sim.Scenario:
+    """``scenarios/navigate.toml`` as built into the package."""
+    return sim.Scenario.from_str(_native.builtin_scenarios()["navigate.toml"], "toml")
+
+
+def variant(
+    preset: sim.Scenario, *, drive: str | None = None, sensors: str | None = None
+) -> sim.Scenario:
+    """``preset`` on another drive (``"4ws"``, ``"differential"``) or obstacle sensor
+    (``"lidar"``, ``"ring16"``, ``"thesis"``); the behaviours stay the preset's.
+
+    Raises:
+        ValueError: an unknown name (the message lists the known ones).
+    """
+    d = preset.to_dict()
+    if drive is not None:
+        if drive not in DRIVES:
+            raise ValueError(f"drive {drive!r}: use one of {', '.join(DRIVES)}")
+        d["robot"]["drive"] = dict(DRIVES[drive])
+    if sensors is not None:
+        if sensors not in SENSORS:
+            raise ValueError(f"sensors {sensors!r}: use one of {', '.join(SENSORS)}")
+        d["sensors"]["obstacle"] = SENSORS[sensors]
+    return sim.Scenario.from_dict(d)
+
+
+def _params(footprint_radius_m: float) -> dict[str, float]:
+    return {"footprint_radius_m": footprint_radius_m}
+
+
+def worlds(
+    family: str,
+    count: int,
+    seed: int = 0,
+    *,
+    footprint_radius_m: float = 0.3,
+    threads: int | None = None,
+) -> list[dict[str, Any]]:
+    """``count`` worlds of ``family`` from the set seeded ``seed`` (dicts: ``family``,
+    ``seed``, ``layout``, ``world``, ``start``, ``goal_m``, ``path_length_m``, ``path_m``,
+    ``difficulty``). Worlds are kept only if a disc 0.05 m wider than the footprint has a path.
+    """
+    return _native.nav_worlds(family, count, seed, _params(footprint_radius_m), threads)
+
+
+def run(
+    preset: sim.Scenario,
+    world_list: Sequence[Mapping[str, Any]],
+    *,
+    footprint_radius_m: float = 0.3,
+    threads: int | None = None,
+) -> list[dict[str, Any]]:
+    """Runs ``preset`` in every world on all cores (recording off); one scored dict per run
+    (``outcome`` ``"success"``/``"collision"``/``"timeout"``, ``time_s``, ``metric``, ...)."""
+    return _native.nav_run(preset._native, list(world_list), _params(footprint_radius_m),
+                           threads)
+
+
+def scenario(
+    preset: sim.Scenario, world: Mapping[str, Any], *, footprint_radius_m: float = 0.3
+) -> sim.Scenario:
+    """``preset`` placed in ``world`` exactly as :func:`run` runs it (to record and plot)."""
+    return sim.Scenario(_native.nav_scenario(preset._native, dict(world),
+                                             _params(footprint_radius_m)))
+
+
+def table(runs: Sequence[Mapping[str, Any]]) -> dict[str, float]:
+    """``runs``, ``success``, ``collision``, ``timeout`` (rates), ``metric`` (mean, failures
+    count 0) and ``success_time_s`` (mean time of the successes)."""
+    return dict(_native.nav_table(list(runs)))
+
+
+def difficulty_index(runs: Sequence[Mapping[str, Any]]) -> list[float]:
+    """Each run's difficulty in [0, 1]: the mean, over BARN's five metrics, of the world's
+    rank among ``runs`` (1 the hardest), each metric oriented so that larger is harder."""
+    n = len(runs)
+    if n == 0:
+        return []
+    total = [0.0] * n
+    for name, larger_harder in DIFFICULTY.items():
+        values = [r["difficulty"][name] for r in runs]
+        order = sorted(range(n), key=lambda i: values[i] if larger_harder else -values[i])
+        for rank, i in enumerate(order):
+            total[i] += rank / max(n - 1, 1)
+    return [t / len(DIFFICULTY) for t in total]
+
+
+@dataclass
+class BenchResult:
+    """What :func:`bench` measured."""
+
+    preset: str
+    worlds: list[dict[str, Any]]
+    runs: list[dict[str, Any]]
+    tables: dict[str, dict[str, float]]
+    seconds: dict[str, float] = field(default_factory=dict)
+    settings: dict[str, Any] = field(default_factory=dict)
+
+
+def bench(
+    preset: sim.Scenario | None = None,
+    *,
+    families: Iterable[str] = ("barn",),
+    count: int = 300,
+    seed: int = 0,
+    footprint_radius_m: float = 0.3,
+    threads: int | None = None,
+) -> BenchResult:
+    """Generates ``count`` worlds of each family from the set seeded ``seed``, runs ``preset``
+    (default :func:`navigate_preset`) in each, and scores the runs.
+
+    Raises:
+        ValueError: an unknown family.
+        ScenarioError, SimulationError: a preset that does not build, a bad count.
+    """
+    preset = navigate_preset() if preset is None else preset
+    fams = list(families)
+    for f in fams:
+        if f not in FAMILIES:
+            raise ValueError(f"family {f!r}: use one of {', '.join(FAMILIES)}")
+    all_worlds: list[dict[str, Any]] = []
+    all_runs: list[dict[str, Any]] = []
+    tables: dict[str, dict[str, float]] = {}
+    seconds: dict[str, float] = {}
+    for f in fams:
+        t0 = time.perf_counter()
+        ws = worlds(f, count, seed, footprint_radius_m=footprint_radius_m, threads=threads)
+        t1 = time.perf_counter()
+        rs = run(preset, ws, footprint_radius_m=footprint_radius_m, threads=threads)
+        t2 = time.perf_counter()
+        seconds[f"{f}_generate"] = t1 - t0
+        seconds[f"{f}_run"] = t2 - t1
+        tables[f] = table(rs)
+        all_worlds += ws
+        all_runs += rs
+    return BenchResult(
+        preset=preset.name,
+        worlds=all_worlds,
+        runs=all_runs,
+        tables=tables,
+        seconds=seconds,
+        settings={"count": count, "seed": seed, "footprint_radius_m": footprint_radius_m,
+                  "families": fams},
+    )
+
+
+# --- output -------------------------------------------------------------------------------
+
+
+def _fmt(x: float) -> str:
+    return "nan" if isinstance(x, float) and math.isnan(x) else f"{x:.3f}"
+
+
+def table_markdown(result: BenchResult) -> str:
+    """The per-family table as Markdown, with BARN's DWA reference beneath."""
+    lines = ["| family | runs | success | collision | timeout | metric | mean time of successes (s) |",
+             "|---|---|---|---|---|---|---|"]
+    for f, t in result.tables.items():
+        lines.append(f"| {f} | {t['runs']} | {_fmt(t['success'])} | {_fmt(t['collision'])} | "
+                     f"{_fmt(t['timeout'])} | {t['metric']:.4f} | {_fmt(t['success_time_s'])} |")
+    r = DWA_REFERENCE
+    lines.append(f"| BARN, move_base + DWA (published) | 500 | {r['success']:.3f} | "
+                 f"{r['collision']:.3f} | {r['timeout']:.3f} | {r['metric']:.4f} | |")
+    return "\n".join(lines) + "\n"
+
+
+def plot_difficulty(result: BenchResult, save: os.PathLike[str] | str | None = None) -> Any:
+    """Success rate against world difficulty (quintiles of :func:`difficulty_index`), one
+    line per family."""
+    from braitenberg import plot
+
+    fig = plot._new_figure((6.0, 3.6))
+    ax = fig.add_subplot()
+    for f in result.tables:
+        rs = [r for r in result.runs if r["family"] == f]
+        if not rs:
+            continue
+        idx = difficulty_index(rs)
+        bins = 5
+        xs, ys = [], []
+        for b in range(bins):
+            lo, hi = b / bins, (b + 1) / bins
+            sel = [r for r, d in zip(rs, idx) if lo <= d < hi or (b == bins - 1 and d == 1.0)]
+            if sel:
+                xs.append((lo + hi) / 2)
+                ys.append(sum(r["outcome"] == "success" for r in sel) / len(sel))
+        ax.plot(xs, ys, marker="o", label=f"{f} ({len(rs)} worlds)")
+    ax.set_xlabel("world difficulty (mean rank over BARN's five metrics)")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(0, 1.05)
+    ax.set_xlim(0, 1)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="lower left", fontsize=8)
+    ax.set_title(f"{result.preset}: success against difficulty")
+    return plot._finish(fig, save)
+
+
+def plot_samples(
+    preset: sim.Scenario,
+    result: BenchResult,
+    *,
+    samples: int = 8,
+    save: os.PathLike[str] | str | None = None,
+) -> Any:
+    """Up to ``samples`` runs recorded again and drawn (failures first, then successes), each
+    with its world, the shortest path (dashed) and the robot's path."""
+    from braitenberg import plot
+
+    order = sorted(range(len(result.runs)),
+                   key=lambda i: (result.runs[i]["outcome"] == "success", i))[:samples]
+    cols = min(4, max(1, len(order)))
+    rows = max(1, math.ceil(len(order) / cols))
+    fig = plot._new_figure((3.2 * cols, 3.6 * rows))
+    radius = result.settings.get("footprint_radius_m", 0.3)
+    for n, i in enumerate(order):
+        ax = fig.add_subplot(rows, cols, n + 1)
+        w, r = result.worlds[i], result.runs[i]
+        rec = scenario(preset, w, footprint_radius_m=radius).run()
+        plot.world(rec, ax=ax, sensors=False, title="")
+        px, py = zip(*w["path_m"])
+        ax.plot(px, py, "--", color="C2", lw=1)
+        ax.set_title(f"{w['family']} {r['outcome']} {r['time_s']:.1f} s\n{w['layout']}",
+                     fontsize=7)
+    fig.tight_layout()
+    return plot._finish(fig, save)
+
+
+def write(
+    preset: sim.Scenario,
+    result: BenchResult,
+    out: os.PathLike[str] | str,
+    *,
+    samples: int = 8,
+    overwrite: bool = False,
+) -> dict[str, Path]:
+    """Writes ``runs.csv``, ``table.md``, ``summary.json``, ``difficulty.png`` and
+    ``samples.png`` to the folder ``out`` (created if missing).
+
+    Raises:
+        FileExistsError: a file would be overwritten and ``overwrite`` is false.
+    """
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = {k: out_dir / k for k in ("runs.csv", "table.md", "summary.json",
+                                       "difficulty.png", "samples.png")}
+    if not overwrite:
+        taken = [str(p) for p in paths.values() if p.exists()]
+        if taken:
+            raise FileExistsError(
+                f"{', '.join(taken)} exist: choose another --out folder or pass --overwrite")
+    idx = {f: difficulty_index([r for r in result.runs if r["family"] == f])
+           for f in result.tables}
+    counters = dict.fromkeys(result.tables, 0)
+    with open(paths["runs.csv"], "w", newline="", encoding="utf-8") as fh:
+        cols = ["family", "seed", "layout", "outcome", "time_s", "path_length_m", "metric",
+                "final_goal_distance_m", "difficulty_index", *DIFFICULTY]
+        wr = csv.writer(fh)
+        wr.writerow(cols)
+        for w, r in zip(result.worlds, result.runs):
+            f = r["family"]
+            d = idx[f][counters[f]]
+            counters[f] += 1
+            wr.writerow([f, r["seed"], w["layout"], r["outcome"], f"{r['time_s']:.3f}",
+                         f"{r['path_length_m']:.4f}", f"{r['metric']:.5f}",
+                         f"{r['final_goal_distance_m']:.3f}", f"{d:.4f}",
+                         *(f"{r['difficulty'][k]:.4f}" for k in DIFFICULTY)])
+    paths["table.md"].write_text(table_markdown(result), encoding="utf-8")
+    paths["summary.json"].write_text(json.dumps(
+        {"preset": result.preset, "settings": result.settings, "tables": result.tables,
+         "seconds": result.seconds, "dwa_reference": DWA_REFERENCE}, indent=2,
+        allow_nan=True), encoding="utf-8")
+    plot_difficulty(result, save=paths["difficulty.png"])
+    plot_samples(preset, result, samples=samples, save=paths["samples.png"])
+    return paths
