@@ -655,3 +655,35 @@ fn physical_drive_is_sane_and_independent_of_the_tick_in_every_thesis_scenario()
         }
     }
 }
+
+// --- navigation (issue: navigation that gets through clutter) ---------------------------------
+
+/// The navigation preset against the thesis's own stack (avoid obstacle + move to goal, adder)
+/// in the same generated worlds of the test seed (2; the preset was tuned on seed 1): the
+/// preset gets through BARN-style worlds and out of traps, the thesis stack mostly does not.
+#[test]
+fn the_navigation_preset_gets_through_worlds_the_thesis_stack_does_not() {
+    use braitenberg_sim::nav::{self, Family, NavParams, Outcome};
+    let params = NavParams::default();
+    let navigate = load("navigate");
+    let thesis = load("goal_around_obstacle");
+    let barn = nav::worlds(Family::Barn, 6, 2, &params).unwrap();
+    let traps = nav::worlds(Family::Traps, 4, 2, &params).unwrap();
+    let successes = |preset: &Scenario, worlds: &[nav::NavWorld]| {
+        nav::run_worlds(preset, worlds, &params)
+            .unwrap()
+            .iter()
+            .filter(|r| r.outcome == Outcome::Success)
+            .count()
+    };
+    let nav_barn = successes(&navigate, &barn);
+    let nav_traps = successes(&navigate, &traps);
+    let thesis_barn = successes(&thesis, &barn);
+    let thesis_traps = successes(&thesis, &traps);
+    assert!(nav_barn >= 5, "navigate: {nav_barn} of 6 barn worlds");
+    assert!(nav_traps >= 3, "navigate: {nav_traps} of 4 traps");
+    assert!(
+        thesis_barn + thesis_traps + 4 <= nav_barn + nav_traps,
+        "thesis stack {thesis_barn} + {thesis_traps}, navigate {nav_barn} + {nav_traps}"
+    );
+}

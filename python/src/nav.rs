@@ -5,10 +5,10 @@ use braitenberg_sim::batch;
 use braitenberg_sim::nav::{self, Family, NavParams, NavWorld};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
-use pythonize::{depythonize, pythonize};
+use pythonize::depythonize;
 
 use crate::errors::{sim_argument_err, sim_err};
-use crate::sim::PyScenario;
+use crate::sim::{PyScenario, to_py};
 
 fn params_arg(py: Python<'_>, params: Option<&Bound<'_, PyAny>>) -> PyResult<NavParams> {
     let Some(p) = params else {
@@ -61,7 +61,7 @@ fn nav_worlds<'py>(
     let f = Family::from_name(family).map_err(|e| sim_err(py, &e))?;
     let p = params_arg(py, params)?;
     let worlds = on_threads(py, threads, || nav::worlds(f, count, seed, &p))?;
-    pythonize(py, &worlds).map_err(|e| sim_argument_err(py, None, e.to_string()))
+    to_py(py, "the worlds", &worlds)
 }
 
 /// Runs ``preset`` in every world (from :func:`nav_worlds`) in parallel, recording off; one
@@ -83,7 +83,7 @@ fn nav_run<'py>(
     let ws = worlds_arg(py, worlds)?;
     let preset = preset.inner.clone();
     let runs = on_threads(py, threads, || nav::run_worlds(&preset, &ws, &p))?;
-    pythonize(py, &runs).map_err(|e| sim_argument_err(py, None, e.to_string()))
+    to_py(py, "the runs", &runs)
 }
 
 /// ``preset`` placed in ``world`` as :func:`nav_run` runs it (to record a run and plot it).
@@ -111,9 +111,13 @@ fn nav_scenario(
 #[pyfunction]
 fn nav_table<'py>(py: Python<'py>, runs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let runs: Vec<nav::NavRun> = depythonize(runs).map_err(|e| {
-        sim_argument_err(py, Some("runs"), format!("not a list of runs from nav_run: {e}"))
+        sim_argument_err(
+            py,
+            Some("runs"),
+            format!("not a list of runs from nav_run: {e}"),
+        )
     })?;
-    pythonize(py, &nav::Table::of(&runs)).map_err(|e| sim_argument_err(py, None, e.to_string()))
+    to_py(py, "the table", &nav::Table::of(&runs))
 }
 
 /// BARN's metric of one run: ``success * (L/2) / clip(t, L, 4 L)``.

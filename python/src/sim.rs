@@ -51,7 +51,7 @@ fn pythonize_err(py: Python<'_>, what: &str, e: &pythonize::PythonizeError) -> P
 
 /// A serde value as plain Python data: dicts, lists (fixed-size arrays too, which pythonize
 /// makes tuples), numbers, strings, None.
-fn to_py<'py, T: serde::Serialize + ?Sized>(
+pub(crate) fn to_py<'py, T: serde::Serialize + ?Sized>(
     py: Python<'py>,
     what: &str,
     value: &T,
@@ -1172,7 +1172,10 @@ const SCENARIO_FILES: [(&str, &str); 9] = [
         "wander_gain.toml",
         include_str!("../../scenarios/wander_gain.toml"),
     ),
-    ("navigate.toml", include_str!("../../scenarios/navigate.toml")),
+    (
+        "navigate.toml",
+        include_str!("../../scenarios/navigate.toml"),
+    ),
 ];
 
 /// The scenario files of the repository's ``scenarios/`` folder as they were when this

@@ -146,7 +146,7 @@ pub struct NavWorld {
 }
 
 /// Attempts per world before the generator gives up.
-const MAX_ATTEMPTS: usize = 2000;
+const MAX_ATTEMPTS: usize = 500;
 
 struct Draft {
     layout: String,
@@ -175,7 +175,7 @@ fn below(rng: &mut SimRng, n: u64) -> u64 {
 ///
 /// # Errors
 /// [`SimError::InvalidField`] for bad parameters, or when no passable world was drawn in
-/// 2000 attempts (a footprint too wide for the family).
+/// 500 attempts (a footprint too wide for the family).
 pub fn generate(family: Family, seed: u64, params: &NavParams) -> Result<NavWorld, SimError> {
     params.validate()?;
     let mut rng = SimRng::seed_from_u64(seed ^ (family as u64).wrapping_mul(0xA076_1D64_78BD_642F));
