@@ -140,3 +140,48 @@ def test_bench_nav_cli_writes_table_runs_and_pictures(tmp_path: Path) -> None:
     p = subprocess.run([*args[:-2], "--out", str(out), "--worlds", "0"], capture_output=True,
                        text=True, timeout=60)
     assert p.returncode == 2 and "must be >= 1" in p.stderr
+
+
+def test_tune_searches_the_space_on_training_worlds_only() -> None:
+    pytest.importorskip("cmaes")
+    preset = nav.navigate_preset()
+    space = {"behaviors[0].clear_m": (0.3, 1.5)}
+    r = nav.tune(preset, space, families=["traps"], count=3, seed=1, generations=2,
+                 population=4)
+    # The start (the preset's own value) and 2 generations of 4.
+    assert len(r.history) == 9
+    assert r.history[0]["behaviors[0].clear_m"] == pytest.approx(0.7)
+    assert all(0.3 <= h["behaviors[0].clear_m"] <= 1.5 for h in r.history)
+    assert r.train_score == max(h["score"] for h in r.history)
+    assert 0.0 <= r.train_score <= 2.0
+    tuned = r.preset.to_dict()["behaviors"][0]["clear_m"]
+    assert tuned == pytest.approx(r.best["behaviors[0].clear_m"])
+    with pytest.raises(ValueError, match="low < high"):
+        nav.tune(preset, {"behaviors[0].clear_m": (1.0, 0.5)}, count=1)
+    with pytest.raises(ValueError, match="space is empty"):
+        nav.tune(preset, {}, count=1)
+    with pytest.raises(ValueError, match="population >= 4"):
+        nav.tune(preset, space, count=1, population=2)
+
+
+def test_tune_cli_writes_the_tuned_preset_and_its_test_table(tmp_path: Path) -> None:
+    pytest.importorskip("cmaes")
+    out = tmp_path / "tune"
+    base = [sys.executable, "-m", "braitenberg", "tune", "--family", "traps", "--worlds", "2",
+            "--generations", "1", "--population", "4",
+            "--param", "behaviors[0].goal_weight=0.5:1.0"]
+    p = subprocess.run([*base, "--out", str(out)], capture_output=True, text=True,
+                       timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert "judged on seed 2" in p.stdout and "| traps | tuned |" in p.stdout
+    tuned = sim.Scenario.load(out / "tuned.toml")
+    assert 0.5 <= tuned.to_dict()["behaviors"][0]["goal_weight"] <= 1.0
+    with (out / "history.csv").open(encoding="utf-8") as fh:
+        assert len(list(csv.DictReader(fh))) == 5
+    p = subprocess.run([*base, "--seed", "2", "--out", str(tmp_path / "x")],
+                       capture_output=True, text=True, timeout=60)
+    assert p.returncode == 2 and "is the training --seed" in p.stderr
+    p = subprocess.run([*base[:-2], "--param", "behaviors[0].goal_weight=high",
+                        "--out", str(tmp_path / "y")], capture_output=True, text=True,
+                       timeout=60)
+    assert p.returncode == 2 and "expected PATH=LOW:HIGH" in p.stderr

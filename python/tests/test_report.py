@@ -105,6 +105,7 @@ def test_verdicts(results: dict) -> None:
         "emotions": "partly reproduced",
         "kinematics": "shown",
         "physical_drive": "shown",
+        "navigation": "shown",
     }
 
 

@@ -513,6 +513,80 @@ def _bench_nav(args: argparse.Namespace) -> int:
     return 0
 
 
+#: ``braitenberg tune``'s default search space (the navigate preset's free-direction keys).
+TUNE_SPACE = {
+    "behaviors[0].clear_m": (0.3, 1.5),
+    "behaviors[0].soft_weight": (0.2, 1.0),
+    "behaviors[0].goal_weight": (0.4, 1.0),
+    "behaviors[0].steady_weight": (0.0, 0.9),
+    "behaviors[0].patience_s": (1.5, 8.0),
+}
+
+
+def _space(items: Sequence[str] | None) -> dict[str, tuple[float, float]]:
+    if not items:
+        return dict(TUNE_SPACE)
+    out: dict[str, tuple[float, float]] = {}
+    for it in items:
+        path, sep, rng = it.partition("=")
+        lo, sep2, hi = rng.partition(":")
+        try:
+            bounds = (float(lo), float(hi))
+        except ValueError:
+            bounds = (math.nan, math.nan)
+        if not sep or not sep2 or not path.strip() or not all(map(math.isfinite, bounds)):
+            raise CliError(f"--param {it!r}: expected PATH=LOW:HIGH with numbers "
+                           "(behaviors[0].clear_m=0.3:1.5)")
+        out[path.strip()] = bounds
+    return out
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from braitenberg import nav
+
+    preset = nav.navigate_preset() if args.preset is None else _load_scenario(args.preset, {})
+    chosen = args.family or list(nav.FAMILIES)
+    families = list(nav.FAMILIES) if "all" in chosen else list(dict.fromkeys(chosen))
+    if args.test_seed == args.seed:
+        raise CliError(f"--test-seed {args.test_seed} is the training --seed: judge the tuned "
+                       "preset on worlds it was not tuned on")
+    out = Path(args.out)
+    names = ("tuned.toml", "history.csv", "table.md")
+    if not args.overwrite and any((out / n).exists() for n in names):
+        raise CliError(f"{out}: results exist already: choose another --out folder or pass "
+                       "--overwrite")
+    started = time.perf_counter()
+    result = nav.tune(preset, _space(args.param), families=families, count=args.worlds,
+                      seed=args.seed, generations=args.generations,
+                      population=args.population, footprint_radius_m=args.footprint_radius,
+                      threads=args.threads)
+    test = {}
+    for label, p in (("before", preset), ("tuned", result.preset)):
+        test[label] = nav.bench(p, families=families, count=args.worlds, seed=args.test_seed,
+                                footprint_radius_m=args.footprint_radius,
+                                threads=args.threads).tables
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "tuned.toml").write_text(result.preset.to_string("toml"), encoding="utf-8")
+    with open(out / "history.csv", "w", newline="", encoding="utf-8") as fh:
+        wr = csv.DictWriter(fh, fieldnames=list(result.history[0]))
+        wr.writeheader()
+        wr.writerows(result.history)
+    lines = [f"Tuned on seed {args.seed}, judged on seed {args.test_seed} "
+             f"({args.worlds} worlds per family).", "",
+             "| family | preset | success | collision | timeout | metric |", "|---|---|---|---|---|---|"]
+    for f in families:
+        for label in ("before", "tuned"):
+            t = test[label][f]
+            lines.append(f"| {f} | {label} | {t['success']:.3f} | {t['collision']:.3f} | "
+                         f"{t['timeout']:.3f} | {t['metric']:.4f} |")
+    lines += ["", "Best values: " + ", ".join(f"{k} = {v:.4g}" for k, v in result.best.items())]
+    (out / "table.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print("\n".join(lines))
+    print(f"training score {result.train_score:.4f} after {len(result.history)} evaluations "
+          f"({time.perf_counter() - started:.1f} s); tuned preset -> {out / 'tuned.toml'}")
+    return 0
+
+
 def _view(args: argparse.Namespace) -> int:
     if args.scenario is not None:
         _existing_file(args.scenario, "scenario file")
@@ -629,6 +703,28 @@ def build_parser() -> argparse.ArgumentParser:
     bn.add_argument("--overwrite", action="store_true",
                     help="replace results already in --out")
     bn.set_defaults(func=_bench_nav, family=None)
+
+    tu = sub.add_parser("tune", help="tune a controller preset on training worlds (CMA-ES)")
+    tu.add_argument("--preset", metavar="SCENARIO",
+                    help="the preset (default: the built-in scenarios/navigate.toml)")
+    tu.add_argument("--param", action="append", metavar="PATH=LOW:HIGH",
+                    help="a value to search (behaviors[0].clear_m=0.3:1.5); repeatable "
+                         "(default: five free_direction keys)")
+    tu.add_argument("--family", action="append", choices=["barn", "clutter", "traps", "all"],
+                    help="world family; repeatable (default: all three)")
+    tu.add_argument("--worlds", type=_positive_int, default=60, metavar="N",
+                    help="worlds per family and evaluation (default 60)")
+    tu.add_argument("--seed", type=int, default=1, metavar="S", help="training set (default 1)")
+    tu.add_argument("--test-seed", type=int, default=2, metavar="S",
+                    help="the set the result is judged on (default 2)")
+    tu.add_argument("--generations", type=_positive_int, default=10, metavar="G")
+    tu.add_argument("--population", type=_positive_int, default=8, metavar="P")
+    tu.add_argument("--footprint-radius", type=float, default=0.3, metavar="M")
+    tu.add_argument("--threads", type=_threads, metavar="N",
+                    help="worker threads, 1..1024 (default: all cores)")
+    tu.add_argument("--out", required=True, metavar="DIR")
+    tu.add_argument("--overwrite", action="store_true")
+    tu.set_defaults(func=_tune, family=None)
 
     v = sub.add_parser("view", help="open the browser viewer")
     v.add_argument("scenario", nargs="?", metavar="SCENARIO")

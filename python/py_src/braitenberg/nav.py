@@ -17,6 +17,7 @@ collision; its metric is BARN's ``success * (L/2) / clip(t, L, 4 L)``.
 
 from __future__ import annotations
 
+import concurrent.futures
 import csv
 import json
 import math
@@ -91,17 +92,37 @@ def worlds(
     return _native.nav_worlds(family, count, seed, _params(footprint_radius_m), threads)
 
 
+def _run_chunk(text: str, chunk: list[dict[str, Any]], radius: float) -> list[dict[str, Any]]:
+    """One executor task: a preset's TOML text and some worlds -> their scored runs."""
+    preset = sim.Scenario.from_str(text, "toml")
+    return _native.nav_run(preset._native, chunk, _params(radius), None)
+
+
 def run(
     preset: sim.Scenario,
     world_list: Sequence[Mapping[str, Any]],
     *,
     footprint_radius_m: float = 0.3,
     threads: int | None = None,
+    executor: concurrent.futures.Executor | None = None,
+    chunk: int = 16,
 ) -> list[dict[str, Any]]:
     """Runs ``preset`` in every world on all cores (recording off); one scored dict per run
-    (``outcome`` ``"success"``/``"collision"``/``"timeout"``, ``time_s``, ``metric``, ...)."""
-    return _native.nav_run(preset._native, list(world_list), _params(footprint_radius_m),
-                           threads)
+    (``outcome`` ``"success"``/``"collision"``/``"timeout"``, ``time_s``, ``metric``, ...),
+    in world order.
+
+    With ``executor`` (a Dask ``Client.get_executor()``, a ``ProcessPoolExecutor``), the worlds
+    go out in chunks of ``chunk``, each run on its worker's cores.
+    """
+    worlds_ = [dict(w) for w in world_list]
+    if executor is None:
+        return _native.nav_run(preset._native, worlds_, _params(footprint_radius_m), threads)
+    if chunk < 1:
+        raise ValueError(f"chunk must be >= 1 (got {chunk})")
+    text = preset.to_string("toml")
+    futures = [executor.submit(_run_chunk, text, worlds_[i:i + chunk], footprint_radius_m)
+               for i in range(0, len(worlds_), chunk)]
+    return [r for f in futures for r in f.result()]
 
 
 def scenario(
@@ -153,6 +174,7 @@ def bench(
     seed: int = 0,
     footprint_radius_m: float = 0.3,
     threads: int | None = None,
+    executor: concurrent.futures.Executor | None = None,
 ) -> BenchResult:
     """Generates ``count`` worlds of each family from the set seeded ``seed``, runs ``preset``
     (default :func:`navigate_preset`) in each, and scores the runs.
@@ -174,7 +196,8 @@ def bench(
         t0 = time.perf_counter()
         ws = worlds(f, count, seed, footprint_radius_m=footprint_radius_m, threads=threads)
         t1 = time.perf_counter()
-        rs = run(preset, ws, footprint_radius_m=footprint_radius_m, threads=threads)
+        rs = run(preset, ws, footprint_radius_m=footprint_radius_m, threads=threads,
+                 executor=executor)
         t2 = time.perf_counter()
         seconds[f"{f}_generate"] = t1 - t0
         seconds[f"{f}_run"] = t2 - t1
@@ -320,3 +343,113 @@ def write(
     plot_difficulty(result, save=paths["difficulty.png"])
     plot_samples(preset, result, samples=samples, save=paths["samples.png"])
     return paths
+
+
+# --- tuning -------------------------------------------------------------------------------
+
+
+@dataclass
+class TuneResult:
+    """What :func:`tune` found: the best values, the tuned preset, every evaluation."""
+
+    best: dict[str, float]
+    preset: sim.Scenario
+    train_score: float
+    history: list[dict[str, Any]]
+
+
+def score(tables: Mapping[str, Mapping[str, float]]) -> float:
+    """The tuning objective: the mean over families of success + BARN metric (both in
+    [0, 1]; the metric rewards speed)."""
+    return sum(t["success"] + t["metric"] for t in tables.values()) / max(len(tables), 1)
+
+
+def tune(
+    preset: sim.Scenario,
+    space: Mapping[str, tuple[float, float]],
+    *,
+    families: Iterable[str] = FAMILIES,
+    count: int = 60,
+    seed: int = 1,
+    generations: int = 10,
+    population: int = 8,
+    footprint_radius_m: float = 0.3,
+    threads: int | None = None,
+    executor: concurrent.futures.Executor | None = None,
+    rng_seed: int = 0,
+) -> TuneResult:
+    """CMA-ES (the ``cmaes`` package) over ``space`` (``{override path: (low, high)}``, e.g.
+    ``{"behaviors[0].clear_m": (0.3, 1.5)}``) on ``count`` worlds per family of the training
+    set ``seed``; the objective is :func:`score`. Judge the result on other seeds
+    (:func:`bench` with ``seed`` != the training seed).
+
+    Raises:
+        ImportError: ``cmaes`` is not installed (``pip install braitenberg[tune]``).
+        ValueError: an empty space, a bound that is not ``low < high``, a bad count.
+        ScenarioError: a path the preset does not have, a value it refuses.
+    """
+    try:
+        import numpy as np
+        from cmaes import CMA  # type: ignore[import-untyped]
+    except ImportError as e:  # pragma: no cover - exercised only without cmaes
+        raise ImportError("braitenberg.nav.tune needs cmaes: pip install 'braitenberg[tune]'"
+                          ) from e
+    names = list(space)
+    if not names:
+        raise ValueError("space is empty: give at least one PATH=LOW:HIGH")
+    for n in names:
+        lo, hi = space[n]
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise ValueError(f"{n}: bounds must be finite with low < high (got {lo}, {hi})")
+    if generations < 1 or population < 4:
+        raise ValueError(f"generations must be >= 1 and population >= 4 (CMA-ES needs four "
+                         f"samples a generation; got {generations}, {population})")
+    fams = list(families)
+    world_sets = {f: worlds(f, count, seed, footprint_radius_m=footprint_radius_m,
+                            threads=threads) for f in fams}
+
+    def values(x: Any) -> dict[str, float]:
+        return {n: space[n][0] + float(v) * (space[n][1] - space[n][0])
+                for n, v in zip(names, x)}
+
+    def evaluate(vals: Mapping[str, float]) -> float:
+        candidate = preset.with_overrides(dict(vals))
+        return score({f: table(run(candidate, ws, footprint_radius_m=footprint_radius_m,
+                                   threads=threads, executor=executor))
+                      for f, ws in world_sets.items()})
+
+    # Start at the preset's own values (clipped into the box) when it has them.
+    d = preset.to_dict()
+
+    def current(path: str) -> float | None:
+        node: Any = d
+        for part in path.replace("]", "").replace("[", ".").split("."):
+            try:
+                node = node[int(part)] if isinstance(node, list) else node[part]
+            except (KeyError, IndexError, ValueError, TypeError):
+                return None
+        return float(node) if isinstance(node, (int, float)) else None
+
+    x0 = []
+    for n in names:
+        lo, hi = space[n]
+        c = current(n)
+        x0.append(0.5 if c is None else min(max((c - lo) / (hi - lo), 0.0), 1.0))
+    opt = CMA(mean=np.array(x0), sigma=0.25, bounds=np.array([[0.0, 1.0]] * len(names)),
+              seed=rng_seed, population_size=population)
+    history: list[dict[str, Any]] = []
+    start_vals = values(x0)
+    best_vals, best_score = start_vals, evaluate(start_vals)
+    history.append({"generation": 0, "score": best_score, **start_vals})
+    for g in range(1, generations + 1):
+        told = []
+        for _ in range(opt.population_size):
+            x = opt.ask()
+            vals = values(x)
+            sc = evaluate(vals)
+            told.append((x, -sc))
+            history.append({"generation": g, "score": sc, **vals})
+            if sc > best_score:
+                best_vals, best_score = vals, sc
+        opt.tell(told)
+    return TuneResult(best_vals, preset.with_overrides(dict(best_vals)), best_score, history)

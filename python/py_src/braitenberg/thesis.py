@@ -154,7 +154,13 @@ def _runs() -> list[Run]:
 EXPERIMENTS = (
     "fuzzy_systems", "avoid_gain", "goal_around_obstacle", "goal_loop", "wall_following",
     "wall_gain", "wander_gain", "blind_spot", "emotions", "kinematics", "physical_drive",
+    "navigation",
 )
+
+#: Worlds per family in the report's navigation benchmark (``braitenberg bench nav`` runs 300),
+#: from the test seed (the navigate preset was tuned on seed 1).
+NAV_REPORT_WORLDS = 100
+NAV_REPORT_SEED = 2
 
 
 @overload
@@ -241,6 +247,8 @@ class _Ctx:
     runs: dict[str, Run]
     measured: dict[str, Any]
     figures: Callable[..., rp.Figure]
+    threads: int | None = None
+    progress: Callable[[str], None] = lambda _msg: None
 
     def replay(self, run_id: str) -> tuple[str, str]:
         return (self.runs[run_id].label,
@@ -515,6 +523,63 @@ def _exp_physical_drive(ctx: _Ctx) -> rp.Experiment:
                "scenario on both drives at 10, 5 and 2.5 ms."])
 
 
+def _exp_navigation(ctx: _Ctx) -> rp.Experiment:
+    from braitenberg import nav, sim
+
+    preset = nav.navigate_preset()
+    thesis_stack = sim.Scenario.from_str(
+        _native.builtin_scenarios()["goal_around_obstacle.toml"], "toml")
+    ours = nav.bench(preset, families=nav.FAMILIES, count=NAV_REPORT_WORLDS,
+                     seed=NAV_REPORT_SEED, threads=ctx.threads)
+    theirs = [nav.table(nav.run(thesis_stack, [w for w in ours.worlds if w["family"] == f],
+                                threads=ctx.threads)) for f in nav.FAMILIES]
+    figs = []
+    for stem, fn, caption in (
+        ("navigation_difficulty", lambda path: nav.plot_difficulty(ours, save=path),
+         "Success of the navigate preset against world difficulty (quintiles of the mean rank "
+         "over BARN's five difficulty metrics)."),
+        ("navigation_samples", lambda path: nav.plot_samples(preset, ours, save=path),
+         "Sample runs, failures first: the world, the shortest path for the footprint "
+         "(dashed) and the robot's path."),
+    ):
+        _close(fn(ctx.out / "figures" / f"{stem}.png"))
+        ctx.progress(f"figure {stem}")
+        figs.append(rp.Figure(f"figures/{stem}.png", caption))
+    rows = []
+    for f, t_thesis in zip(nav.FAMILIES, theirs):
+        t = ours.tables[f]
+        for who, tab in (("navigate preset", t), ("thesis stack", t_thesis)):
+            rows.append(rp.Row(
+                f"{f}, {who}", "-",
+                f"success {tab['success']:.3f}, collision {tab['collision']:.3f}, timeout "
+                f"{tab['timeout']:.3f}, metric {tab['metric']:.4f}", "shown"))
+    ref = nav.DWA_REFERENCE
+    rows.append(rp.Row("BARN, ROS move_base + DWA (Perille et al. 2020)", "-",
+                       f"success {ref['success']:.3f}, collision {ref['collision']:.3f}, "
+                       f"timeout {ref['timeout']:.3f}, metric {ref['metric']:.4f}", "shown"))
+    ctx.measured["navigation"] = {"navigate": ours.tables,
+                                  "thesis_stack": dict(zip(nav.FAMILIES, theirs)),
+                                  "worlds": NAV_REPORT_WORLDS, "seed": NAV_REPORT_SEED}
+    b, tb = ours.tables["barn"], theirs[0]
+    return rp.Experiment(
+        "navigation", "Navigation through clutter (an addition, not a thesis result)",
+        "chapter 6 (conclusion), BARN (Perille et al. 2020)",
+        "The thesis shows its stack in one arena with one point obstacle.",
+        f"On {NAV_REPORT_WORLDS} generated worlds per family (test seed {NAV_REPORT_SEED}), the "
+        f"navigate preset (scenarios/navigate.toml: fuzzy free-direction choice, fuzzy speed "
+        f"control, a frustration-released boundary following, lidar, physical 4WS drive) "
+        f"reaches the goal in {b['success']:.0%} of the barn worlds with {b['collision']:.1%} "
+        f"collisions; the thesis's avoid + move-to-goal stack in the same worlds reaches "
+        f"{tb['success']:.0%} and collides in {tb['collision']:.0%}.",
+        "shown", rows, figs, [], "navigate.toml",
+        notes=["Our barn worlds follow BARN's generator (cellular automaton on 30 x 30 cells "
+               "of 0.15 m) but keep only worlds a 0.35 m disc (footprint 0.3 m plus 0.05 m) "
+               "can cross; with that footprint they are sparser than BARN's Jackal worlds, "
+               "and our simulator is not Gazebo: the DWA row is BARN's published figure, not "
+               "a run here. `braitenberg bench nav --family all --worlds 300` gives the full "
+               "benchmark; ARCHITECTURE.md \"Navigation\" describes the preset."])
+
+
 def _exp_wall_following(ctx: _Ctx) -> rp.Experiment:
     ids = [f"wall_following_seed{s}" for s in range(6)]
     recs = [ctx.recs[i] for i in ids]
@@ -723,11 +788,12 @@ _BUILDERS: dict[str, Callable[[_Ctx], rp.Experiment]] = {
     "emotions": _exp_emotions,
     "kinematics": _exp_kinematics,
     "physical_drive": _exp_physical_drive,
+    "navigation": _exp_navigation,
 }
 
 _FIGURE_COUNT = {"fuzzy_systems": 7, "avoid_gain": 3, "goal_around_obstacle": 2, "goal_loop": 2,
                  "wall_following": 2, "wall_gain": 1, "wander_gain": 2, "blind_spot": 2,
-                 "emotions": 2, "kinematics": 1, "physical_drive": 0}
+                 "emotions": 2, "kinematics": 1, "physical_drive": 0, "navigation": 2}
 
 
 # --- the whole job ----------------------------------------------------------------------------
@@ -816,7 +882,7 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     with concurrent.futures.ThreadPoolExecutor(max_workers=_SAVE_THREADS) as savers:
         saves = [(r.id, savers.submit(rec.save, runs_dir / f"{r.id}.npz", compress=True))
                  for r, rec in zip(runs, recordings)]
-        ctx = _Ctx(out, recs, by_id, measured, draw)
+        ctx = _Ctx(out, recs, by_id, measured, draw, threads, progress.step)
         experiments = [fuzzy] + [_BUILDERS[k](ctx) for k in EXPERIMENTS
                                  if k != "fuzzy_systems"]
         for run_id, done in saves:
