@@ -74,14 +74,14 @@ fn nav_worlds<'py>(
 #[pyo3(signature = (preset, worlds, params = None, threads = None))]
 fn nav_run<'py>(
     py: Python<'py>,
-    preset: PyRef<'py, PyScenario>,
+    preset: &Bound<'py, PyScenario>,
     worlds: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_arg(py, params)?;
     let ws = worlds_arg(py, worlds)?;
-    let preset = preset.inner.clone();
+    let preset = preset.get().inner.clone();
     let runs = on_threads(py, threads, || nav::run_worlds(&preset, &ws, &p))?;
     to_py(py, "the runs", &runs)
 }
@@ -94,7 +94,7 @@ fn nav_run<'py>(
 #[pyo3(signature = (preset, world, params = None))]
 fn nav_scenario(
     py: Python<'_>,
-    preset: PyRef<'_, PyScenario>,
+    preset: &Bound<'_, PyScenario>,
     world: &Bound<'_, PyAny>,
     params: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyScenario> {
@@ -102,7 +102,7 @@ fn nav_scenario(
     let list = PyList::new(py, [world])?;
     let w = worlds_arg(py, list.as_any())?.remove(0);
     Ok(PyScenario {
-        inner: nav::scenario_for(&preset.inner, &w, &p),
+        inner: nav::scenario_for(&preset.get().inner, &w, &p),
     })
 }
 
