@@ -84,6 +84,69 @@ fn tick(c: &mut Criterion) {
     g.finish();
 }
 
+/// The navigation preset in a BARN-style world: one simulator tick (541-beam lidar scan at
+/// 20 Hz, the free-direction choice every tick, the 4WS drive) and the control stack alone on
+/// a fixed scan (what the robot's computer pays a tick).
+fn navigation(c: &mut Criterion) {
+    use braitenberg_sim::nav::{self, Family, NavParams};
+    let mut g = c.benchmark_group("navigate");
+    let preset =
+        Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/navigate.toml"))
+            .expect("scenario");
+    let params = NavParams::default();
+    let world = nav::generate(Family::Barn, 7, &params).expect("world");
+    let scenario = nav::scenario_for(&preset, &world, &params);
+    let mut sim = scenario.build().expect("build");
+    sim.set_record(false);
+    // Into the obstacle field: 2 s of driving.
+    for _ in 0..100 {
+        sim.step().expect("step");
+    }
+    let scan: Vec<SonarReading> = sim.obstacle_readings().to_vec();
+    let mounts = sim.obstacle_mounts().to_vec();
+    let posture = sim.posture();
+    g.bench_function("simulation_step", |b| {
+        b.iter(|| {
+            if sim.ended().is_some() {
+                // The run reached the goal: start it again (rare: ~600 ticks a run).
+                sim = scenario.build().expect("build");
+                sim.set_record(false);
+            }
+            black_box(sim.step().expect("step"))
+        });
+    });
+    let mut stack = scenario.build().expect("build");
+    let mut t = 0.0;
+    g.bench_function("control_stack", |b| {
+        b.iter(|| {
+            t += 0.02;
+            let p = Perception {
+                t_s: t,
+                dt_s: 0.02,
+                posture,
+                speed_mps: 0.5,
+                obstacle_sonars: &scan,
+                obstacle_mounts: &mounts,
+                wall_sonars: &[],
+                wall_mounts: &[],
+                goal: Some(braitenberg_sim::GoalView::from_posture(
+                    &posture,
+                    world.goal_m,
+                )),
+                nearest_obstacle_body_m: None,
+                previous_steer_rad: 0.0,
+            };
+            black_box(
+                stack
+                    .control_mut()
+                    .tick(p, TickEvents::default())
+                    .drive_command,
+            )
+        });
+    });
+    g.finish();
+}
+
 fn run(c: &mut Criterion) {
     let mut g = c.benchmark_group("run");
     g.sample_size(20);
@@ -119,5 +182,5 @@ fn batch_runs(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, tick, run, batch_runs);
+criterion_group!(benches, tick, navigation, run, batch_runs);
 criterion_main!(benches);

@@ -475,14 +475,34 @@ impl FreeDirection {
     }
 
     /// Shrinks the free distances by one obstacle point `q` (body frame).
+    ///
+    /// Only the directions within `asin(rs / |q|)` of the point's bearing can pass within
+    /// `rs` of it ahead; those are visited (bounded by `(pi/2) rs / |q|`, which is wider), so
+    /// the result is the same as testing all of them.
     fn add_point(&mut self, q: [f64; 2]) {
         let rh = self.params.robot_radius_m + self.params.hard_margin_m;
         let rs = self.params.robot_radius_m + self.params.soft_margin_m;
         let cap = self.params.clear_m + rs;
-        if q[0] * q[0] + q[1] * q[1] > cap * cap {
+        let d2 = q[0] * q[0] + q[1] * q[1];
+        if d2 > cap * cap {
             return;
         }
-        for k in 0..DIRECTIONS {
+        let step = TAU / DIRECTIONS as f64;
+        let (first, count) = if d2 <= rs * rs {
+            (0, DIRECTIONS)
+        } else {
+            let half = (core::f64::consts::FRAC_PI_2 * rs / libm::sqrt(d2) + 1e-4).min(PI);
+            let centre = bearing_of(q);
+            let lo = libm::floor((centre - half) / step) as i64;
+            let hi = libm::ceil((centre + half) / step) as i64;
+            let n = usize::try_from(hi - lo + 1)
+                .unwrap_or(DIRECTIONS)
+                .min(DIRECTIONS);
+            // `lo` is in [-72, 36] (centre and half within pi): shift it by two turns.
+            (usize::try_from(lo + 144).unwrap_or(0) % DIRECTIONS, n)
+        };
+        for j in 0..count {
+            let k = (first + j) % DIRECTIONS;
             let u = self.unit[k];
             let along = q[0] * u[0] + q[1] * u[1];
             if along <= 0.0 {
@@ -548,7 +568,7 @@ impl FreeDirection {
                 }
                 let (dx, dy) = (w[0] - pose.x_m, w[1] - pose.y_m);
                 let q = [c * dx + s * dy, -s * dx + c * dy];
-                if !self.seen[direction_index(libm::atan2(q[1], q[0]))] {
+                if !self.seen[direction_index(bearing_of(q))] {
                     self.add_point(q);
                 }
             }
@@ -560,6 +580,31 @@ impl FreeDirection {
         let clear = self.params.clear_m.min(goal_m.max(stop + 1e-3));
         ((d - stop) / (clear - stop)).clamp(0.0, 1.0)
     }
+}
+
+/// The bearing of `q` \[rad\], within 2e-5 rad of `atan2(q[1], q[0])` (a polynomial: this
+/// runs for every echo and remembered echo, and only bins and bounds use it).
+fn bearing_of(q: [f64; 2]) -> f64 {
+    let (x, y) = (q[0], q[1]);
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax == 0.0 && ay == 0.0 {
+        return 0.0;
+    }
+    let (a, swapped) = if ax >= ay {
+        (ay / ax, false)
+    } else {
+        (ax / ay, true)
+    };
+    let s = a * a;
+    let mut r =
+        ((((0.020_835_1 * s - 0.085_133) * s + 0.180_141) * s - 0.330_299_5) * s + 0.999_866) * a;
+    if swapped {
+        r = core::f64::consts::FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
 }
 
 /// Free distance assumed in a direction that no sensor covers and memory does not hold \[m\].
@@ -605,7 +650,7 @@ impl Behavior for FreeDirection {
                 let (s, c) = libm::sincos(m.yaw_rad + off);
                 let q = [m.x_m + r.range_m * c, m.y_m + r.range_m * s];
                 self.add_point(q);
-                let bin = &mut self.nearest[direction_index(libm::atan2(q[1], q[0]))];
+                let bin = &mut self.nearest[direction_index(bearing_of(q))];
                 let d2 = q[0] * q[0] + q[1] * q[1];
                 if bin[0].is_nan() || d2 < bin[0] * bin[0] + bin[1] * bin[1] {
                     *bin = q;
@@ -829,6 +874,20 @@ mod tests {
             assert_eq!(c.speed_mps, Some(0.0));
         }
         assert_eq!(b.free_distances()[36], UNKNOWN_M);
+    }
+
+    #[test]
+    fn the_fast_bearing_is_atan2_within_2e5() {
+        let mut worst: f64 = 0.0;
+        for i in 0..3600 {
+            let a = -PI + TAU * f64::from(i) / 3600.0;
+            for r in [0.01, 1.0, 25.0] {
+                let q = [r * libm::cos(a), r * libm::sin(a)];
+                worst = worst.max(wrap(bearing_of(q) - libm::atan2(q[1], q[0])).abs());
+            }
+        }
+        assert!(worst < 2e-5, "{worst}");
+        assert_eq!(bearing_of([0.0, 0.0]), 0.0);
     }
 
     #[test]
