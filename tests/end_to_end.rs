@@ -687,3 +687,27 @@ fn the_navigation_preset_gets_through_worlds_the_thesis_stack_does_not() {
         "thesis stack {thesis_barn} + {thesis_traps}, navigate {nav_barn} + {nav_traps}"
     );
 }
+
+/// `scenarios/navigate.toml` spells out every parameter of its free-direction behaviour and
+/// its speed system: the values are the behaviour's defaults, so the file and the code agree.
+#[test]
+fn the_navigate_preset_file_holds_the_defaults_in_full() {
+    use braitenberg_sim::behaviors::{
+        BehaviorSpec, FreeDirectionParams, FreeDirectionSpec, default_speed_system,
+    };
+    let s = load("navigate");
+    let BehaviorSpec::FreeDirection(f) = &s.behaviors[0] else {
+        panic!("behaviour 0 is {}", s.behaviors[0].type_name());
+    };
+    assert_eq!(f.params(), FreeDirectionParams::default());
+    assert_eq!(f.system.as_ref(), Some(&default_speed_system()));
+    // Written out, not left to the defaults: every key of the spec but the optional ones.
+    let text = std::fs::read_to_string(scenario_path("navigate")).unwrap();
+    let spec = serde_json::to_value(FreeDirectionSpec::default()).unwrap();
+    for key in spec.as_object().unwrap().keys() {
+        assert!(
+            text.contains(&format!("\n{key} = ")),
+            "navigate.toml lacks {key}"
+        );
+    }
+}

@@ -1,4 +1,5 @@
-//! Golden recordings: every thesis scenario in `scenarios/*.toml`, run to its end, must give
+//! Golden recordings: every scenario in `scenarios/*.toml` (the thesis's and the navigation
+//! preset), run to its end, must give
 //! the recording whose hashes are committed in `tests/golden/`, bit for bit.
 //!
 //! # Why bit-identical
@@ -42,12 +43,13 @@ use braitenberg_sim::recording::{EndReason, EventKind, Recording, RunSummary};
 use braitenberg_sim::scenario::Scenario;
 
 /// The thesis scenarios, every file of `scenarios/` (the test fails if the directory differs).
-const SCENARIOS: [&str; 8] = [
+const SCENARIOS: [&str; 9] = [
     "avoid_gain.toml",
     "blind_spot.toml",
     "emotions.toml",
     "goal_around_obstacle.toml",
     "goal_loop.toml",
+    "navigate.toml",
     "wall_following.toml",
     "wall_gain.toml",
     "wander_gain.toml",
@@ -422,7 +424,7 @@ fn recordings_match_the_committed_hashes() {
     files.sort();
     assert_eq!(
         files, SCENARIOS,
-        "scenarios/*.toml changed: list every thesis scenario in SCENARIOS (tests/golden.rs)"
+        "scenarios/*.toml changed: list every scenario in SCENARIOS (tests/golden.rs)"
     );
 
     // One thread per scenario (each run is a pure function of its file).

@@ -185,3 +185,17 @@ def test_tune_cli_writes_the_tuned_preset_and_its_test_table(tmp_path: Path) -> 
                         "--out", str(tmp_path / "y")], capture_output=True, text=True,
                        timeout=60)
     assert p.returncode == 2 and "expected PATH=LOW:HIGH" in p.stderr
+
+
+def test_runs_on_an_executor_equal_the_local_runs() -> None:
+    import concurrent.futures
+
+    ws = nav.worlds("traps", 5, seed=TEST_SEED)
+    preset = nav.navigate_preset()
+    local = nav.run(preset, ws)
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2) as ex:
+        remote = nav.run(preset, ws, executor=ex, chunk=2)
+    assert remote == local
+    with concurrent.futures.ThreadPoolExecutor(1) as ex, pytest.raises(ValueError,
+                                                                       match="chunk must"):
+        nav.run(preset, ws, executor=ex, chunk=0)

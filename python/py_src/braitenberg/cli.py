@@ -485,6 +485,21 @@ def _positive_int(text: str) -> int:
     return n
 
 
+def _dask_executor(address: str | None) -> Any:
+    """A Dask executor on the scheduler at ``address`` (``--dask``), or None."""
+    if address is None:
+        return None
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise CliError("--dask needs dask.distributed: pip install 'braitenberg[distributed]'"
+                       ) from None
+    try:
+        return Client(address, timeout=30).get_executor()
+    except (OSError, TimeoutError) as e:
+        raise CliError(f"--dask {address}: cannot reach the scheduler ({e})") from None
+
+
 def _bench_nav(args: argparse.Namespace) -> int:
     from braitenberg import nav
 
@@ -504,7 +519,8 @@ def _bench_nav(args: argparse.Namespace) -> int:
                            "folder or pass --overwrite")
     started = time.perf_counter()
     result = nav.bench(preset, families=families, count=args.worlds, seed=args.seed,
-                       footprint_radius_m=args.footprint_radius, threads=args.threads)
+                       footprint_radius_m=args.footprint_radius, threads=args.threads,
+                       executor=_dask_executor(args.dask))
     wall = time.perf_counter() - started
     paths = nav.write(preset, result, out, samples=args.samples, overwrite=True)
     print(nav.table_markdown(result), end="")
@@ -559,7 +575,7 @@ def _tune(args: argparse.Namespace) -> int:
     result = nav.tune(preset, _space(args.param), families=families, count=args.worlds,
                       seed=args.seed, generations=args.generations,
                       population=args.population, footprint_radius_m=args.footprint_radius,
-                      threads=args.threads)
+                      threads=args.threads, executor=_dask_executor(args.dask))
     test = {}
     for label, p in (("before", preset), ("tuned", result.preset)):
         test[label] = nav.bench(p, families=families, count=args.worlds, seed=args.test_seed,
@@ -699,6 +715,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="sample runs drawn in samples.png, failures first (default 8)")
     bn.add_argument("--threads", type=_threads, metavar="N",
                     help="worker threads, 1..1024 (default: all cores)")
+    bn.add_argument("--dask", metavar="ADDRESS",
+                    help="run the worlds on a Dask cluster (scheduler address, "
+                         "tcp://host:8786) instead of this machine's cores")
     bn.add_argument("--out", required=True, metavar="DIR", help="folder for the results")
     bn.add_argument("--overwrite", action="store_true",
                     help="replace results already in --out")
@@ -722,6 +741,8 @@ def build_parser() -> argparse.ArgumentParser:
     tu.add_argument("--footprint-radius", type=float, default=0.3, metavar="M")
     tu.add_argument("--threads", type=_threads, metavar="N",
                     help="worker threads, 1..1024 (default: all cores)")
+    tu.add_argument("--dask", metavar="ADDRESS",
+                    help="evaluate on a Dask cluster (scheduler address, tcp://host:8786)")
     tu.add_argument("--out", required=True, metavar="DIR")
     tu.add_argument("--overwrite", action="store_true")
     tu.set_defaults(func=_tune, family=None)

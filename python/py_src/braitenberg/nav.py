@@ -93,9 +93,12 @@ def worlds(
 
 
 def _run_chunk(text: str, chunk: list[dict[str, Any]], radius: float) -> list[dict[str, Any]]:
-    """One executor task: a preset's TOML text and some worlds -> their scored runs."""
+    """One executor task: a preset's TOML text and some worlds -> their scored runs.
+
+    On a pool of its own (rayon's global pool is not usable in a process forked from one that
+    started it, as a ``ProcessPoolExecutor`` on Linux does)."""
     preset = sim.Scenario.from_str(text, "toml")
-    return _native.nav_run(preset._native, chunk, _params(radius), None)
+    return _native.nav_run(preset._native, chunk, _params(radius), os.cpu_count() or 1)
 
 
 def run(
