@@ -126,6 +126,10 @@ def test_bench_nav_cli_writes_table_runs_and_pictures(tmp_path: Path) -> None:
     p = subprocess.run(args, capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     assert "| traps | 4 |" in p.stdout and "move_base + DWA" in p.stdout
+    # The difficulty rows: 4 worlds over the quintiles, each world once.
+    by_difficulty = p.stdout.split("By difficulty", 1)[1]
+    quintile_rows = [ln for ln in by_difficulty.splitlines() if ln.startswith("| traps | ")]
+    assert quintile_rows and sum(int(ln.split("|")[3]) for ln in quintile_rows) == 4
     with (out / "runs.csv").open(encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == 4 and {r["outcome"] for r in rows} <= {"success", "collision",

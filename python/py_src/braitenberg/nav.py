@@ -235,6 +235,20 @@ def table_markdown(result: BenchResult) -> str:
     r = DWA_REFERENCE
     lines.append(f"| BARN, move_base + DWA (published) | 500 | {r['success']:.3f} | "
                  f"{r['collision']:.3f} | {r['timeout']:.3f} | {r['metric']:.4f} | |")
+    lines += ["", "By difficulty (quintiles of the mean rank over BARN's five metrics, 1 the "
+              "easiest fifth of each family's worlds):", "",
+              "| family | quintile | runs | success | collision | timeout | metric |",
+              "|---|---|---|---|---|---|---|"]
+    for f in result.tables:
+        rs = [x for x in result.runs if x["family"] == f]
+        idx = difficulty_index(rs)
+        for q in range(5):
+            sel = [x for x, d in zip(rs, idx) if min(int(d * 5), 4) == q]
+            if sel:
+                t = table(sel)
+                lines.append(f"| {f} | {q + 1} | {t['runs']} | {_fmt(t['success'])} | "
+                             f"{_fmt(t['collision'])} | {_fmt(t['timeout'])} | "
+                             f"{t['metric']:.4f} |")
     return "\n".join(lines) + "\n"
 
 

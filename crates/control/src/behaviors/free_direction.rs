@@ -691,7 +691,10 @@ impl Behavior for FreeDirection {
                 Mode::Goal => 1.0 - prm.goal_weight * wrap(phi - bearing).abs() / PI,
                 // The angle turned from the bearing toward `side`, in [0, 2 pi).
                 Mode::Follow => {
-                    let turned = (side * (phi - bearing)).rem_euclid(TAU);
+                    let x = side * (phi - bearing);
+                    // `x.rem_euclid(TAU)` (std only): fmod is exact, so the same bits.
+                    let r = libm::fmod(x, TAU);
+                    let turned = if r < 0.0 { r + TAU } else { r };
                     1.0 - prm.goal_weight * turned / TAU
                 }
             };
