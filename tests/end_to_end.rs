@@ -688,19 +688,20 @@ fn the_navigation_preset_gets_through_worlds_the_thesis_stack_does_not() {
     );
 }
 
-/// `scenarios/navigate.toml` spells out every parameter of its free-direction behaviour and
-/// its speed system: the values are the behaviour's defaults, so the file and the code agree.
+/// `scenarios/navigate.toml` spells out every parameter of its free-direction behaviour, at
+/// the behaviour's defaults, and its comments state the built-in speed system exactly.
 #[test]
 fn the_navigate_preset_file_holds_the_defaults_in_full() {
     use braitenberg_sim::behaviors::{
         BehaviorSpec, FreeDirectionParams, FreeDirectionSpec, default_speed_system,
     };
+    use braitenberg_sim::fuzzy::MembershipFunction as Mf;
     let s = load("navigate");
     let BehaviorSpec::FreeDirection(f) = &s.behaviors[0] else {
         panic!("behaviour 0 is {}", s.behaviors[0].type_name());
     };
     assert_eq!(f.params(), FreeDirectionParams::default());
-    assert_eq!(f.system.as_ref(), Some(&default_speed_system()));
+    assert!(f.system.is_none() && f.system_file.is_none());
     // Written out, not left to the defaults: every key of the spec but the optional ones.
     let text = std::fs::read_to_string(scenario_path("navigate")).unwrap();
     let spec = serde_json::to_value(FreeDirectionSpec::default()).unwrap();
@@ -708,6 +709,44 @@ fn the_navigate_preset_file_holds_the_defaults_in_full() {
         assert!(
             text.contains(&format!("\n{key} = ")),
             "navigate.toml lacks {key}"
+        );
+    }
+    // The speed system's terms and rules as the comments give them.
+    let fmt = |x: f64| {
+        if (x - core::f64::consts::PI).abs() < 1e-12 {
+            "pi".to_string()
+        } else {
+            format!("{x}")
+        }
+    };
+    let sys = default_speed_system();
+    let def = sys.definition();
+    let terms = def
+        .inputs
+        .iter()
+        .flat_map(|v| v.terms.iter())
+        .chain(def.outputs.iter().flat_map(|v| v.terms.iter()));
+    {
+        for t in terms {
+            let shape = match t.membership {
+                Mf::Triangle { left, peak, right } => {
+                    format!("triangle({}, {}, {})", fmt(left), fmt(peak), fmt(right))
+                }
+                Mf::Trapezoid { a, b, c, d } => {
+                    format!("trapezoid({}, {}, {}, {})", fmt(a), fmt(b), fmt(c), fmt(d))
+                }
+                ref other => panic!("unexpected shape {other:?}"),
+            };
+            let want = format!("{} {shape}", t.name);
+            assert!(text.contains(&want), "navigate.toml does not state {want}");
+        }
+    }
+    for (i, r) in sys.rules().iter().enumerate() {
+        let r = braitenberg_sim::fuzzy::format_rule(r, &def.inputs, &def.outputs);
+        let want = format!("#   {}. {r}", i + 1);
+        assert!(
+            text.contains(&want),
+            "navigate.toml does not state rule {want}"
         );
     }
 }
