@@ -512,8 +512,7 @@ def _bench_nav(args: argparse.Namespace) -> int:
     families = list(nav.FAMILIES) if "all" in chosen else list(dict.fromkeys(chosen))
     out = Path(args.out)
     if not args.overwrite:
-        taken = [n for n in ("runs.csv", "table.md", "summary.json", "difficulty.png",
-                             "samples.png") if (out / n).exists()]
+        taken = [n for n in nav.OUTPUTS if (out / n).exists()]
         if taken:
             raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
                            "folder or pass --overwrite")

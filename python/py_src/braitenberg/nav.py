@@ -31,6 +31,8 @@ from typing import Any
 from braitenberg import _native, sim
 
 FAMILIES = ("barn", "clutter", "traps")
+#: The files :func:`write` puts in its folder.
+OUTPUTS = ("runs.csv", "table.md", "summary.json", "difficulty.png", "samples.png")
 #: ``--sensors`` names and the obstacle ring preset each selects.
 SENSORS = {"lidar": "lidar", "ring16": "ring16", "thesis": "thesis_front"}
 #: ``--drive`` names and the drive each selects.
@@ -329,8 +331,7 @@ def write(
     """
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
-    paths = {k: out_dir / k for k in ("runs.csv", "table.md", "summary.json",
-                                       "difficulty.png", "samples.png")}
+    paths = {k: out_dir / k for k in OUTPUTS}
     if not overwrite:
         taken = [str(p) for p in paths.values() if p.exists()]
         if taken:

@@ -288,6 +288,8 @@ pub struct FreeDirection {
     name: String,
     params: FreeDirectionParams,
     speed: FuzzyCore,
+    /// Direction `k`'s angle \[rad\] and unit vector, computed once.
+    angle: [f64; DIRECTIONS],
     unit: [[f64; 2]; DIRECTIONS],
     seen: [bool; DIRECTIONS],
     seen_for: Option<usize>,
@@ -367,15 +369,16 @@ impl FreeDirection {
     ) -> Result<Self, ControlError> {
         params.validate("free_direction")?;
         let speed = FuzzyCore::new("free_direction", system, 3, 1)?;
-        let mut unit = [[0.0; 2]; DIRECTIONS];
-        for (k, u) in unit.iter_mut().enumerate() {
-            let (s, c) = libm::sincos(direction(k));
-            *u = [c, s];
-        }
+        let angle: [f64; DIRECTIONS] = core::array::from_fn(direction);
+        let unit = angle.map(|a| {
+            let (s, c) = libm::sincos(a);
+            [c, s]
+        });
         Ok(Self {
             name: "free_direction".into(),
             params,
             speed,
+            angle,
             unit,
             seen: [false; DIRECTIONS],
             seen_for: None,
@@ -466,7 +469,7 @@ impl FreeDirection {
         }
         let half_step = PI / DIRECTIONS as f64;
         for k in 0..DIRECTIONS {
-            let phi = direction(k);
+            let phi = self.angle[k];
             self.seen[k] = p.obstacle_mounts.iter().any(|m| {
                 wrap(phi - m.yaw_rad).abs() <= (0.5 * m.beam_width_rad).max(half_step) + 1e-9
             });
@@ -474,12 +477,13 @@ impl FreeDirection {
         self.seen_for = Some(p.obstacle_mounts.len());
     }
 
-    /// Shrinks the free distances by one obstacle point `q` (body frame).
+    /// Shrinks the free distances by one obstacle point `q` (body frame) whose bearing is
+    /// `bearing` ([`bearing_of`]).
     ///
     /// Only the directions within `asin(rs / |q|)` of the point's bearing can pass within
     /// `rs` of it ahead; those are visited (bounded by `(pi/2) rs / |q|`, which is wider), so
     /// the result is the same as testing all of them.
-    fn add_point(&mut self, q: [f64; 2]) {
+    fn add_point(&mut self, q: [f64; 2], bearing: f64) {
         let rh = self.params.robot_radius_m + self.params.hard_margin_m;
         let rs = self.params.robot_radius_m + self.params.soft_margin_m;
         let cap = self.params.clear_m + rs;
@@ -492,7 +496,7 @@ impl FreeDirection {
             (0, DIRECTIONS)
         } else {
             let half = (core::f64::consts::FRAC_PI_2 * rs / libm::sqrt(d2) + 1e-4).min(PI);
-            let centre = bearing_of(q);
+            let centre = bearing;
             let lo = libm::floor((centre - half) / step) as i64;
             let hi = libm::ceil((centre + half) / step) as i64;
             let n = usize::try_from(hi - lo + 1)
@@ -525,11 +529,11 @@ impl FreeDirection {
     }
 
     /// Writes this tick's nearest echoes to memory (every [`MEMORY_PERIOD_S`]) and adds the
-    /// remembered echoes that lie where the sensors do not cover now.
-    fn remember_and_recall(&mut self, p: &Perception<'_>) {
+    /// remembered echoes that lie where the sensors do not cover now; `hb` is the heading's
+    /// direction index.
+    fn remember_and_recall(&mut self, p: &Perception<'_>, hb: usize) {
         let pose = p.posture;
         let (s, c) = libm::sincos(pose.heading_rad);
-        let hb = direction_index(pose.heading_rad);
         for k in 0..DIRECTIONS {
             if self.seen[k] {
                 self.seen_world_t[(k + hb) % DIRECTIONS] = p.t_s;
@@ -568,8 +572,9 @@ impl FreeDirection {
                 }
                 let (dx, dy) = (w[0] - pose.x_m, w[1] - pose.y_m);
                 let q = [c * dx + s * dy, -s * dx + c * dy];
-                if !self.seen[direction_index(bearing_of(q))] {
-                    self.add_point(q);
+                let bearing = bearing_of(q);
+                if !self.seen[direction_index(bearing)] {
+                    self.add_point(q, bearing);
                 }
             }
         }
@@ -649,29 +654,30 @@ impl Behavior for FreeDirection {
                 };
                 let (s, c) = libm::sincos(m.yaw_rad + off);
                 let q = [m.x_m + r.range_m * c, m.y_m + r.range_m * s];
-                self.add_point(q);
-                let bin = &mut self.nearest[direction_index(bearing_of(q))];
+                let bearing = bearing_of(q);
+                self.add_point(q, bearing);
+                let bin = &mut self.nearest[direction_index(bearing)];
                 let d2 = q[0] * q[0] + q[1] * q[1];
                 if bin[0].is_nan() || d2 < bin[0] * bin[0] + bin[1] * bin[1] {
                     *bin = q;
                 }
             }
         }
-        self.remember_and_recall(p);
+        let heading = p.posture.heading_rad;
+        let hb = direction_index(heading);
+        self.remember_and_recall(p, hb);
         let (goal_m, bearing) = p
             .goal
             .map_or((f64::INFINITY, 0.0), |g| (g.distance_m, g.bearing_rad));
-        let heading = p.posture.heading_rad;
         let previous = self.previous_world_rad.map(|w| wrap(w - heading));
         let prm = self.params;
         let mut best = (f64::NEG_INFINITY, 0usize);
         let mut freest = (f64::NEG_INFINITY, 0usize);
-        let heading_bin = |k: usize| (k + direction_index(heading)) % DIRECTIONS;
         for k in 0..DIRECTIONS {
             if !self.seen[k] {
                 // Not covered now: what memory holds if this direction was seen lately,
                 // else unknown (short).
-                let recent = p.t_s - self.seen_world_t[heading_bin(k)] <= prm.memory_s;
+                let recent = p.t_s - self.seen_world_t[(k + hb) % DIRECTIONS] <= prm.memory_s;
                 if !recent {
                     self.hard[k] = self.hard[k].min(UNKNOWN_M);
                     self.soft[k] = self.soft[k].min(UNKNOWN_M);
@@ -683,7 +689,7 @@ impl Behavior for FreeDirection {
         self.motivate(p.t_s, goal_m, bearing_free);
         let (mode, side) = (self.motive.mode, self.motive.side);
         for k in 0..DIRECTIONS {
-            let phi = direction(k);
+            let phi = self.angle[k];
             let free_hard = self.free_membership(self.hard[k], goal_m);
             let free_soft = self.free_membership(self.soft[k], goal_m);
             let free = free_hard * (prm.soft_weight + (1.0 - prm.soft_weight) * free_soft);
@@ -710,9 +716,9 @@ impl Behavior for FreeDirection {
             }
         }
         let (steer, blocked) = if best.0 > 1e-9 {
-            (direction(best.1), false)
+            (self.angle[best.1], false)
         } else {
-            (direction(freest.1), true)
+            (self.angle[freest.1], true)
         };
         self.previous_world_rad = Some(wrap(heading + steer));
         let k = if blocked { freest.1 } else { best.1 };

@@ -471,6 +471,20 @@ fn polyline(points_m: Vec<[f64; 2]>) -> Wall {
     }
 }
 
+/// A wall across the arena at `x` (from y = 0 to `h`) with a door `door` wide centred at `y`.
+fn wall_with_door(x: f64, y: f64, door: f64, h: f64) -> Vec<Wall> {
+    vec![
+        Wall::Segment {
+            a_m: [x, 0.0],
+            b_m: [x, y - door / 2.0],
+        },
+        Wall::Segment {
+            a_m: [x, y + door / 2.0],
+            b_m: [x, h],
+        },
+    ]
+}
+
 fn traps(rng: &mut SimRng) -> Draft {
     let (w, h) = (12.0, 10.0);
     let cy = h / 2.0;
@@ -510,16 +524,7 @@ fn traps(rng: &mut SimRng) -> Draft {
             let dy = (cy + off).clamp(door, h - door);
             (
                 format!("doorway {door:.2} m at y = {dy:.2} m"),
-                vec![
-                    Wall::Segment {
-                        a_m: [x, 0.0],
-                        b_m: [x, dy - door / 2.0],
-                    },
-                    Wall::Segment {
-                        a_m: [x, dy + door / 2.0],
-                        b_m: [x, h],
-                    },
-                ],
+                wall_with_door(x, dy, door, h),
             )
         }
         _ => {
@@ -530,20 +535,8 @@ fn traps(rng: &mut SimRng) -> Draft {
             let door = uniform(rng, 1.0, 1.4);
             let up = rng.next_f64() < 0.5;
             let (d1, d2) = if up { (h - 1.0, 1.0) } else { (1.0, h - 1.0) };
-            let wall_with_door = |x: f64, y: f64| {
-                vec![
-                    Wall::Segment {
-                        a_m: [x, 0.0],
-                        b_m: [x, y - door / 2.0],
-                    },
-                    Wall::Segment {
-                        a_m: [x, y + door / 2.0],
-                        b_m: [x, h],
-                    },
-                ]
-            };
-            let mut walls = wall_with_door(x1, d1);
-            walls.extend(wall_with_door(x2, d2));
+            let mut walls = wall_with_door(x1, d1, door, h);
+            walls.extend(wall_with_door(x2, d2, door, h));
             (
                 format!("bent corridor {:.2} m, doors {door:.2} m", x2 - x1),
                 walls,
