@@ -750,3 +750,167 @@ fn the_navigate_preset_file_holds_the_defaults_in_full() {
         );
     }
 }
+
+// --- Braitenberg vehicles (section 2.1.2.1, figure 2-5) -------------------------------------
+
+/// What a vehicle run did relative to its light source (the goal).
+#[derive(Debug)]
+struct VehiclePath {
+    start_m: f64,
+    min_m: f64,
+    final_m: f64,
+    /// Speed of the body at the end \[m/s\].
+    final_speed_mps: f64,
+    /// Slowest after the first second (the start's ramp) \[m/s\].
+    min_speed_after_1s_mps: f64,
+    max_speed_mps: f64,
+    /// The source's bearing from the body at the end \[deg\].
+    final_bearing_deg: f64,
+    /// The last time the speed was 0.05 m/s or more \[s\].
+    last_moving_s: f64,
+}
+
+fn vehicle_path(run: &RunOutput, source: [f64; 2]) -> VehiclePath {
+    let (t, x, y) = (signal(run, "t_s"), signal(run, "x_m"), signal(run, "y_m"));
+    let (vx, vy, h) = (
+        signal(run, "vx_mps"),
+        signal(run, "vy_mps"),
+        signal(run, "heading_rad"),
+    );
+    let d: Vec<f64> = x
+        .iter()
+        .zip(y)
+        .map(|(x, y)| (source[0] - x).hypot(source[1] - y))
+        .collect();
+    let v: Vec<f64> = vx.iter().zip(vy).map(|(a, b)| a.hypot(*b)).collect();
+    let n = d.len() - 1;
+    let b = (source[1] - y[n]).atan2(source[0] - x[n]) - h[n];
+    VehiclePath {
+        start_m: f64::NAN,
+        min_m: d.iter().copied().fold(f64::INFINITY, f64::min),
+        final_m: d[n],
+        final_speed_mps: v[n],
+        min_speed_after_1s_mps: t
+            .iter()
+            .zip(&v)
+            .filter(|&(&t, _)| t > 1.0)
+            .map(|(_, &v)| v)
+            .fold(f64::INFINITY, f64::min),
+        max_speed_mps: v.iter().copied().fold(0.0, f64::max),
+        final_bearing_deg: b.sin().atan2(b.cos()).to_degrees(),
+        last_moving_s: t
+            .iter()
+            .zip(&v)
+            .rev()
+            .find(|&(_, &v)| v >= 0.05)
+            .map_or(0.0, |(&t, _)| t),
+    }
+}
+
+/// `scenarios/vehicles.toml` with `behaviors[0].kind` set, as the file's comments say.
+fn vehicle(base: &Scenario, kind: &str) -> Scenario {
+    batch::with_param(base, "behaviors.0.kind", kind.into()).unwrap()
+}
+
+/// Braitenberg's four vehicles from the same start (the source 5 m away, 30 degrees to the
+/// left), on the differential drive, and love on the thesis's 4-wheel-steered robot with the
+/// body twist. Measured (10 ms, 60 s): fear turns away, 5.00 -> closest 4.04 -> 11.79 m at
+/// 0.20 m/s (0.25 m/s nearer the light), the source 160 degrees off at the end; aggression
+/// hits the source (reach radius 0.35 m, the footprint) at 12.53 s at 0.536 m/s; love comes
+/// to rest (below 0.05 m/s from 11.65 s) 0.905 m from it, facing it (0.0 degrees), on both
+/// drives; the explorer passes 3.11 m from it (the closest a vehicle that only turns away can
+/// come from this start is 5 sin 30 = 2.5 m), never slower than 0.572 m/s, turns away and is
+/// 32.5 m off at 0.600 m/s. The bounds leave 20-30 % round those numbers.
+#[test]
+fn sec_2_1_2_1_braitenberg_vehicles_fear_aggression_love_explore() {
+    use braitenberg_sim::behaviors::{BehaviorSpec, BraitenbergVehicleSpec};
+    use braitenberg_sim::scenario::DriveSpec;
+    let base = load("vehicles");
+    // The file spells out every parameter, at the defaults, and runs 2a.
+    let BehaviorSpec::BraitenbergVehicle(spec) = &base.behaviors[0] else {
+        panic!("behaviour 0 is {}", base.behaviors[0].type_name());
+    };
+    assert_eq!(*spec, BraitenbergVehicleSpec::default());
+    let text = std::fs::read_to_string(scenario_path("vehicles")).unwrap();
+    let keys = serde_json::to_value(BraitenbergVehicleSpec::default()).unwrap();
+    for key in keys.as_object().unwrap().keys() {
+        assert!(
+            text.contains(&format!("\n{key} = ")),
+            "vehicles.toml lacks {key}"
+        );
+    }
+    let source = base.world.goals[0].at_m;
+    let start = base.robot.start.posture().unwrap();
+    let start_m = (source[0] - start.x_m).hypot(source[1] - start.y_m);
+    assert!((start_m - 5.0).abs() < 1e-3, "{start_m}");
+    let mut love_4ws = vehicle(&base, "3a");
+    love_4ws.robot.drive = DriveSpec::default();
+    love_4ws.steering = Some(braitenberg_sim::Steering::BodyTwist);
+    let scenarios = [
+        vehicle(&base, "2a"),
+        vehicle(&base, "2b"),
+        vehicle(&base, "3a"),
+        vehicle(&base, "3b"),
+        love_4ws,
+    ];
+    let runs = ok(batch::run_all(&scenarios));
+    let paths: Vec<VehiclePath> = runs
+        .iter()
+        .map(|r| VehiclePath {
+            start_m,
+            ..vehicle_path(r, source)
+        })
+        .collect();
+    for (name, (r, p)) in ["2a", "2b", "3a", "3b", "3a on 4WS"]
+        .iter()
+        .zip(runs.iter().zip(&paths))
+    {
+        eprintln!(
+            "vehicle {name}: {:?} at {:.2} s, goal at {:?} s; {p:.3?}",
+            r.summary.end, r.summary.duration_s, r.summary.first_goal_s
+        );
+    }
+    let [fear, aggression, love, explorer, love_4ws] = [0, 1, 2, 3, 4].map(|i| &paths[i]);
+    let summary = |i: usize| &runs[i].summary;
+
+    // 2a, fear: turns away and drives off, faster near the light than far from it.
+    assert_eq!(summary(0).end, EndReason::TimeLimit);
+    assert_eq!(summary(0).goals_reached, 0);
+    assert!(fear.final_m > fear.start_m + 5.0, "{fear:?}");
+    assert!(fear.min_m > 3.2, "{fear:?}");
+    assert!(fear.final_bearing_deg.abs() > 130.0, "{fear:?}");
+    assert!(
+        fear.max_speed_mps > fear.final_speed_mps + 0.035,
+        "{fear:?}"
+    );
+
+    // 2b, aggression: turns toward the source and hits it at speed (the run ends there).
+    assert_eq!(summary(1).end, EndReason::GoalsReached);
+    let hit_s = summary(1).first_goal_s.unwrap();
+    assert!((9.5..15.5).contains(&hit_s), "{hit_s}");
+    assert!(aggression.final_m <= 0.35, "{aggression:?}");
+    assert!(aggression.final_speed_mps > 0.4, "{aggression:?}");
+
+    // 3a, love: approaches, slows down and comes to rest close to the source, facing it; the
+    // same on the 4-wheel-steered robot.
+    for (i, love) in [(2, love), (4, love_4ws)] {
+        assert_eq!(summary(i).end, EndReason::TimeLimit);
+        assert_eq!(summary(i).goals_reached, 0);
+        assert!((0.7..1.1).contains(&love.final_m), "{love:?}");
+        assert!(love.final_speed_mps < 0.05, "{love:?}");
+        assert!(love.final_bearing_deg.abs() < 10.0, "{love:?}");
+        assert!(love.last_moving_s < 15.0, "{love:?}");
+    }
+
+    // 3b, explorer: passes close, turns away and keeps travelling, slower near the light.
+    assert_eq!(summary(3).end, EndReason::TimeLimit);
+    assert_eq!(summary(3).goals_reached, 0);
+    assert!(explorer.min_m < 3.8, "{explorer:?}");
+    assert!(explorer.final_m > 25.0, "{explorer:?}");
+    assert!(explorer.min_speed_after_1s_mps > 0.45, "{explorer:?}");
+    assert!(
+        explorer.final_speed_mps > explorer.min_speed_after_1s_mps + 0.02,
+        "{explorer:?}"
+    );
+    assert!(explorer.final_bearing_deg.abs() > 150.0, "{explorer:?}");
+}

@@ -1,5 +1,5 @@
-//! Golden recordings: every scenario in `scenarios/*.toml` (the thesis's and the navigation
-//! preset), run to its end, must give
+//! Golden recordings: every scenario in `scenarios/*.toml` (the thesis's, the Braitenberg
+//! vehicles and the navigation preset), run to its end, must give
 //! the recording whose hashes are committed in `tests/golden/`, bit for bit.
 //!
 //! # Why bit-identical
@@ -43,13 +43,15 @@ use braitenberg_sim::recording::{EndReason, EventKind, Recording, RunSummary};
 use braitenberg_sim::scenario::Scenario;
 
 /// The thesis scenarios, every file of `scenarios/` (the test fails if the directory differs).
-const SCENARIOS: [&str; 9] = [
+const SCENARIOS: [&str; 11] = [
     "avoid_gain.toml",
     "blind_spot.toml",
     "emotions.toml",
     "goal_around_obstacle.toml",
     "goal_loop.toml",
     "navigate.toml",
+    "subsumption_problem.toml",
+    "vehicles.toml",
     "wall_following.toml",
     "wall_gain.toml",
     "wander_gain.toml",

@@ -1139,7 +1139,7 @@ fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> 
 
 /// The repository's `scenarios/*.toml` files, built into the module so that an installed
 /// package (which has no checkout beside it) can run the thesis report.
-const SCENARIO_FILES: [(&str, &str); 9] = [
+const SCENARIO_FILES: [(&str, &str); 11] = [
     (
         "avoid_gain.toml",
         include_str!("../../scenarios/avoid_gain.toml"),
@@ -1175,6 +1175,14 @@ const SCENARIO_FILES: [(&str, &str); 9] = [
     (
         "navigate.toml",
         include_str!("../../scenarios/navigate.toml"),
+    ),
+    (
+        "vehicles.toml",
+        include_str!("../../scenarios/vehicles.toml"),
+    ),
+    (
+        "subsumption_problem.toml",
+        include_str!("../../scenarios/subsumption_problem.toml"),
     ),
 ];
 

@@ -66,7 +66,7 @@ def test_files_exist(out: Path) -> None:
     for name in ("report.md", "report.html", "results.json"):
         assert (out / name).stat().st_size > 1000, name
     ids = [r.id for r in th._runs()]
-    assert len(ids) == len(set(ids)) == 47
+    assert len(ids) == len(set(ids)) == 129
     for i in ids:
         assert (out / "runs" / f"{i}.npz").is_file(), i
     # The replays are compressed (and still load: see the tests below).
@@ -91,46 +91,113 @@ def test_every_experiment_has_a_section_a_table_and_replay(out: Path, md: str) -
     assert "braitenberg view --replay" in section(md, "avoid_gain")
 
 
-def test_verdicts(results: dict) -> None:
+def test_verdicts(md: str, results: dict) -> None:
     v = results["verdicts"]
     assert v == {
-        "fuzzy_systems": "reproduced",
+        "fuzzy_systems": "shown",
+        "fuzzy_sets": "shown",
+        "vehicles": "partly reproduced",
         "avoid_gain": "reproduced",
+        "head_on_coordination": "shown",
+        "subsumption": "reproduced",
         "goal_around_obstacle": "reproduced",
-        "goal_loop": "partly reproduced",
+        "goal_loop": "not reproduced",
         "wall_following": "reproduced",
         "wall_gain": "reproduced",
-        "wander_gain": "reproduced",
+        "wander_gain": "reproduced with added settings",
         "blind_spot": "reproduced",
         "emotions": "partly reproduced",
         "kinematics": "shown",
         "physical_drive": "shown",
         "navigation": "shown",
     }
+    # The headline counts every kind of verdict.
+    counts = {k: list(v.values()).count(k) for k in rp.VERDICTS}
+    assert (f"Of {len(v) - counts['shown']} results with a claim to check: "
+            f"{counts['reproduced']} reproduced, {counts['reproduced with added settings']} "
+            f"reproduced with added settings, {counts['partly reproduced']} partly, "
+            f"{counts['not reproduced']} not reproduced; {counts['shown']} shown") in md
+    # A result reproduced only with added settings lists them.
+    assert "| Setting | Why it is needed | Without it |" in section(md, "wander_gain")
 
 
 def test_fuzzy_numbers(md: str, results: dict) -> None:
-    steer = results["measured"]["fuzzy_systems"]["two_sensor_steer_rad"]
+    m = results["measured"]["fuzzy_systems"]
+    steer = m["two_sensor_steer_rad"]
     assert steer == pytest.approx(-0.8686, abs=5e-5)
     sec = section(md, "fuzzy_systems")
     assert f"{steer:.4f} rad" in sec and "0.87 rad" in sec
+    # 0.87 is a calibration of the lost figure 3-6: the width of "straight" moves it.
+    by = {float(k): v for k, v in m["steer_by_straight_half_width"].items()}
+    assert abs(by[0.05]) == pytest.approx(0.943, abs=1e-3)
+    assert abs(by[0.3]) == pytest.approx(0.782, abs=1e-3)
+    lo, hi = m["half_widths_giving_0.87"]
+    assert lo <= m["straight_half_width_rad"] == 0.15 <= hi and hi - lo < 0.06
+    assert "This is a calibration, not a check" in sec
 
 
-def test_avoid_gain_numbers_match_the_recordings(out: Path, md: str) -> None:
+def test_fuzzy_sets_are_calibrated_to_the_thesis_numbers(md: str, results: dict) -> None:
+    m = results["measured"]["fuzzy_sets"]
+    assert m["middle_aged_60"] == pytest.approx(0.5, abs=1e-9)
+    assert m["middle_aged_61"] == pytest.approx(0.32, abs=1e-9)
+    assert m["old_60"] == pytest.approx(0.32, abs=1e-9)
+    assert m["crisp_A_contains_60"] is False
+    assert "| 60 in the classical set A" in section(md, "fuzzy_sets")
+
+
+def test_vehicles_show_braitenbergs_four_paths(out: Path, md: str, results: dict) -> None:
+    m = results["measured"]["vehicles"]
+    fear, aggression, love, explorer = (m[k] for k in ("2a", "2b", "3a", "3b"))
+    assert fear["reached_s"] is None and fear["final_m"] > fear["start_m"] + 1.0
+    assert aggression["reached_s"] is not None and aggression["final_speed_mps"] > 0.2
+    assert love["reached_s"] is None and love["final_m"] < 1.0
+    assert love["final_speed_mps"] < 0.05
+    # the explorer approaches and keeps travelling, but with one source it leaves for good
+    assert explorer["min_m"] < explorer["start_m"] - 1.0
+    assert explorer["final_m"] > explorer["start_m"] + 10.0
+    assert explorer["min_speed_after_1s_mps"] > 0.05
+    # the same love vehicle on the 4WS robot (steer 0 and a yaw rate)
+    assert m["3a_4ws"]["final_m"] < 1.0 and m["3a_4ws"]["final_speed_mps"] < 0.05
+    assert load(out, "vehicle_2b").summary["goals_reached"] == 1
+    sec = section(md, "vehicles")
+    assert "| vehicle 3b |" in sec and "turns away and leaves" in sec
+    assert "3b (explorer: partly reproduced) not fully" in sec
+
+
+def test_avoid_gain_numbers_match_the_recordings(out: Path, md: str, results: dict) -> None:
     sec = section(md, "avoid_gain")
     r0, r2, r35 = (load(out, f"avoid_gain_{g}") for g in ("0", "2", "3.5"))
     assert r0.summary["end"] == "collision" and r0.scenario is not None
     assert f"end collision, {r0.summary['collisions']} collision(s)" in sec
     c2 = r2.summary["min_obstacle_clearance_m"]
     c35 = r35.summary["min_obstacle_clearance_m"]
-    assert c35 > c2 > 0.5
+    # "A larger gain, a stronger reaction" counts from 5 cm wider; measured 9.8 cm.
+    assert c35 - c2 == pytest.approx(0.098, abs=0.02)
+    assert c35 - c2 >= th.AVOID_WIDENING_COUNTS_M
     assert f"min clearance {c2:.3f} m (gain 2), {c35:.3f} m (gain 3.5)" in sec
     assert f"{r2.summary['first_goal_s']:.2f} s" in sec
+    gap = results["measured"]["avoid_gain"]["largest_path_gap_2_to_3.5_m"]
+    assert 0.05 < gap < 0.3
+    clear = results["measured"]["avoid_gain"]["min_obstacle_clearance_m"]
+    assert [clear[str(g)] for g in (1.0, 2.0, 3.5, 5.0)] == sorted(
+        clear[str(g)] for g in (1.0, 2.0, 3.5, 5.0))
 
 
-def test_goal_runs_numbers(out: Path, md: str) -> None:
+def test_subsumption_problem(out: Path, results: dict) -> None:
+    m = results["measured"]["subsumption"]
+    assert m["goal_on_top"]["end"] == "collision" and m["goal_on_top"]["hit"] == "obstacle"
+    assert m["goal_below"]["end"] == "time_limit" and m["goal_below"]["goals_reached"] == 0
+    assert m["goal_below"]["share_within_1.5_m_of_a_wall"] > 0.95
+    for w in ("5", "15", "30"):
+        assert m["emotions"][w]["end"] == "goals_reached", w
+        assert m["emotions"][w]["collisions"] == 0, w
+
+
+def test_goal_runs_numbers(out: Path, md: str, results: dict) -> None:
     g = load(out, "goal_around_obstacle").summary
     assert f"goal reached at {g['first_goal_s']:.2f} s" in section(md, "goal_around_obstacle")
+    ga = results["measured"]["goal_around_obstacle"]
+    assert ga["offsets_failing_m"] == [0.0] and 0.1 in ga["offsets_reaching_goal_m"]
     n, c = load(out, "goal_loop_narrow").summary, load(out, "goal_loop_clear").summary
     sec = section(md, "goal_loop")
     assert n["goals_reached"] == 0 and n["collisions"] == 0 and n["end"] == "time_limit"
@@ -138,15 +205,51 @@ def test_goal_runs_numbers(out: Path, md: str) -> None:
     laps, near, far, switches = th._orbit(load(out, "goal_loop_narrow"))
     assert abs(laps) > 1 / 3 and 1.5 < near < far < 4.0 and switches > 10
     assert f"{abs(laps):.2f} of a lap round the obstacle, {near:.2f}..{far:.2f} m" in sec
-    i = load(out, "goal_loop_instant_steering").summary
-    assert i["collisions"] > 0 or i["goals_reached"] > 0
     assert f"goal reached at {c['first_goal_s']:.2f} s" in sec
-    # The idealised loop is tick chatter; the physical drive does not loop.
-    assert n["steer_reversals_per_s"] > 50
+    loop = results["measured"]["goal_loop"]
+    # The idealised loop is tick chatter: the steer reverses in ~95 % of the ticks at 10 ms
+    # and at 5 ms, the wheels spin backwards in about half of them.
+    for k in ("narrow", "dt_5ms"):
+        assert loop[k]["steer_reversals_per_tick"] > 0.9, k
+        assert 0.4 < loop[k]["wheels_backwards_share"] < 0.6, k
+    assert loop["narrow"]["energy_j"] > 1000 * loop["clear"]["energy_j"]
     assert f"reverses {n['steer_reversals_per_s']:.0f} times a second at 100 ticks" in sec
-    p = load(out, "goal_loop_physical").summary
-    assert p["end"] != "time_limit" and p["steer_reversals_per_s"] < 5
-    assert f"end {p['end']} at {p['duration_s']:.2f} s" in sec
+    # On the physical drive there is no loop: both variants reach the goal.
+    for k in ("physical", "physical_clear"):
+        assert loop[k]["goals_reached"] == 1 and loop[k]["steer_reversals_per_tick"] < 0.02
+    # Each added setting taken away ends the loop.
+    assert loop["instant_steering"]["collisions"] > 0
+    assert all(loop["avoid_gain"][f"{g:g}"]["end"] != "time_limit" for g in (1, 2, 3, 4, 5))
+    assert loop["head_on_gain"]["2"]["goals_reached"] == 1
+    assert "only as tick chatter" in sec
+
+
+def test_wander_needs_the_widened_steer(results: dict, md: str) -> None:
+    m = results["measured"]["wander_gain"]
+    own = m["own_steer_mean"]
+    assert abs(own["0.4"] - own["0.2"]) / own["0.2"] < 0.02
+    assert (m["mean_0.4"] - m["mean_0.2"]) / m["mean_0.2"] > 0.5 and m["wins"] >= 9
+    # widening wander's steer range is the same as doubling its gain
+    assert own["0.4"] == pytest.approx(m["mean_0.2"], rel=1e-12)
+    assert own["0.8"] == pytest.approx(m["mean_0.4"], rel=1e-12)
+    assert "widening the range is the same as doubling the gain" in section(md, "wander_gain")
+
+
+def test_blind_spot_and_the_directly_calculated_position(results: dict) -> None:
+    m = results["measured"]["blind_spot"]
+    assert m["thesis_ring_end"] == "collision" and abs(m["thesis_ring_contact_bearing_deg"]) > 46
+    assert m["direct_end"] == "goals_reached" and m["sonar_fields_end"] == "collision"
+    assert m["wide_ring_end"] == "goals_reached"
+    assert m["placements_side_hit"] >= 4 and m["placements_direct_without_collision"] >= 8
+
+
+def test_kinematics_run_shows_four_wheel_steering(results: dict) -> None:
+    m = results["measured"]["kinematics"]
+    assert m["run"] == "avoid_gain_2"
+    assert m["largest_wheel_angle_difference_rad"] > 0.2
+    assert m["largest_wheel_speed_difference_radps"] > 0.5
+    assert m["max_abs_yaw_rate_radps"] > 0.3
+    assert m["max_abs_wheel_torque_nm"] < 10.0
 
 
 def test_physical_drive_table(out: Path, md: str, results: dict) -> None:
@@ -158,7 +261,7 @@ def test_physical_drive_table(out: Path, md: str, results: dict) -> None:
         s = load(out, run_id).summary
         assert measured[run_id]["peak_wheel_torque_nm"] == s["peak_wheel_torque_nm"]
         assert f"peak wheel torque {s['peak_wheel_torque_nm']:.2f} N m" in sec
-        if run_id == "goal_loop_narrow":
+        if run_id in th._IDEALISED_RUNS:
             assert s["peak_wheel_torque_nm"] > 100 and s["steer_reversals_per_s"] > 50
         else:
             assert s["peak_wheel_torque_nm"] < 10 and s["steer_reversals_per_s"] < 5, run_id
@@ -169,12 +272,15 @@ def test_wall_numbers_are_recomputed_from_the_recordings(out: Path, md: str) -> 
     for g in ("0", "0.625", "1.25", "1.875", "2.5"):
         rec = load(out, f"wall_gain_{g}")
         times.append(np.count_nonzero(rec["wall_clearance_m"] < 1.0) * rec.dt_s)
-    assert all(b > a for a, b in zip(times, times[1:]))
+    # each step of the gain keeps the robot near the wall at least 10 % longer
+    assert all(b >= 1.1 * a for a, b in zip(times, times[1:]))
+    assert times[-1] > 3 * times[0]
     assert ", ".join(f"{t:.2f}" for t in times) + " s" in section(md, "wall_gain")
     bands = []
     for s in range(6):
         w = load(out, f"wall_following_seed{s}")["wall_clearance_m"]
         bands.append(np.mean((w >= 0.2) & (w <= 1.5)))
+    assert min(bands) > 0.95
     assert ", ".join(f"{100 * b:.1f} %" for b in bands) in section(md, "wall_following")
 
 
@@ -186,8 +292,13 @@ def test_wander_and_emotion_numbers(out: Path, md: str, results: dict) -> None:
     assert f"{np.mean(lo):.3f} m vs {np.mean(hi):.3f} m" in section(md, "wander_gain")
     hunger = [load(out, f"emotions_seed{s}").summary["emotion_activations"]["hunger"]
               for s in range(6)]
-    assert results["measured"]["emotions"]["hunger_activations"] == hunger
-    assert f"| 7 | {', '.join(map(str, hunger))} |" in section(md, "emotions")
+    assert results["measured"]["emotions"]["hunger_activations"] == hunger == [6] * 6
+    sec = section(md, "emotions")
+    assert f"| 7 | {', '.join(map(str, hunger))} |" in sec
+    # The thesis's robot hit the obstacle once; ours never does, and the row says so.
+    assert results["measured"]["emotions"]["collisions"] == [0] * 6
+    assert "| collisions with the obstacle | 1 | 0, 0, 0, 0, 0, 0 | not reproduced |" in sec
+    assert "never hit the obstacle (the thesis's robot hit it once)" in sec
 
 
 def test_results_json_holds_every_summary(out: Path, results: dict) -> None:
@@ -261,6 +372,17 @@ def test_report_writer(tmp_path: Path) -> None:
     assert r.counts()["reproduced"] == 1
     with pytest.raises(ValueError, match="verdict 'great'"):
         rp.Experiment("y", "t", "r", "a", "b", "great")
+    with pytest.raises(ValueError, match="needs the added settings listed"):
+        rp.Experiment("y", "t", "r", "a", "b", "reproduced with added settings")
+    e2 = rp.Experiment("z", "Z", "fig", "a", "b", "reproduced with added settings",
+                       added=[rp.Added("gain 7", "to override", "collides")],
+                       sensitivity=["gain 6: loops"])
+    md2 = rp.write_markdown(rp.Report("T", ["one", "two"], [e2]), tmp_path / "z.md").read_text()
+    assert "| gain 7 | to override | collides |" in md2 and "- gain 6: loops" in md2
+    assert "one\n\ntwo" in md2
+    page2 = rp.write_html(rp.Report("T", ["i"], [e2]), tmp_path / "z.html").read_text()
+    assert "<td>gain 7</td><td>to override</td><td>collides</td>" in page2
+    assert "<li>gain 6: loops</li>" in page2
 
 
 def test_builtin_scenarios_are_the_repository_files() -> None:

@@ -704,7 +704,9 @@ pub struct Scenario {
     /// What happens when a goal is reached.
     #[serde(default)]
     pub after_goal: AfterGoal,
-    /// Track this moving target (index into `world.targets`) instead of the goals.
+    /// Track this moving target (index into `world.targets`) instead of the goals. Required
+    /// by a `track` behaviour (a scenario with one and no `track_target` is refused, naming
+    /// this key).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub track_target: Option<usize>,
     /// Reach radius of a tracked target \[m\] (> 0; default 0.5).
@@ -933,7 +935,7 @@ impl Scenario {
     /// non-finite number, a world, sensor or footprint value out of range, a behaviour whose
     /// parameters are bad or whose sonars the rings do not provide, a repeated behaviour
     /// name, a gain naming no behaviour, both `gains` and `motivation`, a `steering` the drive
-    /// cannot follow or with a bad turn rate;
+    /// cannot follow or with a bad turn rate, a `track` behaviour without `track_target`;
     /// [`SimError::StartInCollision`] when the robot starts inside an object.
     pub fn build(&self) -> Result<Simulation, SimError> {
         let config = self.sim_config();
@@ -994,6 +996,26 @@ impl Scenario {
                 return Err(SimError::field(
                     format!("behaviors[{i}].name"),
                     format!("duplicate behaviour name {n:?} (give each a distinct `name`)"),
+                ));
+            }
+        }
+        if self.track_target.is_none() {
+            if let Some((i, s)) = specs
+                .iter()
+                .enumerate()
+                .find(|(_, s)| matches!(s, BehaviorSpec::Track(_)))
+            {
+                return Err(SimError::field(
+                    "track_target",
+                    format!(
+                        "behaviors[{i}] ({:?}) is a track behaviour, which follows a moving \
+                         target, but the scenario sets no track_target: add `track_target = 0` \
+                         (the index of the target in world.targets) and the target, e.g. \
+                         `targets = [{{ kind = \"linear\", start_m = [10.0, 5.0], \
+                         velocity_mps = [0.0, 0.3] }}]` under [world], or remove the behaviour \
+                         (move_to_goal heads for world.goals)",
+                        s.name()
+                    ),
                 ));
             }
         }

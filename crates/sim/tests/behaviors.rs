@@ -1159,6 +1159,10 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
         [[behaviors]]
         type = "potential_avoid_obstacle"
         source = "nearest"
+        [[behaviors]]
+        type = "braitenberg_vehicle"
+        kind = "3b"
+        half_distance_m = 1.5
     "#;
     let file: File = toml::from_str(text).unwrap();
     let names: Vec<&str> = file.behaviors.iter().map(BehaviorSpec::name).collect();
@@ -1173,7 +1177,8 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
             "track",
             "back_up",
             "potential_move_to_goal",
-            "potential_avoid_obstacle"
+            "potential_avoid_obstacle",
+            "braitenberg_vehicle"
         ]
     );
     for s in &file.behaviors {
@@ -1199,6 +1204,10 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
         (
             "type = \"move_to_goal\"\nspeed_scale = -1.0",
             "move_to_goal.speed_scale",
+        ),
+        (
+            "type = \"braitenberg_vehicle\"\nrear_sensitivity = 2.0",
+            "braitenberg_vehicle.rear_sensitivity",
         ),
     ];
     for (text, field) in cases {
@@ -1502,6 +1511,7 @@ fn respond_coordinate_and_update_do_not_allocate() {
         "back_up",
         "potential_move_to_goal",
         "potential_avoid_obstacle",
+        "braitenberg_vehicle",
     ];
     let mut behaviors: Vec<Box<dyn Behavior>> = names
         .iter()

@@ -432,3 +432,39 @@ fn a_start_outside_the_arena_and_absurd_gains_are_refused() {
     s.gains.insert("avoid_obstacle".into(), -1e6);
     s.validate().unwrap();
 }
+
+/// A `track` behaviour follows a moving target: without `track_target` it used to steer for
+/// the goals (or do nothing without any), silently. The scenario is refused, naming the key
+/// and the behaviour, in every format; with the key and a target it builds and tracks.
+#[test]
+fn a_track_behaviour_without_track_target_is_refused_naming_the_key() {
+    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+        let text = edited(format, |doc| {
+            doc["behaviors"][2] = serde_json::json!({"type": "track", "name": "follow"});
+        });
+        let e = refused(format, &text);
+        assert_eq!(field_of(&e), "track_target", "{format}: {e}");
+        let msg = e.to_string();
+        for part in [
+            "track_target: behaviors[2] (\"follow\") is a track behaviour",
+            "sets no track_target",
+            "add `track_target = 0`",
+            "world.targets",
+            "or remove the behaviour",
+        ] {
+            assert!(msg.contains(part), "{format}: {part:?} not in {msg}");
+        }
+    }
+    let mut s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    s.behaviors[2] = serde_json::from_value(serde_json::json!({"type": "track"})).unwrap();
+    s.world.targets = vec![braitenberg_sim::Target::Linear {
+        start_m: [10.0, 5.0],
+        velocity_mps: [0.0, 0.3],
+    }];
+    assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "track_target");
+    s.track_target = Some(0);
+    s.validate().unwrap();
+    // A target index the world does not have is refused as before.
+    s.track_target = Some(1);
+    assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "track_target");
+}

@@ -469,8 +469,7 @@ def _thesis(args: argparse.Namespace) -> int:
                                 threads=args.threads)
     print(f"report -> {report.markdown}")
     print(f"report -> {report.html}")
-    print(f"{report.reproduced} of {report.total} results reproduced, {report.partly} in part "
-          f"({report.wall_s:.1f} s)")
+    print(f"{report.headline()} ({report.wall_s:.1f} s)")
     return 0
 
 

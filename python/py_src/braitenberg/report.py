@@ -17,6 +17,7 @@ from pathlib import Path
 
 __all__ = [
     "VERDICTS",
+    "Added",
     "Experiment",
     "Figure",
     "Report",
@@ -25,8 +26,16 @@ __all__ = [
     "write_markdown",
 ]
 
-#: The verdicts an experiment or a row may have, best first.
-VERDICTS = ("reproduced", "partly reproduced", "not reproduced", "shown")
+#: The verdicts an experiment or a row may have, best first:
+#:
+#: - ``reproduced``: with the thesis's own settings and our documented choices for what the
+#:   thesis leaves open (world geometry, lost membership figures);
+#: - ``reproduced with added settings``: only with settings the thesis does not give, each
+#:   listed (:class:`Added`) with why it is needed and what happens without it;
+#: - ``partly reproduced`` and ``not reproduced`` (the mechanism is stated);
+#: - ``shown``: no claim to check (a picture, a calibrated number, an addition of ours).
+VERDICTS = ("reproduced", "reproduced with added settings", "partly reproduced",
+            "not reproduced", "shown")
 
 
 @dataclasses.dataclass
@@ -37,6 +46,16 @@ class Row:
     thesis: str
     measured: str
     verdict: str
+
+
+@dataclasses.dataclass
+class Added:
+    """A setting the thesis does not give that a result needs: what it is, why it is needed,
+    and what the run shows without it (measured, not assumed)."""
+
+    setting: str
+    why: str
+    without: str
 
 
 @dataclasses.dataclass
@@ -62,12 +81,20 @@ class Experiment:
     replay: list[tuple[str, str]] = dataclasses.field(default_factory=list)
     scenario: str | None = None
     notes: list[str] = dataclasses.field(default_factory=list)
+    #: Settings the thesis does not give that the result needs (see :data:`VERDICTS`).
+    added: list[Added] = dataclasses.field(default_factory=list)
+    #: For each tuned or chosen quantity: the result at the thesis's value (or the default)
+    #: and how far the choice can move before the verdict changes.
+    sensitivity: list[str] = dataclasses.field(default_factory=list)
 
     def __post_init__(self) -> None:
         for v in [self.verdict, *(r.verdict for r in self.rows)]:
             if v not in VERDICTS:
                 raise ValueError(f"experiment {self.key!r}: verdict {v!r} is not one of "
                                  f"{', '.join(VERDICTS)}")
+        if self.verdict == "reproduced with added settings" and not self.added:
+            raise ValueError(f"experiment {self.key!r}: 'reproduced with added settings' "
+                             "needs the added settings listed (added=[Added(...)])")
 
 
 @dataclasses.dataclass
@@ -94,7 +121,8 @@ def _md_cell(text: str) -> str:
 def write_markdown(report: Report, path: Path) -> Path:
     """Writes ``report`` as Markdown to ``path`` (images referenced by relative path)."""
     lines = [f"# {report.title}", ""]
-    lines += [*report.intro, ""]
+    for paragraph in report.intro:
+        lines += [paragraph, ""]
     lines += ["| Experiment | Thesis | Verdict |", "|---|---|---|"]
     for e in report.experiments:
         lines.append(f"| [{_md_cell(e.title)}](#{e.key}) | {_md_cell(e.reference)} | "
@@ -111,6 +139,16 @@ def write_markdown(report: Report, path: Path) -> Path:
             for r in e.rows:
                 lines.append(f"| {_md_cell(r.quantity)} | {_md_cell(r.thesis)} | "
                              f"{_md_cell(r.measured)} | {r.verdict} |")
+            lines.append("")
+        if e.added:
+            lines += ["Added settings (not in the thesis):", "",
+                      "| Setting | Why it is needed | Without it |", "|---|---|---|"]
+            lines += [f"| {_md_cell(a.setting)} | {_md_cell(a.why)} | {_md_cell(a.without)} |"
+                      for a in e.added]
+            lines.append("")
+        if e.sensitivity:
+            lines += ["Sensitivity:", ""]
+            lines += [f"- {x}" for x in e.sensitivity]
             lines.append("")
         for n in e.notes:
             lines += [n, ""]
@@ -135,7 +173,8 @@ table { border-collapse: collapse; margin: .8em 0; width: 100%; }
 th, td { border: 1px solid #ccc; padding: .35em .6em; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
 .v { font-weight: 600; white-space: nowrap; }
-.reproduced { color: #17653a; } .partly { color: #a35c00; } .not { color: #a11; }
+.reproduced { color: #17653a; } .added { color: #3d6b17; } .partly { color: #a35c00; }
+.not { color: #a11; }
 .shown { color: #345; }
 figure { display: inline-block; margin: .6em 1em .6em 0; max-width: 100%; vertical-align: top; }
 figure img { max-width: 100%; border: 1px solid #ddd; }
@@ -149,7 +188,8 @@ _MIME = {".png": "image/png", ".svg": "image/svg+xml", ".jpg": "image/jpeg",
 
 
 def _verdict_class(v: str) -> str:
-    return {"reproduced": "reproduced", "partly reproduced": "partly",
+    return {"reproduced": "reproduced", "reproduced with added settings": "added",
+            "partly reproduced": "partly",
             "not reproduced": "not", "shown": "shown"}.get(v, "")
 
 
@@ -195,6 +235,15 @@ def write_html(report: Report, path: Path, base: Path | None = None) -> Path:
                            f"<td>{e(r.measured)}</td><td class=\"v {_verdict_class(r.verdict)}\">"
                            f"{e(r.verdict)}</td></tr>")
             out.append("</table>")
+        if x.added:
+            out.append("<p>Added settings (not in the thesis):</p><table><tr><th>Setting</th>"
+                       "<th>Why it is needed</th><th>Without it</th></tr>")
+            out += [f"<tr><td>{e(a.setting)}</td><td>{e(a.why)}</td><td>{e(a.without)}</td></tr>"
+                    for a in x.added]
+            out.append("</table>")
+        if x.sensitivity:
+            out.append("<p>Sensitivity:</p><ul>" + "".join(f"<li>{e(t)}</li>"
+                                                           for t in x.sensitivity) + "</ul>")
         out.append(_p(x.notes))
         for f in x.figures:
             out.append(f'<figure><img alt="{e(f.caption)}" src="{_data_uri(base / f.path)}">'

@@ -113,14 +113,90 @@ _IDEALISED_LOOP: Mapping[str, Any] = {
     "command_filter": {"time_constant_s": 0.0},
 }
 
+#: Figure 2-17's gains (0, 2, 3.5) and the gains beside them for the sensitivity line.
+AVOID_GAINS = (0.0, 1.0, 2.0, 3.5, 5.0)
+#: Figure 2-17: the widening of the closest approach from gain 2 to gain 3.5 that counts as
+#: "a stronger reaction" [m]: a seventh of the robot's 0.35 m radius.
+AVOID_WIDENING_COUNTS_M = 0.05
+#: Figure 3-13: how far the obstacle stands off the start-goal line [m] (0.1 in the file).
+GOAL_AROUND_OFFSETS = (0.0, 0.05, 0.1, 0.3, 0.5)
+#: Figure 3-14: the avoid gains and head-on gains tried instead of the scenario's 7 and 0.5.
+LOOP_AVOID_GAINS = (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
+LOOP_HEAD_ON_GAINS = (0.0, 0.25, 1.0, 2.0)
+#: A loop is "tick chatter" when the commanded steer reverses in more than this share of
+#: the ticks.
+CHATTER_SHARE = 0.25
+#: Figure 5-8: how much longer near the wall each step of the wall gain must keep the robot
+#: to count as "the more the larger the gain" (a fraction of the previous step's time).
+WALL_STEP_COUNTS = 0.1
+#: Figure 3-14: steering-rate limits tried instead of the scenario's 2 rad/s [rad/s].
+LOOP_STEER_RATES = (1.0, 3.0, 5.0)
+#: Wander's own steer range (its default, ±π/4; the wander-gain scenario widens it to ±π/2).
+WANDER_DEFAULT_STEER_RAD = math.pi / 4
+#: Figures 5-9/5-10: the rise of the mean wall distance from gain 0.2 to 0.4 that counts as
+#: "getting away from the walls" (a fraction of the gain-0.2 distance).
+WANDER_RISE_COUNTS = 0.2
+#: Section 5.4.2: obstacle placements round the scenario's (7, 10.7) for the sensitivity line.
+BLIND_SPOT_PLACEMENTS = tuple((x, y) for y in (10.3, 10.7, 11.1) for x in (6.5, 7.0, 7.5))
+
+
+def _direct_fields(source: str) -> dict[str, Any]:
+    """Section 5.4.2's contrast: potential-field avoid (from the obstacle's directly
+    calculated position, or from the sonars) and potential-field move to goal, summed."""
+    return {"behaviors": [{"type": "potential_avoid_obstacle", "source": source},
+                          {"type": "potential_move_to_goal"}],
+            "coordinator": {"type": "vector_sum"}}
+
+
+_DIRECT_FIELDS = _direct_fields("nearest")
+
+#: Figure 2-29: the layers of subsumption_problem.toml with move to goal moved down, below
+#: obstacle avoidance.
+_GOAL_BELOW_LAYERS = [
+    {"behavior": "head_on"},
+    {"behavior": "wander"},
+    {"behavior": "move_to_goal", "trigger": {"kind": "goal_present"}},
+    {"behavior": "avoid_obstacle", "trigger": {"kind": "obstacle_within", "range_m": 3.0}},
+    {"behavior": "wall_following", "trigger": {"kind": "wall_within", "range_m": 1.5}},
+    {"behavior": "back_up", "wire": "inhibit", "hold_s": 0.5,
+     "trigger": {"kind": "nearest_within", "distance_m": 0.45}},
+]
+#: Figure 2-30: the same behaviours organised by the thesis's timer emotions (hunger: move
+#: to goal, avoid obstacle, head-on; wander: wall following, wander, avoid obstacle, head-on).
+_EMOTIONS_INSTEAD: Mapping[str, Any] = {
+    "coordinator": {"type": "adder", "head_on_gain_per_s": 1.0, "head_on_behavior": "head_on",
+                    "limits": {"min_speed_mps": 0.0, "max_speed_mps": 0.5}},
+    "motivation": {"type": "thesis_timers", "wander_s": 15.0},
+}
+EMOTION_WANDER_S = (5.0, 15.0, 30.0)
+
+VEHICLE_KINDS = ("2a", "2b", "3a", "3b")
+VEHICLE_NAMES = {"2a": "fear", "2b": "aggression", "3a": "love", "3b": "explorer"}
+_VEHICLE_ON_4WS: Mapping[str, Any] = {"robot.drive": {"kind": "four_wheel_steer"},
+                                      "steering": "body_twist"}
+
 
 def _runs() -> list[Run]:
     runs: list[Run] = []
-    for g in (0.0, 2.0, 3.5):
+    # Figure 2-17 (0, 2, 3.5) and the gains round them for the sensitivity line.
+    for g in AVOID_GAINS:
         runs.append(Run(f"avoid_gain_{g:g}", "avoid_gain.toml",
                         {"gains.avoid_obstacle": g}, f"avoid gain {g:g}"))
     runs.append(Run("goal_around_obstacle", "goal_around_obstacle.toml", {},
                     "avoid + move to goal"))
+    for dy in GOAL_AROUND_OFFSETS:
+        if dy != 0.1:
+            runs.append(Run(f"goal_around_offset_{dy:g}", "goal_around_obstacle.toml",
+                            {"world.obstacles[0].at_m": [10.0, 10.0 + dy]},
+                            f"obstacle {dy:g} m off the line"))
+    runs.append(Run("goal_around_head_on", "goal_around_obstacle.toml",
+                    {"coordinator.head_on_gain_per_s": 1.0}, "avoid + move to goal + head-on"))
+    # Figures 3-14 .. 3-16: the physical drive (the scenario file as it is), the idealised
+    # drive the loop needs, and each added setting taken away.
+    runs.append(Run("goal_loop_physical", "goal_loop.toml", {},
+                    'narrow "ahead", physical drive'))
+    runs.append(Run("goal_loop_physical_clear", "goal_loop.toml",
+                    {"behaviors[1].variant": "clear_ahead"}, 'clear "ahead", physical drive'))
     runs.append(Run("goal_loop_narrow", "goal_loop.toml", dict(_IDEALISED_LOOP),
                     'narrow "ahead", idealised drive'))
     runs.append(Run("goal_loop_clear", "goal_loop.toml",
@@ -129,9 +205,23 @@ def _runs() -> list[Run]:
     runs.append(Run("goal_loop_instant_steering", "goal_loop.toml",
                     {"robot.drive": {"kind": "four_wheel_steer", "actuators": "ideal"},
                      "command_filter": {"time_constant_s": 0.0}},
-                    'narrow "ahead", instant steering'))
-    runs.append(Run("goal_loop_physical", "goal_loop.toml", {},
-                    'narrow "ahead", physical drive'))
+                    'narrow "ahead", idealised drive, instant steering'))
+    runs.append(Run("goal_loop_dt_5ms", "goal_loop.toml", {**_IDEALISED_LOOP, "dt_s": 0.005},
+                    'narrow "ahead", idealised drive, 5 ms ticks'))
+    for g in LOOP_AVOID_GAINS:
+        runs.append(Run(f"goal_loop_avoid_{g:g}", "goal_loop.toml",
+                        {**_IDEALISED_LOOP, "gains.avoid_obstacle": g},
+                        f'narrow "ahead", idealised drive, avoid gain {g:g}'))
+    for rate in LOOP_STEER_RATES:
+        runs.append(Run(f"goal_loop_steer_rate_{rate:g}", "goal_loop.toml",
+                        {**_IDEALISED_LOOP, "robot.drive": {
+                            "kind": "four_wheel_steer", "max_steer_rate_radps": rate,
+                            "actuators": "ideal"}},
+                        f'narrow "ahead", idealised drive, steering {rate:g} rad/s'))
+    for h in LOOP_HEAD_ON_GAINS:
+        runs.append(Run(f"goal_loop_head_on_{h:g}", "goal_loop.toml",
+                        {**_IDEALISED_LOOP, "coordinator.head_on_gain_per_s": h},
+                        f'narrow "ahead", idealised drive, head-on {h:g}/s'))
     for s in range(6):
         runs.append(Run(f"wall_following_seed{s}", "wall_following.toml", {"seed": s},
                         f"seed {s}"))
@@ -142,19 +232,53 @@ def _runs() -> list[Run]:
         for s in range(10):
             runs.append(Run(f"wander_gain_{g:g}_seed{s}", "wander_gain.toml",
                             {"gains.wander": g, "seed": s}, f"wander gain {g:g}, seed {s}"))
+    for g in (0.2, 0.4, 0.8):
+        for s in range(10):
+            runs.append(Run(f"wander_default_steer_{g:g}_seed{s}", "wander_gain.toml",
+                            {"gains.wander": g, "seed": s,
+                             "behaviors[1].max_steer_rad": WANDER_DEFAULT_STEER_RAD},
+                            f"wander gain {g:g}, wander's own +-pi/4 steer, seed {s}"))
     runs.append(Run("blind_spot_thesis_ring", "blind_spot.toml", {}, "thesis ring (-46..46 deg)"))
     runs.append(Run("blind_spot_wide_ring", "blind_spot.toml",
                     {"sensors.obstacle": "wide_front"}, "wide ring (-90..90 deg)"))
+    runs.append(Run("blind_spot_direct", "blind_spot.toml", dict(_DIRECT_FIELDS),
+                    "potential fields, obstacle position directly calculated"))
+    runs.append(Run("blind_spot_sonar_fields", "blind_spot.toml", _direct_fields("sonar"),
+                    "potential fields, obstacle from the thesis ring's sonars"))
+    for ox, oy in BLIND_SPOT_PLACEMENTS:
+        runs.append(Run(f"blind_spot_at_{ox:g}_{oy:g}", "blind_spot.toml",
+                        {"world.obstacles[0].at_m": [ox, oy]},
+                        f"thesis ring, obstacle at ({ox:g}, {oy:g})"))
+        runs.append(Run(f"blind_spot_direct_at_{ox:g}_{oy:g}", "blind_spot.toml",
+                        {**_DIRECT_FIELDS, "world.obstacles[0].at_m": [ox, oy]},
+                        f"direct position, obstacle at ({ox:g}, {oy:g})"))
     for s in range(6):
         runs.append(Run(f"emotions_seed{s}", "emotions.toml", {"seed": s}, f"seed {s}"))
+    # Figure 2-29 and its fix (figure 2-30).
+    runs.append(Run("subsumption_goal_on_top", "subsumption_problem.toml", {},
+                    "move to goal above wall following"))
+    runs.append(Run("subsumption_goal_below", "subsumption_problem.toml",
+                    {"coordinator.layers": _GOAL_BELOW_LAYERS},
+                    "move to goal below obstacle avoidance"))
+    for w in EMOTION_WANDER_S:
+        runs.append(Run(f"subsumption_emotions_{w:g}s", "subsumption_problem.toml",
+                        {**_EMOTIONS_INSTEAD, "motivation.wander_s": w},
+                        f"emotions instead of layers (wander {w:g} s)"))
+    # Section 2.1.2.1: Braitenberg's vehicles on the differential drive, and 3a on the 4WS robot.
+    for kind in VEHICLE_KINDS:
+        runs.append(Run(f"vehicle_{kind}", "vehicles.toml", {"behaviors[0].kind": kind},
+                        f"vehicle {kind} ({VEHICLE_NAMES[kind]})"))
+    runs.append(Run("vehicle_3a_4ws", "vehicles.toml",
+                    {"behaviors[0].kind": "3a", **_VEHICLE_ON_4WS},
+                    "vehicle 3a (love) on the 4WS robot"))
     return runs
 
 
 #: Keys of the experiments, in report order.
 EXPERIMENTS = (
-    "fuzzy_systems", "avoid_gain", "goal_around_obstacle", "goal_loop", "wall_following",
-    "wall_gain", "wander_gain", "blind_spot", "emotions", "kinematics", "physical_drive",
-    "navigation",
+    "fuzzy_systems", "fuzzy_sets", "vehicles", "avoid_gain", "head_on_coordination",
+    "subsumption", "goal_around_obstacle", "goal_loop", "wall_following", "wall_gain",
+    "wander_gain", "blind_spot", "emotions", "kinematics", "physical_drive", "navigation",
 )
 
 #: Worlds per family in the report's navigation benchmark (``braitenberg bench nav`` runs 300),
@@ -255,8 +379,35 @@ class _Ctx:
                 f"braitenberg view --replay {self.out / 'runs' / (run_id + '.npz')}")
 
 
-def _verdict(ok: bool, partly: bool = False) -> str:
-    return "reproduced" if ok else ("partly reproduced" if partly else "not reproduced")
+def _kind(ok: bool, *, added: bool = False, partly: bool = False) -> str:
+    """The verdict of a claim: ``ok`` with or without ``added`` settings, else partly or not."""
+    if ok:
+        return "reproduced with added settings" if added else "reproduced"
+    return "partly reproduced" if partly else "not reproduced"
+
+
+def _joined(items: Sequence[str], empty: str = "none") -> str:
+    items = list(items)
+    if not items:
+        return empty
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _two_sensor_steer(width_rad: float) -> float:
+    """The two-sensor example's steer for left = 8 m, right = 20 m with "straight" of
+    half-width ``width_rad``."""
+    from braitenberg.fuzzy import FuzzySystem
+    from braitenberg.fuzzy import thesis as ft
+
+    d = ft.two_sensor_example().to_dict()
+    for t in d["outputs"][0]["terms"]:
+        if t["name"] == "straight":
+            t["left"], t["right"] = -width_rad, width_rad
+    return float(FuzzySystem.from_dict(d).evaluate(left=8.0, right=20.0)["steer"])
+
+
+#: Half-widths of "straight" tried for the 0.87 rad example's sensitivity line [rad].
+STRAIGHT_WIDTHS = (0.05, 0.1, 0.15, 0.2, 0.3)
 
 
 def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
@@ -266,22 +417,35 @@ def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
     steer = two.evaluate(left=8.0, right=20.0)["steer"]
     strengths = [float(s) for s in two.firing_strengths()]
     mirrored = two.evaluate(left=20.0, right=8.0)["steer"]
+    width = next(t for t in two.to_dict()["outputs"][0]["terms"]
+                 if t["name"] == "straight")["right"]
+    by_width = {w: _two_sensor_steer(w) for w in STRAIGHT_WIDTHS}
+    grid = np.round(np.arange(0.005, 0.5001, 0.005), 3)
+    matching = [float(w) for w in grid if round(abs(_two_sensor_steer(float(w))), 2) == 0.87]
     ctx.measured["fuzzy_systems"] = {"two_sensor_steer_rad": steer,
                                      "two_sensor_mirrored_steer_rad": mirrored,
-                                     "two_sensor_strengths": strengths}
-    ok = abs(abs(steer) - 0.87) < 0.005 and steer < 0
+                                     "two_sensor_strengths": strengths,
+                                     "straight_half_width_rad": width,
+                                     "steer_by_straight_half_width": by_width,
+                                     "half_widths_giving_0.87": [min(matching), max(matching)]
+                                     if matching else None}
+    sweep = ", ".join(f"±{w:g} rad gives {abs(s):.3f}" for w, s in by_width.items())
+    calibrated = bool(matching) and matching[0] <= width <= matching[-1]
+    band = (f"±{min(matching):.3f}..±{max(matching):.3f} rad" if matching else "no width")
     rows = [
         rp.Row("steer for an obstacle 8 m on the left, right sensor 20 m (figure 3-7)",
                "0.87 rad (to the right)",
-               f"{_f(steer, 4)} rad (negative = right, counter-clockwise positive)",
-               _verdict(ok)),
+               f"{_f(steer, 4)} rad (negative = right); \"straight\" is ±{width:g} rad, "
+               f"chosen {'to give this number' if calibrated else 'without this number'}",
+               "shown"),
         rp.Row("firing strengths of the three rules", "not given",
                ", ".join(_f(s, 2) for s in strengths), "shown"),
         rp.Row("the mirrored case (left 20 m, right 8 m)", "symmetric", f"{_f(mirrored, 4)} rad",
-               _verdict(abs(mirrored + steer) < 1e-9)),
+               _kind(abs(mirrored + steer) < 1e-9)),
     ]
     figs = [
         ctx.figures("fig3-6_two_sensor_sets", "plot:memberships", two,
+                    title="Two-sensor example: sets of left, right and steer",
                     caption="Figure 3-6: the basic obstacle-avoid sets (close/far; "
                             "left/straight/right)"),
         ctx.figures("fig3-7_inference", "plot:rule_firing", two, {"left": 8.0, "right": 20.0},
@@ -290,94 +454,518 @@ def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
                     caption="Control surface of the two-sensor example"),
         ctx.figures("fig3-9_3-10_obstacle_avoidance", "plot:memberships",
                     ft.obstacle_avoidance(), ncols=3,
+                    title="Obstacle avoidance (table 3-1): sonar and steer sets",
                     caption="Figures 3-9 and 3-10: sonar input sets and steer output sets "
                             "(table 3-1)"),
         ctx.figures("fig3-12_move_to_goal", "plot:memberships", ft.move_to_goal(),
+                    title="Move to goal (table 3-2): distance, bearing, speed and steer sets",
                     caption="Figure 3-12: move-to-goal input and output sets (table 3-2)"),
         ctx.figures("fig3-15_clear_ahead", "plot:membership", ft.move_to_goal_clear_ahead(),
-                    "del_theta", caption='Figure 3-15: the clear "ahead" of move to goal'),
-        ctx.figures("fig3-17_wall_following", "plot:memberships", ft.wall_following(),
-                    caption="Figure 3-17: wall-following input and output sets (table 3-3)"),
+                    "del_theta", title='Move to goal, clear "ahead": goal bearing sets',
+                    caption='Figure 3-15: the clear "ahead" of move to goal'),
+        ctx.figures("fig3-17_wall_following", _wall_steer_figure, ft.wall_following(),
+                    caption="Figure 3-17: wall-following input and output sets (table 3-3); "
+                            "the steer sets drawn over their whole extent (±3π/4), the "
+                            "universe the engine defuzzifies over (±π/2) unshaded"),
     ]
     return rp.Experiment(
         "fuzzy_systems", "The fuzzy systems", "section 3.2, figures 3-6 .. 3-17",
         "With the sensor ranges 0..20 m and an obstacle 8 m away on the left, the fuzzy "
         "inference engine calculates 0.87 rad.",
-        f"The two-sensor example gives {_f(steer, 4)} rad for left = 8 m, right = 20 m (the "
-        "thesis's 0.87 rad to the right; here angles are counter-clockwise positive).",
-        _verdict(ok), rows, figs,
+        f"The two-sensor example gives {_f(steer, 4)} rad for left = 8 m, right = 20 m "
+        f"(angles are counter-clockwise positive here, so the thesis's right is negative). "
+        + (f"This is a calibration, not a check: figure 3-6, which gave the width of "
+           f"\"straight\", is lost, and ±{width:g} rad was chosen because it gives 0.87 "
+           f"({sweep})." if calibrated else
+           f"The width of \"straight\" (±{width:g} rad) does not round to 0.87 ({sweep})."),
+        "shown", rows, figs,
+        sensitivity=[f"Half-width of \"straight\" (figure 3-6 is lost): {sweep}; {band} "
+                     "rounds to the thesis's 0.87."],
         notes=["The membership functions are drawn by the engine itself (each curve is the "
                "firing strength of a one-term rule), so the pictures show exactly what the "
                "simulations use."])
 
 
+def _wall_steer_figure(system: Any, *, save: Any = None) -> Any:
+    """Figure 3-17: the wall-following system's three inputs, and its steer sets over their
+    whole extent with the universe the engine defuzzifies over marked."""
+    from braitenberg import plot
+
+    fig = plot._new_figure((11.0, 6.4))
+    names = list(system.inputs)
+    axes = [fig.add_subplot(2, 2, k + 1) for k in range(4)]
+    for ax, name in zip(axes, names):
+        plot.membership(system, name, ax=ax, title=f"input {name}")
+    out = list(system.outputs)[0]
+    d = next(v for v in system.to_dict()["outputs"] if v["name"] == out)
+    lo, hi = d["universe"]["min"], d["universe"]["max"]
+    extent = [x for t in d["terms"] for k, x in t.items() if k in ("left", "right")]
+    xs = np.linspace(min(extent), max(extent), 1201)
+    ax = axes[3]
+    for name, mu in plot.membership_degrees(system, out, xs).items():
+        ax.plot(xs, mu, label=name)
+    ax.axvspan(min(extent), lo, color="0.85", zorder=0)
+    ax.axvspan(hi, max(extent), color="0.85", zorder=0,
+               label="outside the universe (not defuzzified)")
+    ax.set_xlabel(f"{out} [rad]")
+    ax.set_ylabel("membership μ")
+    ax.set_ylim(-0.02, 1.05)
+    ax.set_title(f"output {out}: universe ±{hi:.3f} rad, sets to ±{max(extent):.3f} rad",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.suptitle("Wall following (table 3-3): sensor and steer sets")
+    fig.tight_layout()
+    return plot._finish(fig, save)
+
+
+def _exp_fuzzy_sets(ctx: _Ctx) -> rp.Experiment:
+    from braitenberg import plot
+    from braitenberg.fuzzy import thesis as ft
+
+    system = ft.age_groups()
+    mu = plot.membership_degrees(system, "age", [60.0, 61.0])
+    m60, m61 = float(mu["middle_aged"][0]), float(mu["middle_aged"][1])
+    o60 = float(mu["old"][0])
+    crisp_60 = 30.0 < 60.0 < 60.0
+    ctx.measured["fuzzy_sets"] = {"middle_aged_60": m60, "middle_aged_61": m61, "old_60": o60,
+                                  "crisp_A_contains_60": crisp_60}
+    rows = [
+        rp.Row("60 in the classical set A = {x | 30 < x < 60}", "60 is middle aged",
+               "60 is " + ("in A" if crisp_60 else "not in A: the thesis's own strict "
+                           "inequality excludes it (30 < x <= 60 would include it)"),
+               _kind(crisp_60)),
+        rp.Row("60 in the fuzzy set middle aged", "0.5", _f(m60, 3), "shown"),
+        rp.Row("61 in the fuzzy set middle aged", "0.32", _f(m61, 3), "shown"),
+        rp.Row("60 in the fuzzy set old", "0,3", _f(o60, 3), "shown"),
+    ]
+    figs = [ctx.figures("fig3-2_3-3_age_sets", _age_figure, system,
+                        caption="Figures 3-2 and 3-3: the classical set A = {x | 30 < x < 60} "
+                                "and the fuzzy sets young, middle aged and old")]
+    return rp.Experiment(
+        "fuzzy_sets", "Crisp and fuzzy sets", "section 3.1.1, figures 3-2, 3-3",
+        "The classical set defines 60 as middle aged and 61 as not; the fuzzy set defines 60 "
+        "as 0.5 and 61 as 0.32 middle aged, and 60 as 0,3 old.",
+        f"With the sets of braitenberg.fuzzy.thesis.age_groups(), 60 is {_f(m60, 2)} and 61 "
+        f"is {_f(m61, 2)} middle aged, 60 is {_f(o60, 2)} old. The figures are lost and the "
+        "sets were chosen to give exactly these numbers (sigmoid flanks of slope ln 2.125 per "
+        "year), so they calibrate the shapes and check nothing; the classical set as the "
+        f"thesis writes it {'contains' if crisp_60 else 'does not contain'} 60.",
+        "shown", rows, figs,
+        sensitivity=["The slope ln 2.125 = 0.754 per year is the only one that gives 0.5 at "
+                     "60 and 0.32 at 61 for a sigmoid flank; any other shape through those two "
+                     "points gives the same two numbers and different curves."])
+
+
+def _age_figure(system: Any, *, save: Any = None) -> Any:
+    from braitenberg import plot
+
+    fig = plot._new_figure((7.6, 3.6))
+    ax = fig.add_subplot()
+    plot.membership(system, "age", ax=ax, title="Age groups: classical set A and fuzzy sets")
+    xs = np.linspace(0.0, 90.0, 901)
+    ax.plot(xs, ((xs > 30.0) & (xs < 60.0)).astype(float), "k--", lw=1.2,
+            label="classical A = {x | 30 < x < 60}")
+    for x in (60.0, 61.0):
+        ax.axvline(x, color="0.6", lw=0.8, zorder=0)
+    ax.set_xlabel("age [years]")
+    ax.set_ylabel("membership μ")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    fig.tight_layout()
+    return plot._finish(fig, save)
+
+def _source_of(rec: Any) -> tuple[float, float]:
+    x, y = rec.scenario.to_dict()["world"]["goals"][0]["at_m"]
+    return float(x), float(y)
+
+
+def _vehicle_path(rec: Any) -> dict[str, Any]:
+    """Distances to the source (the goal) and speeds of a vehicle run."""
+    sx, sy = _source_of(rec)
+    d = np.hypot(np.asarray(rec["x_m"]) - sx, np.asarray(rec["y_m"]) - sy)
+    v = np.hypot(np.asarray(rec["vx_mps"]), np.asarray(rec["vy_mps"]))
+    t = np.asarray(rec.t)
+    late = t > 1.0
+    return {"start_m": float(d[0]), "min_m": float(d.min()), "final_m": float(d[-1]),
+            "final_speed_mps": float(v[-1]),
+            "min_speed_after_1s_mps": float(v[late].min()) if late.any() else float(v[-1]),
+            "reached_s": rec.summary.get("first_goal_s"), "end": rec.summary["end"],
+            "duration_s": float(rec.summary["duration_s"])}
+
+
+def _vehicle_claims(kind: str, p: Mapping[str, Any]) -> tuple[str, str]:
+    """The verdict of a vehicle run against the thesis's characteristic path, and the text."""
+    if kind == "2a":
+        ok = p["reached_s"] is None and p["final_m"] > p["start_m"] + 1.0
+        return _kind(ok), (f"turns away: {p['start_m']:.2f} m at the start, never nearer than "
+                           f"{p['min_m']:.2f} m, {p['final_m']:.2f} m after "
+                           f"{p['duration_s']:.0f} s")
+    if kind == "2b":
+        ok = p["reached_s"] is not None and p["final_speed_mps"] > 0.2
+        return _kind(ok), (
+            f"hits the source at {_f(p['reached_s'], 2)} s at {p['final_speed_mps']:.2f} m/s"
+            if p["reached_s"] is not None else
+            f"does not reach the source (nearest {p['min_m']:.2f} m)")
+    if kind == "3a":
+        ok = p["final_m"] < 1.0 and p["final_speed_mps"] < 0.05 and p["reached_s"] is None
+        return _kind(ok), (f"comes to rest {p['final_m']:.2f} m from the source at "
+                           f"{p['final_speed_mps']:.3f} m/s" + (
+                               f" (it touches the source at {_f(p['reached_s'], 2)} s)"
+                               if p["reached_s"] is not None else ""))
+    approaches = p["min_m"] < p["start_m"] - 1.0
+    travels = p["min_speed_after_1s_mps"] > 0.05
+    stays = p["final_m"] < p["start_m"] + 2.0
+    text = (f"comes within {p['min_m']:.2f} m (from {p['start_m']:.2f} m), "
+            f"{'stays near' if stays else 'turns away and leaves'} ({p['final_m']:.2f} m "
+            f"after {p['duration_s']:.0f} s), never slower than "
+            f"{p['min_speed_after_1s_mps']:.2f} m/s after 1 s")
+    if not stays:
+        text += ("; with one source in an open plane nothing brings a crossed-inhibited "
+                 "vehicle back once it has turned away (Braitenberg's explorer roams among "
+                 "several sources)")
+    return _kind(approaches and travels and stays, partly=approaches and travels), text
+
+
+_VEHICLE_THESIS = {
+    "2a": "(fear, uncrossed excitation) the motor nearest the light runs faster: the vehicle "
+          "turns away from the source",
+    "2b": "(aggression, crossed excitation) the vehicle turns toward the source and hits it",
+    "3a": "(love, uncrossed inhibition) goes to the light source and stops at a close distance",
+    "3b": "(explorer, crossed inhibition) stays around the light source but keeps travelling",
+}
+
+
+def _exp_vehicles(ctx: _Ctx) -> rp.Experiment:
+    recs = [ctx.recs[f"vehicle_{k}"] for k in VEHICLE_KINDS]
+    paths = {k: _vehicle_path(r) for k, r in zip(VEHICLE_KINDS, recs)}
+    four = _vehicle_path(ctx.recs["vehicle_3a_4ws"])
+    claims = {k: _vehicle_claims(k, p) for k, p in paths.items()}
+    v4, text4 = _vehicle_claims("3a", four)
+    ok4 = v4 == "reproduced"
+    ctx.measured["vehicles"] = {**paths, "3a_4ws": four}
+    rows = [rp.Row(f"vehicle {k}", _VEHICLE_THESIS[k], claims[k][1], claims[k][0])
+            for k in VEHICLE_KINDS]
+    rows.append(rp.Row("vehicle 3a on the 4WS robot (steer 0, the same wheel-speed twist)",
+                       "-", text4, v4))
+    good = [f"{k} ({VEHICLE_NAMES[k]})" for k in VEHICLE_KINDS
+            if claims[k][0] == "reproduced"]
+    bad = [f"{k} ({VEHICLE_NAMES[k]}: {claims[k][0]})" for k in VEHICLE_KINDS
+           if claims[k][0] != "reproduced"]
+    figs = [ctx.figures("fig2-5_vehicles", "plot:overlay", recs,
+                        labels=[f"{k} {VEHICLE_NAMES[k]}" for k in VEHICLE_KINDS],
+                        title="Braitenberg vehicles 2a, 2b, 3a, 3b from one start",
+                        caption="Figure 2-5: the four vehicles' paths from the same start "
+                                "toward a source (the goal marker), differential drive")]
+    return rp.Experiment(
+        "vehicles", "Braitenberg vehicles", "section 2.1.2.1, figures 2-4, 2-5",
+        "Vehicle 2: the motor closest to the light goes faster (fear turns away, aggression "
+        "hits the source); vehicle 3: strong light inhibits the motors (love goes to the "
+        "source and stops close to it, the explorer stays round it but keeps travelling).",
+        f"From one start, {_joined(good)} show the characteristic path"
+        + (f"; {_joined(bad)} not fully" if bad else "")
+        + f". On the 4WS robot, 3a {text4}.",
+        _kind(not bad and ok4, partly=bool(good)), rows, figs,
+        [ctx.replay(f"vehicle_{k}") for k in VEHICLE_KINDS], "scenarios/vehicles.toml",
+        notes=["The thesis gives no sensor model: two stimulus sensors on the front corners, "
+               "each reading the source's intensity (falling with the square of distance, "
+               "weighted by the angle off the sensor's axis), wired to the two motors "
+               "(`type = \"braitenberg_vehicle\"`, crates/control/src/behaviors/vehicle.rs; "
+               "the parameters are in the scenario file)."])
+
+
+def _path_gap(a: Any, b: Any, points: int = 600) -> float:
+    """How far apart two paths get: the largest distance from a point of either path to the
+    nearest point of the other (the Hausdorff distance of the sampled paths) [m]."""
+    def pts(r: Any) -> np.ndarray:
+        p = np.column_stack([np.asarray(r["x_m"]), np.asarray(r["y_m"])])
+        return p[np.linspace(0, len(p) - 1, min(points, len(p))).astype(int)]
+    pa, pb = pts(a), pts(b)
+    d = np.hypot(pa[:, None, 0] - pb[None, :, 0], pa[:, None, 1] - pb[None, :, 1])
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
+
+
+def _window(recs: Sequence[Any], x0: float, x1: float, *, include: float,
+            pad: float = 0.3) -> tuple[float, float, float, float]:
+    """Axes limits (x0, x1, y0, y1) that hold every path's points with x in [x0, x1] and the
+    height ``include`` (an obstacle), padded by ``pad`` m."""
+    ys = [include]
+    for r in recs:
+        x, y = np.asarray(r["x_m"]), np.asarray(r["y_m"])
+        inside = (x >= x0) & (x <= x1)
+        if inside.any():
+            ys += [float(y[inside].min()), float(y[inside].max())]
+    return x0, x1, min(ys) - pad, max(ys) + pad
+
+
 def _exp_avoid_gain(ctx: _Ctx) -> rp.Experiment:
-    ids = ["avoid_gain_0", "avoid_gain_2", "avoid_gain_3.5"]
-    recs = [ctx.recs[i] for i in ids]
-    s = [r.summary for r in recs]
-    clear = [float(x["min_obstacle_clearance_m"]) for x in s]
+    ids = {g: f"avoid_gain_{g:g}" for g in AVOID_GAINS}
+    recs = {g: ctx.recs[i] for g, i in ids.items()}
+    s = {g: r.summary for g, r in recs.items()}
+    clear = {g: float(x["min_obstacle_clearance_m"]) for g, x in s.items()}
+    widening = clear[3.5] - clear[2.0]
+    gap = _path_gap(recs[2.0], recs[3.5])
     ctx.measured["avoid_gain"] = {"min_obstacle_clearance_m": clear,
-                                  "ends": [x["end"] for x in s],
-                                  "collisions": [x["collisions"] for x in s]}
-    hit0 = s[0]["end"] == "collision"
-    grows = clear[2] > clear[1] > 0 and all(x["collisions"] == 0 for x in s[1:])
+                                  "ends": {g: x["end"] for g, x in s.items()},
+                                  "collisions": {g: x["collisions"] for g, x in s.items()},
+                                  "widening_2_to_3.5_m": widening,
+                                  "largest_path_gap_2_to_3.5_m": gap}
+    hit0 = s[0.0]["end"] == "collision"
+    safe = [g for g in AVOID_GAINS if g > 0 and s[g]["collisions"] == 0]
+    reached = [g for g in AVOID_GAINS if s[g]["end"] == "goals_reached"]
+    grows = widening >= AVOID_WIDENING_COUNTS_M and all(
+        s[g]["collisions"] == 0 for g in (2.0, 3.5))
+    order = [g for g in AVOID_GAINS if g > 0]
+    monotone = all(clear[b] > clear[a] for a, b in zip(order, order[1:]))
     rows = [
         rp.Row("gain 0", "the behaviour is shut down: the robot drives into the obstacle",
-               f"end {s[0]['end']}, {s[0]['collisions']} collision(s) at "
-               f"{_f(s[0].get('first_collision_s'), 2)} s, min clearance {_f(clear[0])} m",
-               _verdict(hit0)),
+               f"end {s[0.0]['end']}, {s[0.0]['collisions']} collision(s) at "
+               f"{_f(s[0.0].get('first_collision_s'), 2)} s, min clearance {_f(clear[0.0])} m",
+               _kind(hit0)),
         rp.Row("gain 2 and 3.5", "the larger the gain, the stronger the reaction (a wider "
                "path round the obstacle)",
-               f"min clearance {_f(clear[1])} m (gain 2), {_f(clear[2])} m (gain 3.5); "
-               f"collisions {s[1]['collisions']}, {s[2]['collisions']}; goals reached at "
-               f"{_f(s[1].get('first_goal_s'), 2)} s, {_f(s[2].get('first_goal_s'), 2)} s",
-               _verdict(grows)),
+               f"min clearance {_f(clear[2.0])} m (gain 2), {_f(clear[3.5])} m (gain 3.5): "
+               f"{100 * widening:.1f} cm wider (counts from "
+               f"{100 * AVOID_WIDENING_COUNTS_M:.0f} cm), the paths at most "
+               f"{100 * gap:.1f} cm apart; collisions {s[2.0]['collisions']}, "
+               f"{s[3.5]['collisions']}; goals reached at {_f(s[2.0].get('first_goal_s'), 2)} s, "
+               f"{_f(s[3.5].get('first_goal_s'), 2)} s",
+               _kind(grows, partly=widening > 0)),
     ]
+    ox, oy = recs[0.0].scenario.to_dict()["world"]["obstacles"][0]["at_m"]
     figs = [
-        ctx.figures("fig2-17_avoid_gain_overlay", "plot:overlay", recs,
+        ctx.figures("fig2-17_avoid_gain_overlay", "plot:overlay", [recs[g] for g in (0, 2, 3.5)],
                     labels=["gain 0", "gain 2", "gain 3.5"],
-                    caption="Figure 2-17: avoid-obstacle gain 0, 2 and 3.5"),
-        ctx.figures("avoid_gain_0_world", "plot:world", recs[0],
+                    title="Avoid-obstacle gain 0, 2 and 3.5: whole arena",
+                    caption="Figure 2-17: avoid-obstacle gain 0, 2 and 3.5 in the whole arena "
+                            f"(the gain-2 and gain-3.5 paths are at most {100 * gap:.0f} cm "
+                            "apart and cannot be told apart at this scale)"),
+        ctx.figures("fig2-17_avoid_gain_zoom", "plot:overlay", [recs[g] for g in AVOID_GAINS],
+                    labels=[f"gain {g:g}" for g in AVOID_GAINS], robot=False,
+                    limits=_window([recs[g] for g in AVOID_GAINS], ox - 3.0, ox + 3.0,
+                                   include=oy),
+                    title="Avoid-obstacle gain 0 .. 5: round the obstacle",
+                    caption="Figure 2-17 zoomed round the obstacle, with gains 1 and 5 beside "
+                            "the thesis's 0, 2 and 3.5"),
+        ctx.figures("avoid_gain_0_world", "plot:world", recs[0.0],
+                    title="Avoid gain 0: the robot where it hits the obstacle",
                     caption="Gain 0: the robot with its sonar cones where it hits the obstacle"),
-        ctx.figures("avoid_gain_3.5_world", "plot:world", recs[2],
-                    caption="Gain 3.5 at the goal"),
     ]
     return rp.Experiment(
         "avoid_gain", "Avoid-obstacle gain", "section 2.1.3, figure 2-17",
         "The behaviour may be shut down with a zero gain, or its response increased by "
         "increasing the gain (gain changed from 0 to 2 and 3.5, head-on working too).",
-        f"Gain 0 hits the obstacle; the minimum clearance grows from {_f(clear[1])} m (gain 2) "
-        f"to {_f(clear[2])} m (gain 3.5), both reach the goal.",
-        _verdict(hit0 and grows, hit0 or grows), rows, figs,
-        [ctx.replay(i) for i in ids], "scenarios/avoid_gain.toml")
+        f"Gain 0 {'hits' if hit0 else 'does not hit'} the obstacle. From gain 2 to 3.5 the "
+        f"closest approach grows from {_f(clear[2.0])} m to {_f(clear[3.5])} m, "
+        f"{100 * widening:.1f} cm ({100 * widening / max(clear[2.0], 1e-9):.0f} %): "
+        + ("a stronger reaction, but a small one: " if grows else
+           "less than the 5 cm that would count as a stronger reaction: ")
+        + f"the two paths are at most {100 * gap:.1f} cm apart, visible only in the zoomed "
+        "figure.",
+        _kind(hit0 and grows, partly=hit0 or grows), rows, figs,
+        [ctx.replay(ids[g]) for g in (0.0, 2.0, 3.5)], "scenarios/avoid_gain.toml",
+        sensitivity=[
+            "Gain (the thesis's 0, 2, 3.5, and 1 and 5 beside them): min clearance "
+            + ", ".join(f"{clear[g]:.3f} m at {g:g}" for g in order)
+            + (" (growing with every step)" if monotone else " (not growing with every step)")
+            + f"; no collision at gains {_joined([f'{g:g}' for g in safe])}, the goal "
+            f"reached at {_joined([f'{g:g}' for g in reached])}.",
+        ])
+
+
+def _exp_head_on(ctx: _Ctx) -> rp.Experiment:
+    a, b = ctx.recs["goal_around_obstacle"], ctx.recs["goal_around_head_on"]
+    out = {}
+    for key, rec in (("without", a), ("with", b)):
+        s = rec.summary
+        hd = np.asarray(rec["heading_rad"])
+        st = np.column_stack([rec[f"steer_angle_{i}_rad"] for i in range(1, 5)])
+        out[key] = {"end": s["end"], "first_goal_s": s.get("first_goal_s"),
+                    "collisions": s["collisions"],
+                    "min_obstacle_clearance_m": float(s["min_obstacle_clearance_m"]),
+                    "distance_m": float(s["distance_m"]),
+                    "heading_range_rad": [float(hd.min()), float(hd.max())],
+                    "largest_wheel_angle_difference_rad":
+                        float(np.max(st.max(axis=1) - st.min(axis=1)))}
+    ctx.measured["head_on_coordination"] = out
+    rows = []
+    for key, label in (("without", "avoid + move to goal (upper)"),
+                       ("with", "avoid + move to goal + head-on 1/s (lower)")):
+        m = out[key]
+        rows.append(rp.Row(label, "a picture, no numbers",
+                           f"end {m['end']} at {_f(m['first_goal_s'], 2)} s, "
+                           f"{m['collisions']} collision(s), closest approach "
+                           f"{_f(m['min_obstacle_clearance_m'])} m, path "
+                           f"{_f(m['distance_m'], 2)} m, heading "
+                           f"{_f(m['heading_range_rad'][0], 2)}..{_f(m['heading_range_rad'][1], 2)}"
+                           f" rad, wheel angles up to "
+                           f"{_f(m['largest_wheel_angle_difference_rad'], 3)} rad apart",
+                           "shown"))
+    w, h = out["without"], out["with"]
+    figs = [ctx.figures("fig2-20_head_on", "plot:overlay", [a, b],
+                        labels=["avoid + move to goal", "avoid + move to goal + head-on"],
+                        title="Avoid + move to goal, without and with head-on",
+                        caption="Figure 2-20: avoid obstacle + move to goal (upper) and with "
+                                "head-on (lower), one run each")]
+    return rp.Experiment(
+        "head_on_coordination", "Coordination with and without head-on",
+        "section 2.2.1, figure 2-20",
+        "Simulation runs for avoid obstacle + move to goal (upper) and avoid obstacle + move "
+        "to goal and head-on (lower) behaviours (a picture, no claim).",
+        f"Without head-on the 4WS robot crabs round the obstacle with its heading fixed "
+        f"({_f(w['heading_range_rad'][0], 2)}..{_f(w['heading_range_rad'][1], 2)} rad) and all "
+        f"four wheels at one angle; with head-on its body turns "
+        f"({_f(h['heading_range_rad'][0], 2)}..{_f(h['heading_range_rad'][1], 2)} rad), the "
+        f"wheels differ by up to {_f(h['largest_wheel_angle_difference_rad'], 3)} rad, and it "
+        f"passes {_f(h['min_obstacle_clearance_m'])} m from the obstacle against "
+        f"{_f(w['min_obstacle_clearance_m'])} m.",
+        "shown", rows, figs,
+        [ctx.replay("goal_around_obstacle"), ctx.replay("goal_around_head_on")],
+        "scenarios/goal_around_obstacle.toml",
+        notes=["The head-on run is the scenario with `coordinator.head_on_gain_per_s = 1.0` "
+               "(the adder's head-on, section 2.1.2.5)."])
+
+
+def _wall_share(rec: Any, within_m: float) -> float:
+    wall = np.asarray(rec["wall_clearance_m"], dtype=float)
+    return float(np.mean(wall < within_m)) if wall.size else 0.0
+
+
+def _hit_kind(rec: Any) -> str | None:
+    for e in rec.events:
+        if e.get("kind") == "collision":
+            return str(e.get("object", {}).get("kind", "object"))
+    return None
+
+
+def _exp_subsumption(ctx: _Ctx) -> rp.Experiment:
+    top, below = ctx.recs["subsumption_goal_on_top"], ctx.recs["subsumption_goal_below"]
+    emos = {w: ctx.recs[f"subsumption_emotions_{w:g}s"] for w in EMOTION_WANDER_S}
+    st, sb = top.summary, below.summary
+    se = emos[15.0].summary
+    near_wall = _wall_share(below, 1.5)
+    ctx.measured["subsumption"] = {
+        "goal_on_top": {"end": st["end"], "hit": _hit_kind(top), "duration_s": st["duration_s"]},
+        "goal_below": {"end": sb["end"], "goals_reached": sb["goals_reached"],
+                       "share_within_1.5_m_of_a_wall": near_wall, "distance_m": sb["distance_m"]},
+        "emotions": {f"{w:g}": {"end": r.summary["end"], "first_goal_s":
+                                r.summary.get("first_goal_s"),
+                                "collisions": r.summary["collisions"]}
+                     for w, r in emos.items()}}
+    top_ok = st["end"] == "collision" and _hit_kind(top) == "obstacle"
+    below_ok = sb["goals_reached"] == 0 and sb["collisions"] == 0 and near_wall > 0.9
+    emo_ok = se["end"] == "goals_reached" and se["collisions"] == 0
+    rows = [
+        rp.Row("move to goal above wall following", "it subsumes every behaviour below it, "
+               "obstacle avoidance included",
+               f"end {st['end']} at {_f(st['duration_s'], 2)} s"
+               + (f" (hit the {_hit_kind(top)})" if _hit_kind(top) else ""), _kind(top_ok)),
+        rp.Row("move to goal below obstacle avoidance", "it cannot leave the wall it follows "
+               "and does not reach the goal",
+               f"end {sb['end']} at {_f(sb['duration_s'], 2)} s, {sb['goals_reached']} goal(s), "
+               f"within 1.5 m of a wall {100 * near_wall:.1f} % of the run, "
+               f"{_f(sb['distance_m'], 1)} m travelled", _kind(below_ok)),
+        rp.Row("emotions instead of layers (figure 2-30: hunger, wander)",
+               "solves the problem: no hierarchy between the behaviours",
+               f"end {se['end']} at {_f(se.get('first_goal_s'), 2)} s, {se['collisions']} "
+               f"collision(s), closest approach {_f(se['min_obstacle_clearance_m'])} m",
+               _kind(emo_ok)),
+    ]
+    figs = [ctx.figures("fig2-29_subsumption", "plot:overlay", [top, below, emos[15.0]],
+                        labels=["goal above wall following", "goal below obstacle avoidance",
+                                "emotions (figure 2-30)"],
+                        title="Adding move to goal to a subsumption hierarchy",
+                        caption="Figure 2-29: the subsumption problem, and the emotion-based "
+                                "organisation of figure 2-30 in the same world")]
+    emo_line = ", ".join(
+        f"{w:g} s: {r.summary['end']}" + (f" at {_f(r.summary.get('first_goal_s'), 1)} s"
+                                          if r.summary.get("first_goal_s") else "")
+        for w, r in emos.items())
+    return rp.Experiment(
+        "subsumption", "The layering problem of subsumption", "section 2.3.3, figures 2-29, 2-30",
+        "Go to goal added above wall following subsumes obstacle avoidance; placed below "
+        "obstacle avoidance it cannot leave the wall it follows. Emotions organising the "
+        "behaviours solve it.",
+        f"Above wall following, move to goal "
+        + ("drives the robot into the obstacle" if top_ok else f"ends {st['end']}")
+        + "; below obstacle avoidance, "
+        + (f"the robot follows the walls for the whole {_f(sb['duration_s'], 0)} s "
+           f"({100 * near_wall:.0f} % within 1.5 m of a wall) and never reaches the goal"
+           if below_ok else f"it ends {sb['end']} with {sb['goals_reached']} goal(s)")
+        + "; with the thesis's timer emotions the same behaviours "
+        + (f"reach the goal at {_f(se.get('first_goal_s'), 1)} s without a collision."
+           if emo_ok else f"end {se['end']}."),
+        _kind(top_ok and below_ok and emo_ok, partly=top_ok or below_ok), rows, figs,
+        [ctx.replay("subsumption_goal_on_top"), ctx.replay("subsumption_goal_below"),
+         ctx.replay("subsumption_emotions_15s")], "scenarios/subsumption_problem.toml",
+        sensitivity=[
+            "The world is ours (the thesis draws the layers, not a run): the obstacle stands "
+            "on the path move to goal takes from the start, so the first variant's collision "
+            "follows from the geometry; the second variant's wall following holds the robot "
+            "wherever the walls are.",
+            f"The emotions' wander phase (thesis 15 s): {emo_line}."],
+        notes=["Layers bottom to top: head-on, wander, obstacle avoidance (a sonar within "
+               "3 m), wall following (a wall sensor within 1.5 m), move to goal (a goal "
+               "exists), back-up (an obstacle within 0.45 m, inhibiting). Back-up fires "
+               "before the contact but cannot stop the robot in time at 0.5 m/s on the "
+               "physical drive's 1 m/s² ramp."])
+
+def _closest_sonars(rec: Any, n: int = 3) -> list[str]:
+    """The ``n`` obstacle sonars that read the shortest range during the run, in ring order."""
+    names = list(rec.obstacle_sonar_names)
+    mins = {k: float(np.min(rec[f"sonar.{k}_m"])) for k in names}
+    chosen = sorted(names, key=lambda k: mins[k])[:n]
+    return [k for k in names if k in chosen]
 
 
 def _exp_goal_around(ctx: _Ctx) -> rp.Experiment:
     rec = ctx.recs["goal_around_obstacle"]
     s = rec.summary
     ok = s["end"] == "goals_reached" and s["collisions"] == 0
-    ctx.measured["goal_around_obstacle"] = {k: s.get(k) for k in (
-        "end", "first_goal_s", "collisions", "min_obstacle_clearance_m", "distance_m")}
+    offsets = {dy: (rec if dy == 0.1 else ctx.recs[f"goal_around_offset_{dy:g}"]).summary
+               for dy in GOAL_AROUND_OFFSETS}
+    works = [dy for dy, x in offsets.items() if x["end"] == "goals_reached" and
+             x["collisions"] == 0]
+    fails = [dy for dy in GOAL_AROUND_OFFSETS if dy not in works]
+    sensors = _closest_sonars(rec)
+    idx = [list(rec.obstacle_sonar_names).index(k) + 1 for k in sensors]
+    ctx.measured["goal_around_obstacle"] = {
+        **{k: s.get(k) for k in ("end", "first_goal_s", "collisions", "min_obstacle_clearance_m",
+                                 "distance_m")},
+        "offsets_reaching_goal_m": works, "offsets_failing_m": fails,
+        "figure_3_11_sensors": sensors}
     rows = [rp.Row("avoid obstacle + move to goal", "works perfectly: the robot goes round "
                    "the obstacle to the goal",
-                   f"goal reached at {_f(s.get('first_goal_s'), 2)} s, {s['collisions']} "
-                   f"collisions, min clearance {_f(s['min_obstacle_clearance_m'])} m, "
-                   f"path {_f(s['distance_m'], 2)} m", _verdict(ok))]
+                   f"goal {'reached at ' + _f(s.get('first_goal_s'), 2) + ' s' if ok else 'not reached'}"
+                   f", {s['collisions']} collisions, min clearance "
+                   f"{_f(s['min_obstacle_clearance_m'])} m, path {_f(s['distance_m'], 2)} m",
+                   _kind(ok))]
     figs = [
         ctx.figures("fig3-13_goal_around_obstacle", "plot:world", rec,
+                    title="Fuzzy avoid obstacle + fuzzy move to goal",
                     caption="Figure 3-13: fuzzy avoid obstacle and fuzzy move to goal"),
-        ctx.figures("fig3-11_sensors_4_5_6", "plot:sensor_outputs", rec,
-                    ["front_right", "mid_right", "right"], "avoid_obstacle",
-                    caption="Figure 3-11: sensors 4, 5, 6 and the avoid-obstacle engine output"),
+        ctx.figures("fig3-11_sensors", "plot:sensor_outputs", rec, sensors, "avoid_obstacle",
+                    title="The closest-reading sonars and the avoid-obstacle output",
+                    caption=f"Figure 3-11: sensors {', '.join(map(str, idx))} "
+                            f"({', '.join(sensors)}: the three that read the obstacle "
+                            "closest in this run; the thesis's figure shows 4, 5, 6, the side "
+                            "its robot passed on) and the avoid-obstacle engine output"),
     ]
     return rp.Experiment(
         "goal_around_obstacle", "Avoid obstacle and move to goal", "section 3.2, figure 3-13",
         "Tested with the move-to-goal behaviour, the obstacle-avoidance behaviour works "
         "perfectly.",
-        f"The goal behind the obstacle is reached at {_f(s.get('first_goal_s'), 2)} s without "
-        f"a collision (closest approach {_f(s['min_obstacle_clearance_m'])} m).",
-        _verdict(ok), rows, figs, [ctx.replay("goal_around_obstacle")],
-        "scenarios/goal_around_obstacle.toml")
+        (f"The goal behind the obstacle is reached at {_f(s.get('first_goal_s'), 2)} s without "
+         f"a collision (closest approach {_f(s['min_obstacle_clearance_m'])} m)." if ok else
+         f"The run ends {s['end']} with {s['collisions']} collision(s).")
+        + f" With the obstacle {_joined([f'{d:g}' for d in works])} m off the start-goal line "
+        "the goal is reached" + (f"; at {_joined([f'{d:g}' for d in fails])} m it is not."
+                                 if fails else "."),
+        _kind(ok), rows, figs, [ctx.replay("goal_around_obstacle")],
+        "scenarios/goal_around_obstacle.toml",
+        sensitivity=[
+            "Obstacle offset from the straight start-goal line (ours: 0.1 m; the figure is "
+            "lost): " + ", ".join(f"{dy:g} m: {x['end']}" + (
+                f" ({x['collisions']} collision)" if x["collisions"] else "")
+                for dy, x in offsets.items()) + "."])
 
 
 def _orbit(rec: Any) -> tuple[float, float, float, float]:
@@ -392,100 +980,519 @@ def _orbit(rec: Any) -> tuple[float, float, float, float]:
     return laps, float(d.min()), float(d.max()), switches
 
 
+def _loop_stats(rec: Any) -> dict[str, Any]:
+    """Figure 3-14's quantities of one run: laps, distance band, switching, chatter."""
+    s = rec.summary
+    laps, near, far, switches = _orbit(rec)
+    rate = float(s["steer_reversals_per_s"])
+    backwards = float(np.mean(np.asarray(rec["wheel_speed_1_radps"]) < 0.0))
+    return {"end": s["end"], "duration_s": float(s["duration_s"]),
+            "goals_reached": int(s["goals_reached"]), "collisions": int(s["collisions"]),
+            "first_goal_s": s.get("first_goal_s"), "laps": laps, "band_m": [near, far],
+            "avoid_switches_per_s": switches, "steer_reversals_per_s": rate,
+            "steer_reversals_per_tick": rate * float(rec.dt_s),
+            "wheels_backwards_share": backwards, "energy_j": float(s["energy_j"]),
+            "peak_wheel_torque_nm": float(s["peak_wheel_torque_nm"])}
+
+
+def _loops(m: Mapping[str, Any]) -> bool:
+    return (m["goals_reached"] == 0 and m["end"] == "time_limit" and m["collisions"] == 0
+            and abs(m["laps"]) > 1.0 / 3.0 and m["band_m"][1] < 4.0)
+
+
+def _chatters(m: Mapping[str, Any]) -> bool:
+    return m["steer_reversals_per_tick"] > CHATTER_SHARE
+
+
+def _loop_text(m: Mapping[str, Any]) -> str:
+    end = (f"goal reached at {_f(m['first_goal_s'], 2)} s" if m["goals_reached"] else
+           f"end {m['end']} at {_f(m['duration_s'], 2)} s, {m['collisions']} collision(s), "
+           "no goal")
+    return (f"{end}; {abs(m['laps']):.2f} of a lap round the obstacle, "
+            f"{m['band_m'][0]:.2f}..{m['band_m'][1]:.2f} m from it in the second half, avoid "
+            f"switching {m['avoid_switches_per_s']:.1f} times a second; the commanded steer "
+            f"reverses {m['steer_reversals_per_s']:.1f} times a second "
+            f"({100 * m['steer_reversals_per_tick']:.1f} % of the ticks), wheels backwards "
+            f"{100 * m['wheels_backwards_share']:.1f} % of the ticks, energy "
+            f"{_f(m['energy_j'], 1)} J, peak wheel torque {_f(m['peak_wheel_torque_nm'], 2)} N m")
+
+
+def _short_end(m: Mapping[str, Any]) -> str:
+    if _loops(m):
+        return f"loops ({abs(m['laps']):.2f} lap)"
+    if m["goals_reached"]:
+        return f"reaches the goal at {_f(m['first_goal_s'], 1)} s"
+    if m["collisions"]:
+        return f"collides at {_f(m['duration_s'], 1)} s"
+    return f"{m['end']}, {abs(m['laps']):.2f} lap, {m['band_m'][0]:.1f}..{m['band_m'][1]:.1f} m"
+
+
 def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
-    n, c = ctx.recs["goal_loop_narrow"], ctx.recs["goal_loop_clear"]
-    i, ph = ctx.recs["goal_loop_instant_steering"], ctx.recs["goal_loop_physical"]
-    sn, sc, si, sp = n.summary, c.summary, i.summary, ph.summary
-    tick_rate = 1.0 / n.dt_s
-    chatter = float(sn["steer_reversals_per_s"])
-    laps, near, far, switches = _orbit(n)
-    ctx.measured["goal_loop"] = {
-        "narrow": {**{k: sn.get(k) for k in ("end", "duration_s", "goals_reached", "collisions")},
-                   "laps_round_obstacle": laps, "second_half_distance_m": [near, far],
-                   "avoid_switches_per_s": switches},
-        "clear": {k: sc.get(k) for k in (
-            "end", "first_goal_s", "collisions", "min_obstacle_clearance_m")},
-        "instant_steering": {k: si.get(k) for k in (
-            "end", "duration_s", "goals_reached", "collisions", "first_collision_s")},
-        "physical": {k: sp.get(k) for k in (
-            "end", "duration_s", "goals_reached", "collisions", "first_goal_s",
-            "steer_reversals_per_s", "peak_wheel_torque_nm", "energy_j")}}
-    narrow_fails = sn["goals_reached"] == 0
-    narrow_loops = (narrow_fails and sn["end"] == "time_limit" and sn["collisions"] == 0
-                    and abs(laps) > 1.0 / 3.0 and far < 4.0)
-    clear_ok = sc["end"] == "goals_reached" and sc["collisions"] == 0
-    physical_loops = sp["end"] == "time_limit" and sp["goals_reached"] == 0
+    m = {k: _loop_stats(ctx.recs[f"goal_loop_{k}"]) for k in (
+        "physical", "physical_clear", "narrow", "clear", "instant_steering", "dt_5ms")}
+    avoid = {g: _loop_stats(ctx.recs[f"goal_loop_avoid_{g:g}"]) for g in LOOP_AVOID_GAINS}
+    head = {h: _loop_stats(ctx.recs[f"goal_loop_head_on_{h:g}"]) for h in LOOP_HEAD_ON_GAINS}
+    rates = {r: _loop_stats(ctx.recs[f"goal_loop_steer_rate_{r:g}"]) for r in LOOP_STEER_RATES}
+    ctx.measured["goal_loop"] = {**m, "avoid_gain": {f"{g:g}": v for g, v in avoid.items()},
+                                 "head_on_gain": {f"{h:g}": v for h, v in head.items()}}
+    phys, pclear, ideal, iclear = m["physical"], m["physical_clear"], m["narrow"], m["clear"]
+    tick_rate = 1.0 / float(ctx.recs["goal_loop_narrow"].dt_s)
+    ideal_loops, ideal_chatter = _loops(ideal), _chatters(ideal)
+    phys_loops = _loops(phys)
+    clear_ok = pclear["goals_reached"] == 1 and pclear["collisions"] == 0
     rows = [
-        rp.Row('narrow "ahead" (table 3-2)', "the robot gets into a loop (detect obstacle, "
-               "move away, move to the goal, detect obstacle), cannot move away from the "
-               "obstacle and does not reach the goal",
-               f"goal not reached: end {sn['end']} at {_f(sn['duration_s'], 2)} s, "
-               f"{sn['collisions']} collision(s); {abs(laps):.2f} of a lap round the obstacle, "
-               f"{near:.2f}..{far:.2f} m from it in the second half, avoid switching on and "
-               f"off {switches:.0f} times a second; the commanded steer reverses "
-               f"{chatter:.0f} times a second at {tick_rate:.0f} ticks a second",
-               _verdict(narrow_loops, narrow_fails)),
-        rp.Row('narrow "ahead", physical drive (command filter, ramp, motors)', "-",
-               f"end {sp['end']} at {_f(sp['duration_s'], 2)} s, {sp['collisions']} "
-               f"collision(s), {sp['goals_reached']} goal(s); steer reversals "
-               f"{_f(sp['steer_reversals_per_s'], 2)} a second, peak wheel torque "
-               f"{_f(sp['peak_wheel_torque_nm'], 2)} N m (idealised: "
-               f"{_f(sn['peak_wheel_torque_nm'], 1)} N m), energy {_f(sp['energy_j'], 1)} J "
-               f"(idealised: {_f(sn['energy_j'], 0)} J)", "shown"),
-        rp.Row('clear "ahead" (figure 3-15)', "the robot reaches the goal",
-               f"goal reached at {_f(sc.get('first_goal_s'), 2)} s, {sc['collisions']} "
-               f"collisions, min clearance {_f(sc['min_obstacle_clearance_m'])} m",
-               _verdict(clear_ok)),
-        rp.Row('narrow "ahead", instant steering (table 5-1 as given)', "-",
-               f"end {si['end']} at {_f(si['duration_s'], 2)} s, {si['collisions']} "
-               f"collision(s), {si['goals_reached']} goal(s)", "shown"),
+        rp.Row('narrow "ahead", physical drive (the scenario file as it is)',
+               "the robot gets into a loop (detect obstacle, move away, move to the goal, "
+               "detect obstacle) and does not reach the goal", _loop_text(phys),
+               _kind(phys_loops)),
+        rp.Row('clear "ahead", physical drive (figure 3-15)', "the robot reaches the goal",
+               _loop_text(pclear), _kind(clear_ok)),
+        rp.Row('narrow "ahead", idealised drive (no command filter, ramp or motor model; '
+               "2 rad/s steering motors)", "the loop", _loop_text(ideal),
+               ("partly reproduced" if ideal_chatter else "reproduced with added settings")
+               if ideal_loops else "not reproduced"),
+        rp.Row('clear "ahead", idealised drive', "the robot reaches the goal",
+               _loop_text(iclear), _kind(iclear["goals_reached"] == 1)),
+        rp.Row('narrow "ahead", idealised drive at 5 ms ticks', "-", _loop_text(m["dt_5ms"]),
+               "shown"),
     ]
+    added = [
+        rp.Added("the idealised drive and controller (`robot.drive.actuators = \"ideal\"`, "
+                 "`command_filter.time_constant_s = 0`)",
+                 "table 5-1 gives no actuator limits; the loop needs the steer to reverse "
+                 "from one tick to the next",
+                 f"on the physical drive the narrow robot {_short_end(phys)}"),
+        rp.Added("steering motors limited to 2 rad/s (table 5-1 gives none)",
+                 "with instant steering the avoid steer and the goal steer cancel at once",
+                 f"instant steering: {_short_end(m['instant_steering'])}"),
+        rp.Added("avoid gain 7 (the thesis does not give it for this run)",
+                 "avoid must override move to goal near the obstacle",
+                 "; ".join(f"gain {g:g}: {_short_end(v)}" for g, v in avoid.items())),
+        rp.Added("head-on 0.5 /s", "head-on turns the body, and so the sonar cones, toward "
+                 "the travel",
+                 "; ".join(f"{h:g}/s: {_short_end(v)}" for h, v in head.items())),
+    ]
+    if phys_loops:
+        verdict, why = "reproduced", "the loop appears on the physical drive."
+    elif ideal_loops and not ideal_chatter:
+        verdict, why = "reproduced with added settings", "the loop needs the added settings."
+    else:
+        verdict = "not reproduced"
+        why = ("on the physical drive the narrow robot "
+               f"{_short_end(phys)}; the loop exists only on the idealised drive, and there "
+               "only as tick chatter: the commanded steer reverses "
+               f"{ideal['steer_reversals_per_s']:.0f} times a second at {tick_rate:.0f} ticks "
+               f"a second ({100 * ideal['steer_reversals_per_tick']:.0f} % of the ticks; "
+               f"{100 * m['dt_5ms']['steer_reversals_per_tick']:.0f} % at 5 ms ticks, locked "
+               "to the tick), the wheels spin backwards in "
+               f"{100 * ideal['wheels_backwards_share']:.0f} % of the ticks, and the run "
+               f"spends {_f(ideal['energy_j'], 0)} J where the clear \"ahead\" needs "
+               f"{_f(iclear['energy_j'], 0)} J."
+               if ideal_loops else "no loop appears on either drive.")
     figs = [
-        ctx.figures("fig3-14_3-16_goal_loop", "plot:overlay", [n, c],
-                    labels=['narrow "ahead"', 'clear "ahead"'],
-                    caption='Figures 3-14 and 3-16: narrow against clear "ahead" with head-on'),
-        ctx.figures("fig3-14_narrow_world", "plot:world", n,
-                    caption='Narrow "ahead": the robot loops round the obstacle until the time '
-                            'runs out'),
+        ctx.figures("fig3-14_3-16_goal_loop", "plot:overlay",
+                    [ctx.recs["goal_loop_physical"], ctx.recs["goal_loop_physical_clear"],
+                     ctx.recs["goal_loop_narrow"]],
+                    labels=['narrow "ahead", physical', 'clear "ahead", physical',
+                            'narrow "ahead", idealised'],
+                    title='Head-on with the narrow and the clear "ahead"',
+                    caption='Figures 3-14 and 3-16: narrow against clear "ahead" with head-on, '
+                            "on the physical drive, and the idealised drive's loop"),
+        ctx.figures("fig3-14_narrow_steer", "plot:timeseries", ctx.recs["goal_loop_narrow"],
+                    ["cmd.steer_rad", "wheel_speed_1_radps"], xlim=(60.0, 61.0),
+                    ylabels=["steer [rad]", "wheel 1 spin [rad/s]"],
+                    title='The idealised loop: one second of commanded steer and wheel speed',
+                    caption="One second of the idealised loop: the steer command and wheel 1's "
+                            "spin flip every tick"),
     ]
     return rp.Experiment(
         "goal_loop", 'Head-on and the clear "ahead"', "section 3.3, figures 3-14 .. 3-16",
         "With the head-on behaviour the robot may get into a loop and not move away from the "
         'obstacle; a clear "ahead" in the move-to-goal engine solves it.',
-        f'Narrow "ahead": the robot loops round the obstacle, {near:.2f}..{far:.2f} m from it, '
-        f'until the time runs out ({sn["end"]} at {_f(sn["duration_s"], 2)} s, '
-        f'{sn["collisions"]} collisions); clear "ahead" reaches the goal at '
-        f'{_f(sc.get("first_goal_s"), 2)} s. The loop is tick chatter of the idealised '
-        f'controller: its steer reverses {chatter:.0f} times a second at {tick_rate:.0f} ticks '
-        f'a second; on the physical drive the narrow robot '
-        + ("loops too." if physical_loops else
-           f'does not loop ({sp["end"]} at {_f(sp["duration_s"], 2)} s).'),
-        _verdict(narrow_loops and clear_ok and physical_loops,
-                 narrow_fails and clear_ok), rows, figs,
-        [ctx.replay("goal_loop_narrow"), ctx.replay("goal_loop_clear")],
-        "scenarios/goal_loop.toml",
-        notes=["The loop runs on the idealised drive and controller (`robot.drive.actuators = "
-               "\"ideal\"`, `command_filter.time_constant_s = 0`); the scenario file as it is "
-               "runs on the physical defaults (the row 'physical drive'). "
-               "Two settings of the scenario make the loop. The steering motors turn a wheel at "
-               "most 2 rad/s (table 5-1 gives no limit; with instant steering, the row "
-               "'instant steering', "
-               "the narrow robot reaches the goal or drives into the obstacle, and no search "
-               "with instant steering found a loop). The avoid gain is 7, so that avoid "
-               "obstacle overrides move to goal near the obstacle.",
-               "The loop is the thesis's cycle at the edge of the +-46 degree sonar cover: "
-               "the obstacle enters the cone, avoid turns the robot away, the obstacle leaves "
-               "the cone, move to goal turns it back. The cycle repeats about every two steps, "
-               "and the robot creeps round the obstacle. The loop persists as the step shrinks "
-               "(10, 5 and 2.5 ms), and it appears in 16 of 16 placements with the goal within "
-               "1 m behind the obstacle (tests/end_to_end.rs)."])
+        f"Physical drive: narrow \"ahead\" {_short_end(phys)}, clear \"ahead\" "
+        f"{_short_end(pclear)}. Verdict {verdict}: {why}",
+        verdict, rows, figs,
+        [ctx.replay("goal_loop_physical"), ctx.replay("goal_loop_physical_clear"),
+         ctx.replay("goal_loop_narrow")], "scenarios/goal_loop.toml", added=added,
+        sensitivity=[
+            "Steering-rate limit (scenario 2 rad/s): the idealised narrow robot "
+            + "; ".join(f"{r:g} rad/s: {_short_end(v)}" for r, v in rates.items())
+            + f"; instant: {_short_end(m['instant_steering'])}. The limit must exist; its "
+            "value hardly matters.",
+            "Avoid gain (scenario 7) and head-on gain (scenario 0.5/s), each changed alone "
+            "(the added settings give every run): the idealised robot also loops at avoid "
+            f"gain {_joined([f'{g:g}' for g, v in avoid.items() if _loops(v)])} and at "
+            f"head-on {_joined([f'{h:g}/s' for h, v in head.items() if _loops(v)])}.",
+            f"Tick length: at 5 ms the steer reverses in "
+            f"{100 * m['dt_5ms']['steer_reversals_per_tick']:.0f} % of the ticks "
+            f"({m['dt_5ms']['steer_reversals_per_s']:.0f} a second): the chatter follows the "
+            "tick, not the robot."])
 
 
+#: The runs of the physical-drive table on the idealised drive (the contrast).
+_IDEALISED_RUNS = ("goal_loop_narrow",)
 #: One run of each scenario for the physical-drive table, and the idealised loop beside them.
-_PHYSICAL_ROWS = ("avoid_gain_2", "goal_around_obstacle", "goal_loop_physical", "goal_loop_narrow",
+_PHYSICAL_ROWS = ("avoid_gain_2", "goal_around_obstacle", "goal_around_head_on",
+                  "goal_loop_physical", "goal_loop_physical_clear", "goal_loop_narrow",
                   "wall_following_seed0", "wall_gain_1.25", "wander_gain_0.2_seed0",
-                  "blind_spot_thesis_ring", "emotions_seed0")
+                  "blind_spot_thesis_ring", "emotions_seed0", "subsumption_emotions_15s",
+                  "vehicle_3a_4ws")
 
+def _exp_wall_following(ctx: _Ctx) -> rp.Experiment:
+    ids = [f"wall_following_seed{s}" for s in range(6)]
+    recs = [ctx.recs[i] for i in ids]
+    band = [_fraction_in_band(r, 0.2, 1.5) for r in recs]
+    dist = [float(r.summary["distance_m"]) for r in recs]
+    good = sum(b >= 0.8 for b in band)
+    ctx.measured["wall_following"] = {"fraction_0.2_1.5_m": band, "distance_m": dist,
+                                      "seeds_at_least_80_percent": good}
+    ok = good >= 5
+    below = [f"seed {s} ({100 * b:.0f} %)" for s, b in enumerate(band) if b < 0.8]
+    by_share = {q: sum(b >= q for b in band) for q in (0.7, 0.8, 0.9)}
+    alt = [_fraction_in_band(r, 0.3, 1.0) for r in recs]
+    rows = [
+        rp.Row("share of the run 0.2..1.5 m from a wall (6 seeds)", "the robot follows the "
+               "walls (figure 3-19)", ", ".join(f"{100 * b:.1f} %" for b in band) +
+               f" ({good} of 6 seeds at least 80 %)", _kind(ok, partly=good >= 3)),
+        rp.Row("distance travelled", "not given", ", ".join(_f(d, 1) for d in dist) + " m",
+               "shown"),
+    ]
+    figs = [
+        ctx.figures("fig3-19_wall_following", "plot:world", recs[0],
+                    title="Wall following + wander + head-on at 0.5 m/s (seed 0)",
+                    caption="Figure 3-19: wall following, wander and head-on at constant speed "
+                            "(seed 0)"),
+        ctx.figures("fig3-18_wall_sensors", "plot:sensor_outputs", recs[0],
+                    ["wall_sonar.front_m", "wall_sonar.left_m"], "wall_following",
+                    title="Wall sensors and the wall-following output (seed 0)",
+                    caption="Figure 3-18: front sensor, left sensor and the wall engine output"),
+    ]
+    return rp.Experiment(
+        "wall_following", "Wall following", "section 3.4, figures 3-18, 3-19",
+        "Fuzzy wall following with wander and head-on at constant speed follows the walls of "
+        "the arena.",
+        f"In {good} of 6 seeds the robot stays 0.2..1.5 m from a wall for at least 80 % of the "
+        "run" + (f"; below that: {_joined(below)}." if below else "."),
+        _kind(ok, partly=good >= 3), rows, figs, [ctx.replay(i) for i in ids[:1]],
+        "scenarios/wall_following.toml",
+        sensitivity=[
+            "The criterion is ours (the thesis shows one picture): seeds in the 0.2..1.5 m "
+            "band for at least 70 %, 80 %, 90 % of the run: "
+            + ", ".join(f"{by_share[q]}" for q in (0.7, 0.8, 0.9)) + " of 6 (the verdict "
+            "needs 5); a narrower band, 0.3..1.0 m: "
+            + ", ".join(f"{100 * b:.0f} %" for b in alt) + "."])
+
+
+def _exp_wall_gain(ctx: _Ctx) -> rp.Experiment:
+    gains = [0.0, 0.625, 1.25, 1.875, 2.5]
+    ids = [f"wall_gain_{g:g}" for g in gains]
+    recs = [ctx.recs[i] for i in ids]
+    times = [_time_near_wall(r, 1.0) for r in recs]
+    steps = [b - a for a, b in zip(times, times[1:])]
+    ctx.measured["wall_gain"] = {"gains": gains, "time_within_1_m_s": times,
+                                 "steps_s": steps,
+                                 "first_goal_s": [r.summary.get("first_goal_s") for r in recs]}
+    rel = [d / a if a > 0 else math.inf for a, d in zip(times, steps)]
+    ok = all(r >= WALL_STEP_COUNTS for r in rel)
+    by_within = {w: [_time_near_wall(r, w) for r in recs] for w in (0.75, 1.5)}
+    mono = {w: all(b > a for a, b in zip(v, v[1:])) for w, v in by_within.items()}
+    rows = [rp.Row("time within 1 m of the wall, gains 0, 0.625, 1.25, 1.875, 2.5",
+                   "the robot follows the wall the longer, the larger the gain",
+                   ", ".join(_f(t, 2) for t in times) + " s (each step of the gain "
+                   + ", ".join(f"{100 * r:+.0f} %" for r in rel)
+                   + f"; each must add {100 * WALL_STEP_COUNTS:.0f} %)",
+                   _kind(ok, partly=all(d > 0 for d in steps)))]
+    figs = [ctx.figures("fig5-8_wall_gain", "plot:overlay", recs,
+                        labels=[f"wall gain {g:g}" for g in gains],
+                        title="Wall-following gain 0 .. 2.5 against move to goal",
+                        caption="Figure 5-8: wall-following gain 0 to 2.5 in 5 runs")]
+    return rp.Experiment(
+        "wall_gain", "Wall-following gain", "section 5.4.1.1, figure 5-8",
+        "Wall following and move to goal conflict; with the wall gain raised from 0 to 2.5 in "
+        "5 runs the robot, starting close to the wall, follows it the more the larger the gain.",
+        "Time within 1 m of the wall: " + ", ".join(_f(t, 2) for t in times) + " s: "
+        + (f"every step of the gain lengthens it by at least {100 * WALL_STEP_COUNTS:.0f} % "
+           if ok else f"not every step of the gain lengthens it by "
+           f"{100 * WALL_STEP_COUNTS:.0f} % ")
+        + "(" + ", ".join(f"{100 * r:+.0f} %" for r in rel) + ").",
+        _kind(ok, partly=all(d > 0 for d in steps)), rows, figs,
+        [ctx.replay(i) for i in ids], "scenarios/wall_gain.toml",
+        sensitivity=[
+            "The distance that counts as following is ours: within 0.75 m: "
+            + ", ".join(_f(t, 2) for t in by_within[0.75]) + " s ("
+            + ("growing" if mono[0.75] else "not growing") + " with the gain); within 1.5 m: "
+            + ", ".join(_f(t, 2) for t in by_within[1.5]) + " s ("
+            + ("growing" if mono[1.5] else "not growing") + ")."])
+
+
+def _wander_means(ctx: _Ctx, prefix: str, gain: float) -> list[float]:
+    return [float(ctx.recs[f"{prefix}_{gain:g}_seed{s}"].summary["mean_wall_clearance_m"])
+            for s in range(10)]
+
+
+def _exp_wander_gain(ctx: _Ctx) -> rp.Experiment:
+    lo = [ctx.recs[f"wander_gain_0.2_seed{s}"] for s in range(10)]
+    hi = [ctx.recs[f"wander_gain_0.4_seed{s}"] for s in range(10)]
+    m_lo, m_hi = _wander_means(ctx, "wander_gain", 0.2), _wander_means(ctx, "wander_gain", 0.4)
+    wins = sum(b > a for a, b in zip(m_lo, m_hi))
+    mean_lo, mean_hi = float(np.mean(m_lo)), float(np.mean(m_hi))
+    own = {g: _wander_means(ctx, "wander_default_steer", g) for g in (0.2, 0.4, 0.8)}
+    own_mean = {g: float(np.mean(v)) for g, v in own.items()}
+    ctx.measured["wander_gain"] = {"mean_wall_clearance_m_0.2": m_lo,
+                                   "mean_wall_clearance_m_0.4": m_hi,
+                                   "mean_0.2": mean_lo, "mean_0.4": mean_hi, "wins": wins,
+                                   "own_steer_mean": {f"{g:g}": v for g, v in own_mean.items()}}
+    rise = (mean_hi - mean_lo) / mean_lo
+    own_rise = (own_mean[0.4] - own_mean[0.2]) / own_mean[0.2]
+    ok = rise >= WANDER_RISE_COUNTS and wins >= 7
+    own_ok = own_rise >= WANDER_RISE_COUNTS
+    rows = [
+        rp.Row("mean distance from the walls, wander gain 0.2 vs 0.4 (10 seeds), wander "
+               "steering over ±π/2", "with the larger gain the robot gets away from the "
+               "walls and travels the empty areas",
+               f"{_f(mean_lo)} m vs {_f(mean_hi)} m (+{100 * rise:.0f} %, counts from "
+               f"+{100 * WANDER_RISE_COUNTS:.0f} %); 0.4 further out in {wins} of 10 seeds",
+               _kind(ok, added=True, partly=mean_hi > mean_lo)),
+        rp.Row("the same with wander's own ±π/4 steer", "-",
+               f"{_f(own_mean[0.2])} m vs {_f(own_mean[0.4])} m ({100 * own_rise:+.1f} %); "
+               f"gain 0.8: {_f(own_mean[0.8])} m", _kind(own_ok)),
+    ]
+    added = [rp.Added(
+        "wander steers over ±π/2 (`behaviors[1].max_steer_rad`; wander's own range is ±π/4, "
+        "the thesis gives none)",
+        "with ±π/4 the wall following holds the robot at the same distance at both gains; "
+        "widening the range is the same as doubling the gain (the wander steer is the "
+        "gain times a uniform draw over the range)",
+        f"gain 0.2 vs 0.4: {_f(own_mean[0.2])} m vs {_f(own_mean[0.4])} m; the effect "
+        f"appears at gain 0.8 ({_f(own_mean[0.8])} m)")]
+    figs = [
+        ctx.figures("fig5-9_wander_0.2", "plot:world", lo[0],
+                    title="Wall following + wander gain 0.2 (seed 0)",
+                    caption="Figure 5-9: wander gain 0.2 (seed 0)"),
+        ctx.figures("fig5-10_wander_0.4", "plot:world", hi[0],
+                    title="Wall following + wander gain 0.4 (seed 0)",
+                    caption="Figure 5-10: wander gain 0.4 (seed 0)"),
+    ]
+    verdict = "reproduced with added settings" if ok and not own_ok else _kind(
+        ok, partly=mean_hi > mean_lo)
+    return rp.Experiment(
+        "wander_gain", "Wander gain", "section 5.4.1.2, figures 5-9, 5-10",
+        "As the gain of the random wander steer is increased, the robot gets away from the "
+        "walls and travels in the empty areas.",
+        f"With wander steering over ±π/2 the mean wall distance rises from {_f(mean_lo)} m "
+        f"(gain 0.2) to {_f(mean_hi)} m (0.4), {100 * rise:+.0f} %, larger in {wins} of 10 "
+        f"seeds. With wander's own ±π/4 the two gains give {_f(own_mean[0.2])} m and "
+        f"{_f(own_mean[0.4])} m ({100 * own_rise:+.1f} %)"
+        + (": no effect; the widened range is what the result needs." if not own_ok else "."),
+        verdict, rows, figs,
+        [ctx.replay("wander_gain_0.2_seed0"), ctx.replay("wander_gain_0.4_seed0")],
+        "scenarios/wander_gain.toml", added=added if verdict.endswith("settings") else [],
+        sensitivity=[
+            "Wander's steer range with its own ±π/4: mean wall distance "
+            + ", ".join(f"{_f(v)} m at gain {g:g}" for g, v in own_mean.items())
+            + "; against gain 0.2 that is "
+            + ", ".join(f"{100 * (own_mean[g] - own_mean[0.2]) / own_mean[0.2]:+.0f} % at {g:g}"
+                        for g in (0.4, 0.8))
+            + f" (the verdict needs +{100 * WANDER_RISE_COUNTS:.0f} % from 0.2 to 0.4)."])
+
+def _exp_blind_spot(ctx: _Ctx) -> rp.Experiment:
+    n, w = ctx.recs["blind_spot_thesis_ring"], ctx.recs["blind_spot_wide_ring"]
+    d, fs = ctx.recs["blind_spot_direct"], ctx.recs["blind_spot_sonar_fields"]
+    sn, sw, sd, sf = n.summary, w.summary, d.summary, fs.summary
+    bearing = _contact_bearing_deg(n)
+    placements = {}
+    for ox, oy in BLIND_SPOT_PLACEMENTS:
+        a = ctx.recs[f"blind_spot_at_{ox:g}_{oy:g}"]
+        b = ctx.recs[f"blind_spot_direct_at_{ox:g}_{oy:g}"]
+        placements[(ox, oy)] = {"thesis_ring_end": a.summary["end"],
+                                "contact_bearing_deg": _contact_bearing_deg(a),
+                                "direct_end": b.summary["end"],
+                                "direct_collisions": b.summary["collisions"]}
+    side_hits = sum(p["thesis_ring_end"] == "collision" and p["contact_bearing_deg"] is not None
+                    and abs(p["contact_bearing_deg"]) > 46.0 for p in placements.values())
+    direct_safe = sum(p["direct_collisions"] == 0 for p in placements.values())
+    ctx.measured["blind_spot"] = {
+        "thesis_ring_end": sn["end"], "thesis_ring_contact_bearing_deg": bearing,
+        "wide_ring_end": sw["end"],
+        "wide_ring_min_obstacle_clearance_m": sw["min_obstacle_clearance_m"],
+        "direct_end": sd["end"], "direct_min_obstacle_clearance_m":
+            sd["min_obstacle_clearance_m"], "sonar_fields_end": sf["end"],
+        "placements": {f"{x:g},{y:g}": p for (x, y), p in placements.items()},
+        "placements_side_hit": side_hits, "placements_direct_without_collision": direct_safe}
+    side = sn["end"] == "collision" and bearing is not None and abs(bearing) > 46.0
+    wide_ok = sw["end"] == "goals_reached" and sw["collisions"] == 0
+    direct_ok = sd["end"] == "goals_reached" and sd["collisions"] == 0
+    fields_hit = sf["end"] == "collision"
+    rows = [
+        rp.Row("thesis ring (six 16-degree sonars, -46..+46 deg), fuzzy avoid", "the robot "
+               "does not see an obstacle outside -46..+46 deg and may hit it with its side or "
+               "back", f"end {sn['end']} at {_f(sn['duration_s'], 2)} s, contact "
+               f"{_f(bearing, 1)} deg off the body axis", _kind(side)),
+        rp.Row("obstacle position directly calculated (potential-field avoid from the exact "
+               "nearest obstacle + potential-field move to goal)", "avoid obstacle works well",
+               f"end {sd['end']} at {_f(sd['duration_s'], 2)} s, {sd['collisions']} "
+               f"collision(s), closest approach {_f(sd['min_obstacle_clearance_m'])} m",
+               _kind(direct_ok)),
+        rp.Row("the same potential fields fed by the thesis ring's sonars", "-",
+               f"end {sf['end']} at {_f(sf['duration_s'], 2)} s", "shown"),
+        rp.Row("wide ring (six 30-degree sonars, -90..+90 deg), fuzzy avoid",
+               "(the thesis proposes no fix)",
+               f"end {sw['end']}, {sw['collisions']} collisions, min clearance "
+               f"{_f(sw['min_obstacle_clearance_m'])} m", "shown"),
+    ]
+    figs = [ctx.figures("sec5-4-2_blind_spot", "plot:overlay", [n, d, fs, w],
+                        labels=["thesis ring, fuzzy avoid", "direct position, fields",
+                                "thesis ring, fields", "wide ring, fuzzy avoid"],
+                        title="The blind spot of the thesis ring, and the directly "
+                              "calculated obstacle",
+                        caption="Section 5.4.2: the thesis ring hits the obstacle from the "
+                                "side; avoidance from the directly calculated position does "
+                                "not"),
+            ctx.figures("sec5-4-2_thesis_ring_world", "plot:world", n,
+                        title="Thesis ring: the side hit",
+                        caption="The thesis ring at the moment of the side hit")]
+    ok = side and direct_ok
+    return rp.Experiment(
+        "blind_spot", "The sonar blind spot", "section 5.4.2",
+        "The avoid-obstacle behaviour works well when the relative place of the obstacle is "
+        "directly calculated; the sensory fuzzy avoid obstacle has a problem: the sensors look "
+        "at -46..+46 degrees, the robot does not see an obstacle outside this range and may "
+        "crash its back or sides into it.",
+        ("With the thesis ring the robot hits the obstacle "
+         f"{_f(bearing, 1)} degrees off its axis" if side else
+         f"With the thesis ring the run ends {sn['end']}")
+        + "; avoiding from the directly calculated position "
+        + (f"reaches the goal ({_f(sd['min_obstacle_clearance_m'])} m from the obstacle)"
+           if direct_ok else f"ends {sd['end']}")
+        + (", while the same fields fed by the sonars collide" if fields_hit else "")
+        + f". Over {len(placements)} placements of the obstacle the thesis ring hits from "
+        f"the side in {side_hits}, the direct avoidance collides in "
+        f"{len(placements) - direct_safe}.",
+        _kind(ok, partly=side or direct_ok), rows, figs,
+        [ctx.replay("blind_spot_thesis_ring"), ctx.replay("blind_spot_direct"),
+         ctx.replay("blind_spot_wide_ring")], "scenarios/blind_spot.toml",
+        sensitivity=[
+            "The obstacle's place is ours (the thesis gives none): at "
+            + "; ".join(f"({x:g}, {y:g}) thesis ring {p['thesis_ring_end']}"
+                        + (f" at {_f(p['contact_bearing_deg'], 0)} deg"
+                           if p["contact_bearing_deg"] is not None else "")
+                        + f", direct {p['direct_end']}" for (x, y), p in placements.items())
+            + "."],
+        notes=["\"Directly calculated\" uses the simulator's exact nearest obstacle point "
+               "(`Perception::nearest_obstacle_body_m`, what a scanning rangefinder or a map "
+               "would give); the fuzzy avoid of table 3-1 reads sonar ranges by construction, "
+               "so the contrast runs the potential-field behaviours of section 2.2.1.2 with "
+               "both sources (`source = \"nearest\"` and `\"sonar\"`)."])
+
+
+def _exp_emotions(ctx: _Ctx) -> rp.Experiment:
+    recs = [ctx.recs[f"emotions_seed{s}"] for s in range(6)]
+    hunger = [int(r.summary.get("emotion_activations", {}).get("hunger", 0)) for r in recs]
+    goals = [int(r.summary["goals_reached"]) for r in recs]
+    hits = [int(r.summary["collisions"]) for r in recs]
+    d = recs[0].scenario.to_dict()
+    wander_s = float(d["motivation"]["wander_s"])
+    duration = float(d["duration_s"])
+    # mean time hunger is on per activation: the trip to the goal
+    trips = [f"{np.count_nonzero(np.asarray(r['emotion.hunger']) > 0.5) * r.dt_s / max(h, 1):.1f}"
+             for r, h in zip(recs, hunger)]
+    ctx.measured["emotions"] = {"hunger_activations": hunger, "goals_reached": goals,
+                                "collisions": hits}
+    every = all(g + 1 >= h and g <= h for g, h in zip(goals, hunger))
+    close = all(h in (6, 7) for h in hunger)
+    hits_as_thesis = all(h == 1 for h in hits)
+    no_hits = all(h == 0 for h in hits)
+    rows = [
+        rp.Row("hunger activations in 150 s (6 seeds)", "7", ", ".join(map(str, hunger)),
+               _kind(all(h == 7 for h in hunger), partly=close)),
+        rp.Row("goal reached per activation", "every time (7 of 7)",
+               ", ".join(f"{g} of {h}" for g, h in zip(goals, hunger)),
+               _kind(all(g == h for g, h in zip(goals, hunger)), partly=every)),
+        rp.Row("collisions with the obstacle", "1", ", ".join(map(str, hits)),
+               _kind(hits_as_thesis)),
+    ]
+    figs = [
+        ctx.figures("fig5-13_emotion_run", "plot:world", recs[0],
+                    title="Emotion-based run, 150 s (seed 0)",
+                    caption="Figure 5-13: the emotion-based run, 150 s (seed 0)"),
+        ctx.figures("fig5-11_emotions", "plot:emotions", recs[0], gains=True,
+                    caption="Figure 5-11: hunger and wander, and the gains they set"),
+    ]
+    hit_text = ("hit the obstacle once in every seed, as the thesis's robot did"
+                if hits_as_thesis else
+                "never hit the obstacle (the thesis's robot hit it once)" if no_hits else
+                f"hit the obstacle {', '.join(map(str, hits))} times (the thesis: once)")
+    return rp.Experiment(
+        "emotions", "Emotion-based architecture", "section 5.4.3, figures 5-11 .. 5-13",
+        "Run for 150 s with the timer emotions Hunger and Wander, Hunger activated 7 times, "
+        "the robot reached the goal every time and hit the obstacle once.",
+        f"Hunger activated {', '.join(map(str, hunger))} times in six seeds, the goal reached "
+        f"{', '.join(map(str, goals))} times; the robot {hit_text}.",
+        _kind(all(h == 7 for h in hunger) and every and hits_as_thesis,
+              partly=close and every), rows, figs,
+        [ctx.replay("emotions_seed0")], "scenarios/emotions.toml",
+        sensitivity=[f"The count of activations follows from the timing: {wander_s:g} s of "
+                     f"wander per cycle plus the trip to the goal; {duration:g} s hold 7 "
+                     f"activations only if each trip takes under "
+                     f"{duration / 7 - wander_s:.1f} s (here {_joined(trips)} s on average in "
+                     "the six seeds, the last trip cut by the end of the run). The goal and obstacle positions are ours (the figure "
+                     "is lost)."])
+
+
+def _exp_kinematics(ctx: _Ctx) -> rp.Experiment:
+    run_id = KINEMATICS_RUN
+    rec = ctx.recs[run_id]
+    steer = np.column_stack([rec[f"steer_angle_{i}_rad"] for i in range(1, 5)])
+    speed = np.column_stack([rec[f"wheel_speed_{i}_radps"] for i in range(1, 5)])
+    torque = np.column_stack([rec[f"wheel_torque_{i}_nm"] for i in range(1, 5)])
+    yaw = np.asarray(rec["yaw_rate_radps"])
+    m = {"max_abs_steer_rad": float(np.max(np.abs(steer))),
+         "largest_wheel_angle_difference_rad": float(np.max(steer.max(1) - steer.min(1))),
+         "max_abs_wheel_speed_radps": float(np.max(np.abs(speed))),
+         "largest_wheel_speed_difference_radps": float(np.max(speed.max(1) - speed.min(1))),
+         "max_abs_yaw_rate_radps": float(np.max(np.abs(yaw))),
+         "max_abs_wheel_torque_nm": float(np.max(np.abs(torque))),
+         "max_abs_wheel_torque_after_1s_nm":
+             float(np.max(np.abs(torque[np.asarray(rec.t) > 1.0]))),
+         "energy_j": float(rec.summary["energy_j"])}
+    ctx.measured["kinematics"] = {"run": run_id, **m}
+    rows = [
+        rp.Row("largest wheel angle", "plotted, no number", f"{_f(m['max_abs_steer_rad'])} rad",
+               "shown"),
+        rp.Row("largest difference between the four wheel angles", "plotted, no number",
+               f"{_f(m['largest_wheel_angle_difference_rad'])} rad", "shown"),
+        rp.Row("largest wheel speed, and difference between wheels", "plotted, no number",
+               f"{_f(m['max_abs_wheel_speed_radps'])} rad/s, "
+               f"{_f(m['largest_wheel_speed_difference_radps'])} rad/s apart", "shown"),
+        rp.Row("largest yaw rate", "plotted, no number",
+               f"{_f(m['max_abs_yaw_rate_radps'])} rad/s", "shown"),
+        rp.Row("largest wheel torque", "plotted, no number",
+               f"{_f(m['max_abs_wheel_torque_nm'], 2)} N m "
+               f"({_f(m['max_abs_wheel_torque_after_1s_nm'], 2)} N m after the first second)",
+               "shown"),
+        rp.Row("energy of the run", "not given", f"{_f(m['energy_j'], 2)} J", "shown"),
+    ]
+    label = ctx.runs[run_id].label
+    figs = [
+        ctx.figures("fig5-14_kinematics_run", "plot:world", rec,
+                    title=f"The run of the kinematic variables: {label}",
+                    caption=f"Figure 5-14: the run whose variables follow ({label}, "
+                            "head-on 1/s, physical drive)"),
+        ctx.figures("fig5-15_kinematics", "plot:kinematics", rec,
+                    title=f"Wheel angles, speeds, torques, body twist and power: {label}",
+                    caption="Figure 5-15: wheel angles, speeds, torques, twist and power of "
+                            "the run of figure 5-14 (4WS4WD model of chapter 4)"),
+    ]
+    return rp.Experiment(
+        "kinematics", "Kinematic and dynamic variables", "section 5.4.4, figures 5-14, 5-15",
+        "For an example run, the kinematic and dynamic variables are shown.",
+        f"The variables of the {label} run on the physical drive, with head-on turning the "
+        f"body: the four wheel angles differ by up to "
+        f"{_f(m['largest_wheel_angle_difference_rad'])} rad and the wheel speeds by "
+        f"{_f(m['largest_wheel_speed_difference_radps'])} rad/s, the yaw rate reaches "
+        f"{_f(m['max_abs_yaw_rate_radps'])} rad/s, the largest wheel torque is "
+        f"{_f(m['max_abs_wheel_torque_nm'], 2)} N m.",
+        "shown", rows, figs, [ctx.replay(run_id)], "scenarios/avoid_gain.toml")
 
 def _exp_physical_drive(ctx: _Ctx) -> rp.Experiment:
     rows = []
@@ -494,7 +1501,7 @@ def _exp_physical_drive(ctx: _Ctx) -> rp.Experiment:
         rec, run = ctx.recs[run_id], ctx.runs[run_id]
         s = rec.summary
         rate = float(s["steer_reversals_per_s"])
-        if run_id != "goal_loop_narrow":
+        if run_id not in _IDEALISED_RUNS:
             worst_torque = max(worst_torque, float(s["peak_wheel_torque_nm"]))
             worst_rate = max(worst_rate, rate)
         rows.append(rp.Row(
@@ -580,205 +1587,13 @@ def _exp_navigation(ctx: _Ctx) -> rp.Experiment:
                "benchmark; ARCHITECTURE.md \"Navigation\" describes the preset."])
 
 
-def _exp_wall_following(ctx: _Ctx) -> rp.Experiment:
-    ids = [f"wall_following_seed{s}" for s in range(6)]
-    recs = [ctx.recs[i] for i in ids]
-    band = [_fraction_in_band(r, 0.2, 1.5) for r in recs]
-    dist = [float(r.summary["distance_m"]) for r in recs]
-    good = sum(b >= 0.8 for b in band)
-    ctx.measured["wall_following"] = {"fraction_0.2_1.5_m": band, "distance_m": dist,
-                                      "seeds_at_least_80_percent": good}
-    ok = good >= 5
-    rows = [
-        rp.Row("share of the run 0.2..1.5 m from a wall (6 seeds)", "the robot follows the "
-               "walls (figure 3-19)", ", ".join(f"{100 * b:.1f} %" for b in band) +
-               f" ({good} of 6 seeds at least 80 %)", _verdict(ok, good >= 3)),
-        rp.Row("distance travelled", "not given", ", ".join(_f(d, 1) for d in dist) + " m",
-               "shown"),
-    ]
-    figs = [
-        ctx.figures("fig3-19_wall_following", "plot:world", recs[0],
-                    caption="Figure 3-19: wall following, wander and head-on at constant speed "
-                            "(seed 0)"),
-        ctx.figures("fig3-18_wall_sensors", "plot:sensor_outputs", recs[0],
-                    ["wall_sonar.front_m", "wall_sonar.left_m"], "wall_following",
-                    caption="Figure 3-18: front sensor, left sensor and the wall engine output"),
-    ]
-    return rp.Experiment(
-        "wall_following", "Wall following", "section 3.4, figures 3-18, 3-19",
-        "Fuzzy wall following with wander and head-on at constant speed follows the walls of "
-        "the arena.",
-        f"In {good} of 6 seeds the robot stays 0.2..1.5 m from a wall for at least 80 % of the "
-        "run; where it fails it is held at a corner.",
-        _verdict(ok, good >= 3), rows, figs, [ctx.replay(i) for i in ids[:1]],
-        "scenarios/wall_following.toml")
-
-
-def _exp_wall_gain(ctx: _Ctx) -> rp.Experiment:
-    gains = [0.0, 0.625, 1.25, 1.875, 2.5]
-    ids = [f"wall_gain_{g:g}" for g in gains]
-    recs = [ctx.recs[i] for i in ids]
-    times = [_time_near_wall(r, 1.0) for r in recs]
-    ctx.measured["wall_gain"] = {"gains": gains, "time_within_1_m_s": times,
-                                 "first_goal_s": [r.summary.get("first_goal_s") for r in recs]}
-    ok = all(b > a for a, b in zip(times, times[1:]))
-    rows = [rp.Row("time within 1 m of the wall, gains 0, 0.625, 1.25, 1.875, 2.5",
-                   "the robot follows the wall the longer, the larger the gain",
-                   ", ".join(_f(t, 2) for t in times) + " s", _verdict(ok))]
-    figs = [ctx.figures("fig5-8_wall_gain", "plot:overlay", recs,
-                        labels=[f"wall gain {g:g}" for g in gains],
-                        caption="Figure 5-8: wall-following gain 0 to 2.5 in 5 runs")]
-    return rp.Experiment(
-        "wall_gain", "Wall-following gain", "section 5.4.1.1, figure 5-8",
-        "Wall following and move to goal conflict; with the wall gain raised from 0 to 2.5 in "
-        "5 runs the robot, starting close to the wall, follows it the more the larger the gain.",
-        "Time within 1 m of the wall: " + ", ".join(_f(t, 2) for t in times) + " s.",
-        _verdict(ok), rows, figs, [ctx.replay(i) for i in ids], "scenarios/wall_gain.toml")
-
-
-def _exp_wander_gain(ctx: _Ctx) -> rp.Experiment:
-    lo = [ctx.recs[f"wander_gain_0.2_seed{s}"] for s in range(10)]
-    hi = [ctx.recs[f"wander_gain_0.4_seed{s}"] for s in range(10)]
-    m_lo = [float(r.summary["mean_wall_clearance_m"]) for r in lo]
-    m_hi = [float(r.summary["mean_wall_clearance_m"]) for r in hi]
-    wins = sum(b > a for a, b in zip(m_lo, m_hi))
-    mean_lo, mean_hi = float(np.mean(m_lo)), float(np.mean(m_hi))
-    ctx.measured["wander_gain"] = {"mean_wall_clearance_m_0.2": m_lo,
-                                   "mean_wall_clearance_m_0.4": m_hi,
-                                   "mean_0.2": mean_lo, "mean_0.4": mean_hi, "wins": wins}
-    ok = mean_hi > mean_lo and wins >= 7
-    rows = [
-        rp.Row("mean distance from the walls, wander gain 0.2 vs 0.4 (10 seeds)",
-               "with the larger gain the robot gets away from the walls and travels the empty "
-               "areas", f"{_f(mean_lo)} m vs {_f(mean_hi)} m; 0.4 further out in {wins} of 10 "
-               "seeds", _verdict(ok, mean_hi > mean_lo)),
-    ]
-    figs = [
-        ctx.figures("fig5-9_wander_0.2", "plot:world", lo[0],
-                    caption="Figure 5-9: wander gain 0.2 (seed 0)"),
-        ctx.figures("fig5-10_wander_0.4", "plot:world", hi[0],
-                    caption="Figure 5-10: wander gain 0.4 (seed 0)"),
-    ]
-    return rp.Experiment(
-        "wander_gain", "Wander gain", "section 5.4.1.2, figures 5-9, 5-10",
-        "As the gain of the random wander steer is increased, the robot gets away from the "
-        "walls and travels in the empty areas.",
-        f"Mean wall distance {_f(mean_lo)} m at gain 0.2 against {_f(mean_hi)} m at 0.4, "
-        f"larger in {wins} of 10 seeds: the effect is there but small, as wall following pulls "
-        "the robot back.",
-        _verdict(ok, mean_hi > mean_lo), rows, figs,
-        [ctx.replay("wander_gain_0.2_seed0"), ctx.replay("wander_gain_0.4_seed0")],
-        "scenarios/wander_gain.toml")
-
-
-def _exp_blind_spot(ctx: _Ctx) -> rp.Experiment:
-    n, w = ctx.recs["blind_spot_thesis_ring"], ctx.recs["blind_spot_wide_ring"]
-    sn, sw = n.summary, w.summary
-    bearing = _contact_bearing_deg(n)
-    ctx.measured["blind_spot"] = {"thesis_ring_end": sn["end"],
-                                  "thesis_ring_contact_bearing_deg": bearing,
-                                  "wide_ring_end": sw["end"],
-                                  "wide_ring_min_obstacle_clearance_m":
-                                      sw["min_obstacle_clearance_m"]}
-    side = sn["end"] == "collision" and bearing is not None and abs(bearing) > 46.0
-    wide_ok = sw["end"] == "goals_reached" and sw["collisions"] == 0
-    rows = [
-        rp.Row("thesis ring (six 16-degree sonars, -46..+46 deg)", "the robot does not see an "
-               "obstacle outside -46..+46 deg and may hit it with its side or back",
-               f"end {sn['end']} at {_f(sn['duration_s'], 2)} s, contact "
-               f"{_f(bearing, 1)} deg off the body axis", _verdict(side)),
-        rp.Row("wide ring (six 30-degree sonars, -90..+90 deg)", "(the thesis proposes no fix)",
-               f"end {sw['end']}, {sw['collisions']} collisions, min clearance "
-               f"{_f(sw['min_obstacle_clearance_m'])} m", "shown" if wide_ok else
-               "not reproduced"),
-    ]
-    figs = [ctx.figures("sec5-4-2_blind_spot", "plot:overlay", [n, w],
-                        labels=["thesis ring", "wide ring"],
-                        caption="Section 5.4.2: the blind spot of the thesis ring"),
-            ctx.figures("sec5-4-2_thesis_ring_world", "plot:world", n,
-                        caption="The thesis ring at the moment of the side hit")]
-    return rp.Experiment(
-        "blind_spot", "The sonar blind spot", "section 5.4.2",
-        "The sensors look at -46..+46 degrees; the robot does not see an obstacle outside this "
-        "range and may crash its back or sides into it.",
-        f"With the thesis ring the robot hits the obstacle {_f(bearing, 1)} degrees off its "
-        "axis; the wide ring avoids it and reaches the goal.",
-        _verdict(side and wide_ok, side), rows, figs,
-        [ctx.replay("blind_spot_thesis_ring"), ctx.replay("blind_spot_wide_ring")],
-        "scenarios/blind_spot.toml")
-
-
-def _exp_emotions(ctx: _Ctx) -> rp.Experiment:
-    recs = [ctx.recs[f"emotions_seed{s}"] for s in range(6)]
-    hunger = [int(r.summary.get("emotion_activations", {}).get("hunger", 0)) for r in recs]
-    goals = [int(r.summary["goals_reached"]) for r in recs]
-    hits = [int(r.summary["collisions"]) for r in recs]
-    ctx.measured["emotions"] = {"hunger_activations": hunger, "goals_reached": goals,
-                                "collisions": hits}
-    every = all(g + 1 >= h and g <= h for g, h in zip(goals, hunger))
-    close = all(h in (6, 7) for h in hunger)
-    rows = [
-        rp.Row("hunger activations in 150 s (6 seeds)", "7", ", ".join(map(str, hunger)),
-               _verdict(all(h == 7 for h in hunger), close)),
-        rp.Row("goal reached per activation", "every time (7 of 7)",
-               ", ".join(f"{g} of {h}" for g, h in zip(goals, hunger)),
-               _verdict(all(g == h for g, h in zip(goals, hunger)), every)),
-        rp.Row("collisions with the obstacle", "1", ", ".join(map(str, hits)),
-               _verdict(all(h == 1 for h in hits), all(h <= 1 for h in hits))),
-    ]
-    figs = [
-        ctx.figures("fig5-13_emotion_run", "plot:world", recs[0],
-                    caption="Figure 5-13: the emotion-based run, 150 s (seed 0)"),
-        ctx.figures("fig5-11_emotions", "plot:emotions", recs[0], gains=True,
-                    caption="Figure 5-11: hunger and wander, and the gains they set"),
-    ]
-    return rp.Experiment(
-        "emotions", "Emotion-based architecture", "section 5.4.3, figures 5-11 .. 5-13",
-        "Run for 150 s with the timer emotions Hunger and Wander, Hunger activated 7 times, "
-        "the robot reached the goal every time and hit the obstacle once.",
-        f"Hunger activated {', '.join(map(str, hunger))} times in six seeds, the goal reached "
-        f"{', '.join(map(str, goals))} times, collisions {', '.join(map(str, hits))}.",
-        "partly reproduced" if close and every else "not reproduced", rows, figs,
-        [ctx.replay("emotions_seed0")], "scenarios/emotions.toml")
-
-
-def _exp_kinematics(ctx: _Ctx) -> rp.Experiment:
-    rec = ctx.recs["goal_around_obstacle"]
-    steer = np.column_stack([rec[f"steer_angle_{i}_rad"] for i in range(1, 5)])
-    speed = np.column_stack([rec[f"wheel_speed_{i}_radps"] for i in range(1, 5)])
-    torque = np.column_stack([rec[f"wheel_torque_{i}_nm"] for i in range(1, 5)])
-    m = {"max_abs_steer_rad": float(np.max(np.abs(steer))),
-         "max_abs_wheel_speed_radps": float(np.max(np.abs(speed))),
-         "max_abs_wheel_torque_nm": float(np.max(np.abs(torque))),
-         "max_abs_wheel_torque_after_1s_nm":
-             float(np.max(np.abs(torque[np.asarray(rec.t) > 1.0]))),
-         "energy_j": float(rec.summary["energy_j"])}
-    ctx.measured["kinematics"] = m
-    rows = [
-        rp.Row("largest wheel angle", "plotted, no number", f"{_f(m['max_abs_steer_rad'])} rad",
-               "shown"),
-        rp.Row("largest wheel speed", "plotted, no number",
-               f"{_f(m['max_abs_wheel_speed_radps'])} rad/s", "shown"),
-        rp.Row("largest wheel torque", "plotted, no number",
-               f"{_f(m['max_abs_wheel_torque_nm'])} N m (the start from rest); "
-               f"{_f(m['max_abs_wheel_torque_after_1s_nm'])} N m after the first second",
-               "shown"),
-        rp.Row("energy of the run", "not given", f"{_f(m['energy_j'], 2)} J", "shown"),
-    ]
-    figs = [ctx.figures("fig5-15_kinematics", "plot:kinematics", rec,
-                        caption="Figure 5-15: wheel angles, speeds, torques, twist and power "
-                                "of the run of figure 3-13 (figure 5-14)")]
-    return rp.Experiment(
-        "kinematics", "Kinematic and dynamic variables", "section 5.4.4, figures 5-14, 5-15",
-        "For an example run, the kinematic and dynamic variables are shown.",
-        "The same variables for the run of figure 3-13, from the 4WS4WD model of chapter 4.",
-        "shown", rows, figs, [ctx.replay("goal_around_obstacle")],
-        "scenarios/goal_around_obstacle.toml")
-
-
 _BUILDERS: dict[str, Callable[[_Ctx], rp.Experiment]] = {
     "fuzzy_systems": _exp_fuzzy,
+    "fuzzy_sets": _exp_fuzzy_sets,
+    "vehicles": _exp_vehicles,
     "avoid_gain": _exp_avoid_gain,
+    "head_on_coordination": _exp_head_on,
+    "subsumption": _exp_subsumption,
     "goal_around_obstacle": _exp_goal_around,
     "goal_loop": _exp_goal_loop,
     "wall_following": _exp_wall_following,
@@ -791,9 +1606,15 @@ _BUILDERS: dict[str, Callable[[_Ctx], rp.Experiment]] = {
     "navigation": _exp_navigation,
 }
 
-_FIGURE_COUNT = {"fuzzy_systems": 7, "avoid_gain": 3, "goal_around_obstacle": 2, "goal_loop": 2,
-                 "wall_following": 2, "wall_gain": 1, "wander_gain": 2, "blind_spot": 2,
-                 "emotions": 2, "kinematics": 1, "physical_drive": 0, "navigation": 2}
+_FIGURE_COUNT = {"fuzzy_systems": 7, "fuzzy_sets": 1, "vehicles": 1, "avoid_gain": 3,
+                 "head_on_coordination": 1, "subsumption": 1, "goal_around_obstacle": 2,
+                 "goal_loop": 2, "wall_following": 2, "wall_gain": 1, "wander_gain": 2,
+                 "blind_spot": 2, "emotions": 2, "kinematics": 2, "physical_drive": 0,
+                 "navigation": 2}
+
+#: The run whose kinematic and dynamic variables figures 5-14/5-15 show: figure 2-17's
+#: gain-2 run (head-on on, so the four wheels differ in angle and speed and the body turns).
+KINEMATICS_RUN = "avoid_gain_2"
 
 
 # --- the whole job ----------------------------------------------------------------------------
@@ -808,10 +1629,26 @@ class ThesisResult:
     html: Path
     results: Path
     experiments: list[rp.Experiment]
-    reproduced: int
-    partly: int
-    total: int
+    #: How many experiments have each verdict (every key of :data:`braitenberg.report.VERDICTS`).
+    counts: dict[str, int]
     wall_s: float
+
+    @property
+    def judged(self) -> int:
+        """Experiments with a claim to check (every verdict but "shown")."""
+        return sum(self.counts.values()) - self.counts["shown"]
+
+    def headline(self) -> str:
+        """The report's count of verdicts as one sentence."""
+        return _headline(self.counts)
+
+
+def _headline(counts: Mapping[str, int]) -> str:
+    judged = sum(counts.values()) - counts["shown"]
+    return (f"Of {judged} results with a claim to check: {counts['reproduced']} reproduced, "
+            f"{counts['reproduced with added settings']} reproduced with added settings, "
+            f"{counts['partly reproduced']} partly, {counts['not reproduced']} not "
+            f"reproduced; {counts['shown']} shown without a claim to check.")
 
 
 def _jsonable(x: Any) -> Any:
@@ -860,10 +1697,22 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
                      else bases[r.scenario] for r in runs]
     progress.step(f"loaded {len(bases)} scenario files, {len(runs)} runs")
 
-    def draw(stem: str, kind: str, *args: Any, caption: str, **kwargs: Any) -> rp.Figure:
-        fn = getattr(plot, kind.split(":", 1)[1])
+    def draw(stem: str, kind: str | Callable[..., Any], *args: Any, caption: str,
+             limits: tuple[float, float, float, float] | None = None,
+             xlim: tuple[float, float] | None = None, **kwargs: Any) -> rp.Figure:
+        """Draws one figure (``"plot:NAME"`` or a function of this module) into figures/;
+        ``limits`` zooms the first axes to (x0, x1, y0, y1), ``xlim`` sets every axes' x."""
+        fn = getattr(plot, kind.split(":", 1)[1]) if isinstance(kind, str) else kind
         path = figs_dir / f"{stem}.png"
-        fig = fn(*args, save=path, **kwargs)
+        fig = fn(*args, **kwargs)
+        if limits is not None:
+            fig.axes[0].set_xlim(limits[0], limits[1])
+            fig.axes[0].set_ylim(limits[2], limits[3])
+        if xlim is not None:
+            for ax in fig.axes:
+                ax.set_xlim(*xlim)
+                ax.relim(visible_only=True)
+        plot._finish(fig, path)
         _close(fig)
         progress.step(f"figure {stem}")
         return rp.Figure(f"figures/{stem}.png", caption)
@@ -872,7 +1721,8 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
         batch = pool.submit(sim.run_batch, scenario_list, threads=threads)
         # the fuzzy figures need no simulation: draw them while the runs go
-        fuzzy = _exp_fuzzy(_Ctx(out, {}, {}, measured, draw))
+        fuzzy_ctx = _Ctx(out, {}, {}, measured, draw)
+        fuzzy = [_exp_fuzzy(fuzzy_ctx), _exp_fuzzy_sets(fuzzy_ctx)]
         recordings = batch.result()
     progress.step(f"simulated {len(runs)} runs "
                   f"({sum(int(r.summary['ticks']) for r in recordings)} ticks)")
@@ -883,8 +1733,8 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
         saves = [(r.id, savers.submit(rec.save, runs_dir / f"{r.id}.npz", compress=True))
                  for r, rec in zip(runs, recordings)]
         ctx = _Ctx(out, recs, by_id, measured, draw, threads, progress.step)
-        experiments = [fuzzy] + [_BUILDERS[k](ctx) for k in EXPERIMENTS
-                                 if k != "fuzzy_systems"]
+        experiments = fuzzy + [_BUILDERS[k](ctx) for k in EXPERIMENTS
+                               if k not in ("fuzzy_systems", "fuzzy_sets")]
         for run_id, done in saves:
             done.result()
             progress.step(f"saved runs/{run_id}.npz")
@@ -893,16 +1743,16 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     counts = dict.fromkeys(rp.VERDICTS, 0)
     for e in experiments:
         counts[e.verdict] += 1
-    judged = len(experiments) - counts["shown"]
     report = rp.Report(
         title="Behavior-based fuzzy control for a mobile robot: the thesis reproduced",
         intro=[
             f"Every experiment of {_THESIS_REF}, run again with the braitenberg simulator "
             "(Rust core, Python bindings). For each: what the thesis says, what we measured, "
             "and a verdict.",
-            f"{counts['reproduced']} of {judged} results reproduced, "
-            f"{counts['partly reproduced']} in part, {counts['not reproduced']} not; "
-            f"{counts['shown']} shown without a claim to check. "
+            _headline(counts) + " \"Reproduced\" means with the thesis's own settings and "
+            "our documented choices where the thesis is silent (world geometry, the lost "
+            "membership figures); \"with added settings\" lists each setting the thesis does "
+            "not give, why it is needed and what the run does without it.",
             f"{len(runs)} simulations, {sum(int(r.summary['ticks']) for r in recordings)} "
             f"ticks of {_f(recordings[0].dt_s * 1000, 0)} ms; report made in {wall:.1f} s.",
             "World geometry is not given by the thesis: a 20 m x 20 m arena with one point "
@@ -924,8 +1774,8 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
                         "summary": rec.summary} for r, rec in zip(runs, recordings)},
     }), indent=2) + "\n", encoding="utf-8")
     progress.step("wrote report.md, report.html, results.json")
-    return ThesisResult(out, md, page, results, experiments, counts["reproduced"],
-                        counts["partly reproduced"], judged, time.perf_counter() - started)
+    return ThesisResult(out, md, page, results, experiments, counts,
+                        time.perf_counter() - started)
 
 
 def _close(fig: Any) -> None:

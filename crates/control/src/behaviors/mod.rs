@@ -12,6 +12,7 @@
 //! | [`BackUp`] | 2.3.3, figure 2-29 | nothing | speed (reverse), steer |
 //! | [`PotentialMoveToGoal`] | 2.1.2.2 | goal | vector (speed, steer) |
 //! | [`PotentialAvoidObstacle`] | 2.1.2.3 | sonars or nearest obstacle | vector (speed, steer) |
+//! | [`BraitenbergVehicle`] | 2.1.2.1, figure 2-5 | two stimulus sensors (the goal) | speed, steer 0, yaw rate |
 //!
 //! The fuzzy behaviours own a [`FuzzySystem`] and its [`Scratch`](braitenberg_fuzzy::Scratch)
 //! and accept any user system with the right numbers of inputs and outputs (for example one
@@ -45,6 +46,7 @@ mod head_on;
 mod move_to_goal;
 mod potential;
 mod track;
+mod vehicle;
 mod wall_following;
 mod wander;
 
@@ -61,6 +63,7 @@ pub use head_on::HeadOn;
 pub use move_to_goal::MoveToGoal;
 pub use potential::{ObstacleSource, PotentialAvoidObstacle, PotentialMoveToGoal};
 pub use track::Track;
+pub use vehicle::{BraitenbergVehicle, BraitenbergVehicleSpec, VehicleKind, VehicleParams};
 pub use wall_following::{WHOLE_HARD_TURNS_RAD, WallFollowing};
 pub use wander::{Wander, WanderParams};
 
@@ -465,6 +468,8 @@ pub enum BehaviorSpec {
     PotentialAvoidObstacle(PotentialAvoidObstacleSpec),
     /// [`FreeDirection`].
     FreeDirection(FreeDirectionSpec),
+    /// [`BraitenbergVehicle`].
+    BraitenbergVehicle(BraitenbergVehicleSpec),
 }
 
 impl BehaviorSpec {
@@ -481,6 +486,7 @@ impl BehaviorSpec {
             Self::PotentialMoveToGoal(_) => "potential_move_to_goal",
             Self::PotentialAvoidObstacle(_) => "potential_avoid_obstacle",
             Self::FreeDirection(_) => "free_direction",
+            Self::BraitenbergVehicle(_) => "braitenberg_vehicle",
         }
     }
 
@@ -495,6 +501,7 @@ impl BehaviorSpec {
             Self::PotentialMoveToGoal(s) => s.name.as_deref(),
             Self::PotentialAvoidObstacle(s) => s.name.as_deref(),
             Self::FreeDirection(s) => s.name.as_deref(),
+            Self::BraitenbergVehicle(s) => s.name.as_deref(),
         }
     }
 
@@ -691,6 +698,9 @@ impl BehaviorSpec {
                     None => FreeDirection::new(s.params())?,
                 };
                 Box::new(b.with_name(name))
+            }
+            Self::BraitenbergVehicle(s) => {
+                Box::new(BraitenbergVehicle::new(s.params())?.with_name(name))
             }
         })
     }

@@ -13,7 +13,9 @@ use crate::error::ControlError;
 /// steers for the predicted position `position + velocity * lead_time_s`, the lead being
 /// capped at `max_lead_m`. The prediction is then fed to a move-to-goal fuzzy system.
 ///
-/// No target: [`MotionCommand::NONE`] (and the velocity estimate restarts).
+/// No target: [`MotionCommand::NONE`] (and the velocity estimate restarts). A braitenberg-sim
+/// scenario with a `track` behaviour must name its target (`track_target`, an index into
+/// `world.targets`); without one it is refused.
 ///
 /// ```
 /// use braitenberg_control::behaviors::Track;
