@@ -66,7 +66,7 @@ def test_files_exist(out: Path) -> None:
     for name in ("report.md", "report.html", "results.json"):
         assert (out / name).stat().st_size > 1000, name
     ids = [r.id for r in th._runs()]
-    assert len(ids) == len(set(ids)) == 129
+    assert len(ids) == len(set(ids)) == 143
     for i in ids:
         assert (out / "runs" / f"{i}.npz").is_file(), i
     # The replays are compressed (and still load: see the tests below).
@@ -162,6 +162,10 @@ def test_vehicles_show_braitenbergs_four_paths(out: Path, md: str, results: dict
     sec = section(md, "vehicles")
     assert "| vehicle 3b |" in sec and "turns away and leaves" in sec
     assert "3b (explorer: partly reproduced) not fully" in sec
+    # sensitivity: the love vehicle stops only if its sensors reach far enough
+    half = m["sensitivity"]["3a_half_distance"]
+    assert half["1"]["final_speed_mps"] < 0.05 and 1.0 < half["1"]["final_m"] < 1.5
+    assert half["0.5"]["final_m"] > 10.0 and "does not stop" in sec
 
 
 def test_avoid_gain_numbers_match_the_recordings(out: Path, md: str, results: dict) -> None:

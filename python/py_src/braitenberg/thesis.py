@@ -172,6 +172,20 @@ EMOTION_WANDER_S = (5.0, 15.0, 30.0)
 
 VEHICLE_KINDS = ("2a", "2b", "3a", "3b")
 VEHICLE_NAMES = {"2a": "fear", "2b": "aggression", "3a": "love", "3b": "explorer"}
+#: Section 2.1.2.1's sensitivity: the source's bearing at the start (vehicles.toml: 30 deg,
+#: 5 m away) and the 3a sensors' half distance (default 0.7 m).
+VEHICLE_BEARINGS_DEG = (10.0, 20.0, 40.0)
+VEHICLE_HALF_DISTANCES_M = (0.5, 1.0)
+
+
+def _vehicle_start(bearing_deg: float, source: tuple[float, float] = (10.0, 10.0),
+                   distance_m: float = 5.0) -> dict[str, float]:
+    """A start heading along +x with the source ``distance_m`` away, ``bearing_deg`` left."""
+    a = math.radians(bearing_deg)
+    return {"x_m": source[0] - distance_m * math.cos(a),
+            "y_m": source[1] - distance_m * math.sin(a), "heading_deg": 0.0}
+
+
 _VEHICLE_ON_4WS: Mapping[str, Any] = {"robot.drive": {"kind": "four_wheel_steer"},
                                       "steering": "body_twist"}
 
@@ -268,6 +282,15 @@ def _runs() -> list[Run]:
     for kind in VEHICLE_KINDS:
         runs.append(Run(f"vehicle_{kind}", "vehicles.toml", {"behaviors[0].kind": kind},
                         f"vehicle {kind} ({VEHICLE_NAMES[kind]})"))
+    for deg in VEHICLE_BEARINGS_DEG:
+        for kind in VEHICLE_KINDS:
+            runs.append(Run(f"vehicle_{kind}_bearing_{deg:g}", "vehicles.toml",
+                            {"behaviors[0].kind": kind, "robot.start": _vehicle_start(deg)},
+                            f"vehicle {kind}, source {deg:g} deg off at the start"))
+    for hd in VEHICLE_HALF_DISTANCES_M:
+        runs.append(Run(f"vehicle_3a_half_{hd:g}", "vehicles.toml",
+                        {"behaviors[0].kind": "3a", "behaviors[0].half_distance_m": hd},
+                        f"vehicle 3a, half distance {hd:g} m"))
     runs.append(Run("vehicle_3a_4ws", "vehicles.toml",
                     {"behaviors[0].kind": "3a", **_VEHICLE_ON_4WS},
                     "vehicle 3a (love) on the 4WS robot"))
@@ -607,8 +630,12 @@ def _vehicle_claims(kind: str, p: Mapping[str, Any]) -> tuple[str, str]:
             f"does not reach the source (nearest {p['min_m']:.2f} m)")
     if kind == "3a":
         ok = p["final_m"] < 1.0 and p["final_speed_mps"] < 0.05 and p["reached_s"] is None
-        return _kind(ok), (f"comes to rest {p['final_m']:.2f} m from the source at "
-                           f"{p['final_speed_mps']:.3f} m/s" + (
+        rests = p["final_speed_mps"] < 0.05
+        return _kind(ok), ((f"comes to rest {p['final_m']:.2f} m from the source at "
+                            f"{p['final_speed_mps']:.3f} m/s" if rests else
+                            f"does not stop: {p['final_m']:.2f} m from the source at "
+                            f"{p['final_speed_mps']:.3f} m/s after {p['duration_s']:.0f} s")
+                           + (
                                f" (it touches the source at {_f(p['reached_s'], 2)} s)"
                                if p["reached_s"] is not None else ""))
     approaches = p["min_m"] < p["start_m"] - 1.0
@@ -655,6 +682,19 @@ def _exp_vehicles(ctx: _Ctx) -> rp.Experiment:
                         title="Braitenberg vehicles 2a, 2b, 3a, 3b from one start",
                         caption="Figure 2-5: the four vehicles' paths from the same start "
                                 "toward a source (the goal marker), differential drive")]
+    by_bearing = []
+    for k in VEHICLE_KINDS:
+        seen = [(deg, _vehicle_claims(
+                    k, _vehicle_path(ctx.recs[f"vehicle_{k}_bearing_{deg:g}"]))[0])
+                for deg in VEHICLE_BEARINGS_DEG]
+        seen.append((30.0, claims[k][0]))
+        by_bearing.append(f"{k}: " + ", ".join(f"{deg:g} deg {v}" for deg, v in sorted(seen)))
+    halves = [(hd, _vehicle_path(ctx.recs[f"vehicle_3a_half_{hd:g}"]))
+              for hd in VEHICLE_HALF_DISTANCES_M]
+    half_text = "; ".join(
+        f"{hd:g} m: {_vehicle_claims('3a', p)[1]}" for hd, p in halves)
+    ctx.measured["vehicles"]["sensitivity"] = {
+        "by_bearing": by_bearing, "3a_half_distance": {f"{hd:g}": p for hd, p in halves}}
     return rp.Experiment(
         "vehicles", "Braitenberg vehicles", "section 2.1.2.1, figures 2-4, 2-5",
         "Vehicle 2: the motor closest to the light goes faster (fear turns away, aggression "
@@ -665,6 +705,10 @@ def _exp_vehicles(ctx: _Ctx) -> rp.Experiment:
         + f". On the 4WS robot, 3a {text4}.",
         _kind(not bad and ok4, partly=bool(good)), rows, figs,
         [ctx.replay(f"vehicle_{k}") for k in VEHICLE_KINDS], "scenarios/vehicles.toml",
+        sensitivity=[
+            "The source's bearing at the start (ours: 30 deg, 5 m away), each vehicle's "
+            "verdict: " + "; ".join(by_bearing) + ".",
+            "The sensors' half distance of the love vehicle (ours: 0.7 m): " + half_text + "."],
         notes=["The thesis gives no sensor model: two stimulus sensors on the front corners, "
                "each reading the source's intensity (falling with the square of distance, "
                "weighted by the angle off the sensor's axis), wired to the two motors "
@@ -934,8 +978,9 @@ def _exp_goal_around(ctx: _Ctx) -> rp.Experiment:
         "figure_3_11_sensors": sensors}
     rows = [rp.Row("avoid obstacle + move to goal", "works perfectly: the robot goes round "
                    "the obstacle to the goal",
-                   f"goal {'reached at ' + _f(s.get('first_goal_s'), 2) + ' s' if ok else 'not reached'}"
-                   f", {s['collisions']} collisions, min clearance "
+                   ("goal reached at " + _f(s.get("first_goal_s"), 2) + " s" if ok
+                    else "goal not reached")
+                   + f", {s['collisions']} collisions, min clearance "
                    f"{_f(s['min_obstacle_clearance_m'])} m, path {_f(s['distance_m'], 2)} m",
                    _kind(ok))]
     figs = [
@@ -1435,8 +1480,8 @@ def _exp_emotions(ctx: _Ctx) -> rp.Experiment:
                      f"wander per cycle plus the trip to the goal; {duration:g} s hold 7 "
                      f"activations only if each trip takes under "
                      f"{duration / 7 - wander_s:.1f} s (here {_joined(trips)} s on average in "
-                     "the six seeds, the last trip cut by the end of the run). The goal and obstacle positions are ours (the figure "
-                     "is lost)."])
+                     "the six seeds, the last trip cut by the end of the run). The goal and "
+                     "obstacle positions are ours (the figure is lost)."])
 
 
 def _exp_kinematics(ctx: _Ctx) -> rp.Experiment:
