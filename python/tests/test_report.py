@@ -421,3 +421,23 @@ def test_installed_package_falls_back_to_builtin_scenarios(
     monkeypatch.chdir(REPO)
     assert th.find_scenarios(builtin=True) == Path("scenarios")
 
+
+
+def test_figure_3_17_draws_the_system_the_simulation_runs(out: Path) -> None:
+    """The wall-following sets of figure 3-17 are the ones the simulation defuzzifies over
+    (steer universe ±3π/4): evaluated on the recorded wall-sensor readings they give the
+    recorded wall-following output exactly; the crate's system as written (±π/2) does not."""
+    from braitenberg.fuzzy import thesis as ft
+
+    rec = load(out, "wall_following_seed0")
+    drawn, as_written = th._wall_following_as_simulated(), ft.wall_following()
+    raw = np.asarray(rec["raw.wall_following.steer_rad"])
+    ticks = range(100, len(raw), 997)
+
+    def steer(system, k: int) -> float:
+        return system.evaluate(front=float(rec["wall_sonar.front_m"][k]),
+                               left=float(rec["wall_sonar.left_m"][k]),
+                               right=float(rec["wall_sonar.right_m"][k]))["wallsteer"]
+
+    assert max(abs(steer(drawn, k) - raw[k]) for k in ticks) < 1e-12
+    assert max(abs(steer(as_written, k) - raw[k]) for k in ticks) > 0.1

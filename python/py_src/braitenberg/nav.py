@@ -306,12 +306,25 @@ def plot_samples(
         ax = fig.add_subplot(rows, cols, n + 1)
         w, r = result.worlds[i], result.runs[i]
         rec = scenario(preset, w, footprint_radius_m=radius).run()
-        plot.world(rec, ax=ax, sensors=False, title="")
+        plot.world(rec, ax=ax, sensors=False, title="", legend=False)
         px, py = zip(*w["path_m"])
-        ax.plot(px, py, "--", color="C2", lw=1)
+        ax.plot(px, py, "--", color="C2", lw=1, label="shortest path for the footprint")
         ax.set_title(f"{w['family']} {r['outcome']} {r['time_s']:.1f} s\n{w['layout']}",
                      fontsize=7)
-    fig.tight_layout()
+    # one legend for every panel, below them
+    seen: dict[str, Any] = {}
+    for a in fig.axes:
+        for handle, label in zip(*a.get_legend_handles_labels()):
+            if label and not label.startswith("_"):
+                if label.startswith("robot at t"):
+                    label = "robot at the end of its run"
+                elif label.startswith("collision"):
+                    label = "collision"
+                seen.setdefault(label, handle)
+    fig.tight_layout(rect=(0.0, 0.08 if seen else 0.0, 1.0, 1.0))
+    if seen:
+        fig.legend(list(seen.values()), list(seen.keys()), loc="lower center",
+                   ncol=min(4, len(seen)), fontsize=7, frameon=False)
     return plot._finish(fig, save)
 
 

@@ -486,10 +486,14 @@ def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
         ctx.figures("fig3-15_clear_ahead", "plot:membership", ft.move_to_goal_clear_ahead(),
                     "del_theta", title='Move to goal, clear "ahead": goal bearing sets',
                     caption='Figure 3-15: the clear "ahead" of move to goal'),
-        ctx.figures("fig3-17_wall_following", _wall_steer_figure, ft.wall_following(),
-                    caption="Figure 3-17: wall-following input and output sets (table 3-3); "
-                            "the steer sets drawn over their whole extent (±3π/4), the "
-                            "universe the engine defuzzifies over (±π/2) unshaded"),
+        ctx.figures("fig3-17_wall_following", "plot:memberships",
+                    _wall_following_as_simulated(),
+                    title="Wall following (table 3-3) as simulated: sensor and steer sets",
+                    caption="Figure 3-17: wall-following input and output sets (table 3-3), "
+                            "the steer on the ±3π/4 universe the simulation defuzzifies over "
+                            "(the hard turns whole, `hard_turns = \"whole\"`, the default; "
+                            "the crate's table 3-3 system as written stops at ±π/2 and cuts "
+                            "them)"),
     ]
     return rp.Experiment(
         "fuzzy_systems", "The fuzzy systems", "section 3.2, figures 3-6 .. 3-17",
@@ -509,36 +513,23 @@ def _exp_fuzzy(ctx: _Ctx) -> rp.Experiment:
                "simulations use."])
 
 
-def _wall_steer_figure(system: Any, *, save: Any = None) -> Any:
-    """Figure 3-17: the wall-following system's three inputs, and its steer sets over their
-    whole extent with the universe the engine defuzzifies over marked."""
-    from braitenberg import plot
+#: Half-width of the wall-following steer universe the simulation uses [rad]
+#: (braitenberg_control::behaviors::WHOLE_HARD_TURNS_RAD: `hard_turns = "whole"`, the default
+#: for wall following, so the hard turns count whole in the centroid).
+WHOLE_HARD_TURNS_RAD = 3.0 * math.pi / 4.0
 
-    fig = plot._new_figure((11.0, 6.4))
-    names = list(system.inputs)
-    axes = [fig.add_subplot(2, 2, k + 1) for k in range(4)]
-    for ax, name in zip(axes, names):
-        plot.membership(system, name, ax=ax, title=f"input {name}")
-    out = list(system.outputs)[0]
-    d = next(v for v in system.to_dict()["outputs"] if v["name"] == out)
-    lo, hi = d["universe"]["min"], d["universe"]["max"]
-    extent = [x for t in d["terms"] for k, x in t.items() if k in ("left", "right")]
-    xs = np.linspace(min(extent), max(extent), 1201)
-    ax = axes[3]
-    for name, mu in plot.membership_degrees(system, out, xs).items():
-        ax.plot(xs, mu, label=name)
-    ax.axvspan(min(extent), lo, color="0.85", zorder=0)
-    ax.axvspan(hi, max(extent), color="0.85", zorder=0,
-               label="outside the universe (not defuzzified)")
-    ax.set_xlabel(f"{out} [rad]")
-    ax.set_ylabel("membership μ")
-    ax.set_ylim(-0.02, 1.05)
-    ax.set_title(f"output {out}: universe ±{hi:.3f} rad, sets to ±{max(extent):.3f} rad",
-                 fontsize=9)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.suptitle("Wall following (table 3-3): sensor and steer sets")
-    fig.tight_layout()
-    return plot._finish(fig, save)
+
+def _wall_following_as_simulated() -> Any:
+    """Table 3-3's system with its steer universe widened to ±3π/4, as the simulation's wall
+    following defuzzifies it (the crate's system as written has ±π/2, which cuts the hard
+    turns)."""
+    from braitenberg.fuzzy import FuzzySystem
+    from braitenberg.fuzzy import thesis as ft
+
+    d = ft.wall_following().to_dict()
+    for o in d["outputs"]:
+        o["universe"] = {"min": -WHOLE_HARD_TURNS_RAD, "max": WHOLE_HARD_TURNS_RAD}
+    return FuzzySystem.from_dict(d)
 
 
 def _exp_fuzzy_sets(ctx: _Ctx) -> rp.Experiment:
@@ -677,11 +668,18 @@ def _exp_vehicles(ctx: _Ctx) -> rp.Experiment:
             if claims[k][0] == "reproduced"]
     bad = [f"{k} ({VEHICLE_NAMES[k]}: {claims[k][0]})" for k in VEHICLE_KINDS
            if claims[k][0] != "reproduced"]
+    sx, sy = _source_of(recs[0])
+    xs = np.concatenate([np.asarray(r["x_m"]) for r in recs])
+    ys = np.concatenate([np.asarray(r["y_m"]) for r in recs])
+    near = np.hypot(xs - sx, ys - sy) < 8.0
     figs = [ctx.figures("fig2-5_vehicles", "plot:overlay", recs,
                         labels=[f"{k} {VEHICLE_NAMES[k]}" for k in VEHICLE_KINDS],
+                        limits=(float(xs[near].min()) - 0.5, float(xs[near].max()) + 0.5,
+                                float(ys[near].min()) - 0.5, float(ys[near].max()) + 0.5),
                         title="Braitenberg vehicles 2a, 2b, 3a, 3b from one start",
                         caption="Figure 2-5: the four vehicles' paths from the same start "
-                                "toward a source (the goal marker), differential drive")]
+                                "toward a source (the goal marker), differential drive, "
+                                "within 8 m of the source")]
     by_bearing = []
     for k in VEHICLE_KINDS:
         seen = [(deg, _vehicle_claims(
@@ -725,6 +723,21 @@ def _path_gap(a: Any, b: Any, points: int = 600) -> float:
     pa, pb = pts(a), pts(b)
     d = np.hypot(pa[:, None, 0] - pb[None, :, 0], pa[:, None, 1] - pb[None, :, 1])
     return float(max(d.min(axis=1).max(), d.min(axis=0).max()))
+
+
+def _bbox(recs: Sequence[Any], pad: float = 0.8) -> tuple[float, float, float, float]:
+    """Axes limits (x0, x1, y0, y1) round every path, its obstacles and goals, padded."""
+    xs: list[float] = []
+    ys: list[float] = []
+    for r in recs:
+        xs += [float(np.min(r["x_m"])), float(np.max(r["x_m"]))]
+        ys += [float(np.min(r["y_m"])), float(np.max(r["y_m"]))]
+        w = r.scenario.to_dict()["world"]
+        for p in [o["at_m"] for o in w.get("obstacles", []) if "at_m" in o] + [
+                g["at_m"] for g in w.get("goals", [])]:
+            xs.append(float(p[0]))
+            ys.append(float(p[1]))
+    return min(xs) - pad, max(xs) + pad, min(ys) - pad, max(ys) + pad
 
 
 def _window(recs: Sequence[Any], x0: float, x1: float, *, include: float,
@@ -844,7 +857,7 @@ def _exp_head_on(ctx: _Ctx) -> rp.Experiment:
                            f"{_f(m['largest_wheel_angle_difference_rad'], 3)} rad apart",
                            "shown"))
     w, h = out["without"], out["with"]
-    figs = [ctx.figures("fig2-20_head_on", "plot:overlay", [a, b],
+    figs = [ctx.figures("fig2-20_head_on", "plot:overlay", [a, b], limits=_bbox([a, b]),
                         labels=["avoid + move to goal", "avoid + move to goal + head-on"],
                         title="Avoid + move to goal, without and with head-on",
                         caption="Figure 2-20: avoid obstacle + move to goal (upper) and with "
@@ -1140,6 +1153,8 @@ def _exp_goal_loop(ctx: _Ctx) -> rp.Experiment:
                      ctx.recs["goal_loop_narrow"]],
                     labels=['narrow "ahead", physical', 'clear "ahead", physical',
                             'narrow "ahead", idealised'],
+                    limits=_bbox([ctx.recs[k] for k in (
+                        "goal_loop_physical", "goal_loop_physical_clear", "goal_loop_narrow")]),
                     title='Head-on with the narrow and the clear "ahead"',
                     caption='Figures 3-14 and 3-16: narrow against clear "ahead" with head-on, '
                             "on the physical drive, and the idealised drive's loop"),
@@ -1386,6 +1401,7 @@ def _exp_blind_spot(ctx: _Ctx) -> rp.Experiment:
                f"{_f(sw['min_obstacle_clearance_m'])} m", "shown"),
     ]
     figs = [ctx.figures("sec5-4-2_blind_spot", "plot:overlay", [n, d, fs, w],
+                        limits=_bbox([n, d, fs, w]),
                         labels=["thesis ring, fuzzy avoid", "direct position, fields",
                                 "thesis ring, fields", "wide ring, fuzzy avoid"],
                         title="The blind spot of the thesis ring, and the directly "
@@ -1743,21 +1759,11 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     progress.step(f"loaded {len(bases)} scenario files, {len(runs)} runs")
 
     def draw(stem: str, kind: str | Callable[..., Any], *args: Any, caption: str,
-             limits: tuple[float, float, float, float] | None = None,
-             xlim: tuple[float, float] | None = None, **kwargs: Any) -> rp.Figure:
-        """Draws one figure (``"plot:NAME"`` or a function of this module) into figures/;
-        ``limits`` zooms the first axes to (x0, x1, y0, y1), ``xlim`` sets every axes' x."""
+             **kwargs: Any) -> rp.Figure:
+        """Draws one figure (``"plot:NAME"`` or a function of this module) into figures/."""
         fn = getattr(plot, kind.split(":", 1)[1]) if isinstance(kind, str) else kind
         path = figs_dir / f"{stem}.png"
-        fig = fn(*args, **kwargs)
-        if limits is not None:
-            fig.axes[0].set_xlim(limits[0], limits[1])
-            fig.axes[0].set_ylim(limits[2], limits[3])
-        if xlim is not None:
-            for ax in fig.axes:
-                ax.set_xlim(*xlim)
-                ax.relim(visible_only=True)
-        plot._finish(fig, path)
+        fig = fn(*args, save=path, **kwargs)
         _close(fig)
         progress.step(f"figure {stem}")
         return rp.Figure(f"figures/{stem}.png", caption)
