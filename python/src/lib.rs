@@ -12,6 +12,7 @@ mod fuzzy;
 mod nav;
 mod robot;
 mod sim;
+mod watch;
 
 /// `json.dumps(value, indent=indent)`, with `indent` taken as `json.dumps` takes it (an int,
 /// negative ones included, or a str); anything else is a `TypeError` that names `indent`.

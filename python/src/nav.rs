@@ -1,14 +1,15 @@
 //! Bindings of `braitenberg_sim::nav`: world families, BARN scoring and parallel runs.
 //! Conversions and error mapping only; every decision is the core's.
 
-use braitenberg_sim::batch;
-use braitenberg_sim::nav::{self, Family, NavParams, NavWorld};
+use braitenberg_sim::batch::{self, BatchWatch};
+use braitenberg_sim::nav::{self, Family, NavParams, NavRun, NavWorld};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use pythonize::depythonize;
 
 use crate::errors::{sim_argument_err, sim_err};
 use crate::sim::{PyScenario, to_py};
+use crate::watch::{run_watched, with_partial};
 
 fn params_arg(py: Python<'_>, params: Option<&Bound<'_, PyAny>>) -> PyResult<NavParams> {
     let Some(p) = params else {
@@ -68,22 +69,43 @@ fn nav_worlds<'py>(
 /// dict per run (``family``, ``seed``, ``outcome``, ``time_s``, ``path_length_m``, ``metric``,
 /// ``final_goal_distance_m``, ``difficulty``).
 ///
+/// ``progress(done, total)`` is called as runs finish; Ctrl-C (or an exception from
+/// ``progress``) stops the runs and raises with ``partial``: the list of run dicts, ``None``
+/// for the worlds whose run did not finish.
+///
 /// Raises:
 ///     ScenarioError, SimulationError: a preset that does not build, a bad world.
 #[pyfunction]
-#[pyo3(signature = (preset, worlds, params = None, threads = None))]
+#[pyo3(signature = (preset, worlds, params = None, threads = None, progress = None))]
 fn nav_run<'py>(
     py: Python<'py>,
     preset: &Bound<'py, PyScenario>,
     worlds: &Bound<'py, PyAny>,
     params: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let p = params_arg(py, params)?;
     let ws = worlds_arg(py, worlds)?;
     let preset = preset.get().inner.clone();
-    let runs = on_threads(py, threads, || nav::run_worlds(&preset, &ws, &p))?;
-    to_py(py, "the runs", &runs)
+    let watch = BatchWatch::new();
+    let work = || nav::run_worlds_watched(&preset, &ws, &p, &watch);
+    let (runs, stopped) = run_watched(py, progress, ws.len(), &watch, || match threads {
+        None => work(),
+        Some(t) => batch::on_pool(t, work).and_then(|r| r),
+    });
+    match stopped {
+        None => {
+            let runs = runs.map_err(|e| sim_err(py, &e))?;
+            let done: Vec<NavRun> = runs.into_iter().flatten().collect();
+            to_py(py, "the runs", &done)
+        }
+        Some(e) => {
+            let partial: Vec<Option<NavRun>> = runs.unwrap_or_default();
+            let list = to_py(py, "the runs", &partial)?;
+            Err(with_partial(py, e, &list))
+        }
+    }
 }
 
 /// ``preset`` placed in ``world`` as :func:`nav_run` runs it (to record a run and plot it).

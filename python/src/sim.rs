@@ -25,6 +25,7 @@ use pyo3::types::{PyDict, PyFloat, PyList, PyMapping, PyString, PyTuple};
 use pythonize::{depythonize, pythonize};
 
 use crate::errors::{Raise, sim_argument_err, sim_err};
+use crate::watch::{run_watched, with_partial};
 
 /// Ticks run between two checks for Ctrl-C (each check takes the GIL back briefly).
 const SIGNAL_CHECK_TICKS: u64 = 4096;
@@ -531,31 +532,50 @@ impl PyScenario {
 /// the GIL; raw recording dicts in input order (with ``keep_recordings=False`` only
 /// ``events``, ``summary`` and ``end``).
 ///
+/// ``progress``, if given, is called as ``progress(done, total)`` with the GIL held each time
+/// more runs have finished (and once at the end). Ctrl-C (or an exception from ``progress``)
+/// cancels the batch: runs not started are skipped, runs in flight stop within a few hundred
+/// ticks, and the ``KeyboardInterrupt`` (or that exception) is raised with the attribute
+/// ``partial``: the list of raw results in input order, ``None`` for every run that did not
+/// finish.
+///
 /// Raises:
 ///     ScenarioError, SimulationError: the first run that failed (``index`` names it).
 #[pyfunction]
-#[pyo3(signature = (scenarios, threads = None, keep_recordings = true))]
+#[pyo3(signature = (scenarios, threads = None, keep_recordings = true, progress = None))]
 fn run_batch_raw<'py>(
     py: Python<'py>,
     scenarios: Vec<PyRef<'py, PyScenario>>,
     threads: Option<usize>,
     keep_recordings: bool,
+    progress: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let list: Vec<Scenario> = scenarios.into_iter().map(|s| s.inner.clone()).collect();
-    let results = py
-        .detach(|| match threads {
-            None => Ok(batch::run_all(&list)),
-            Some(t) => batch::run_all_on(t, &list),
-        })
-        .map_err(|e| sim_err(py, &e))?;
+    let watch = batch::BatchWatch::new();
+    let (outcome, stopped) = run_watched(py, progress, list.len(), &watch, || {
+        batch::run_all_watched(threads, &list, &watch)
+    });
+    let results = outcome.map_err(|e| sim_err(py, &e))?;
     let out = PyList::empty(py);
     for (i, (r, s)) in results.into_iter().zip(&list).enumerate() {
-        let run = r.map_err(|e| {
-            Raise::sim(&e)
-                .within(&format!("scenarios[{i}] {:?}", s.name))
-                .with_attr_int("index", i)
-                .into_pyerr(py)
-        })?;
+        let run = match r {
+            Ok(Some(run)) => run,
+            Ok(None) => {
+                out.append(py.None())?;
+                continue;
+            }
+            // interrupted: a run that failed is reported as not finished
+            Err(_) if stopped.is_some() => {
+                out.append(py.None())?;
+                continue;
+            }
+            Err(e) => {
+                return Err(Raise::sim(&e)
+                    .within(&format!("scenarios[{i}] {:?}", s.name))
+                    .with_attr_int("index", i)
+                    .into_pyerr(py));
+            }
+        };
         if keep_recordings {
             out.append(recording_dict(py, run.recording, s)?)?;
         } else {
@@ -563,6 +583,9 @@ fn run_batch_raw<'py>(
             summary_into(py, &d, &run.recording)?;
             out.append(d)?;
         }
+    }
+    if let Some(e) = stopped {
+        return Err(with_partial(py, e, out.as_any()));
     }
     Ok(out)
 }

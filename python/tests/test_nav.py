@@ -203,3 +203,27 @@ def test_runs_on_an_executor_equal_the_local_runs() -> None:
     with concurrent.futures.ThreadPoolExecutor(1) as ex, pytest.raises(ValueError,
                                                                        match="chunk must"):
         nav.run(preset, ws, executor=ex, chunk=0)
+
+
+def test_run_reports_progress_and_keeps_order():
+    from braitenberg import nav
+
+    ws = nav.worlds("barn", 4, 5)
+    seen: list[tuple[int, int]] = []
+    a = nav.run(nav.navigate_preset(), ws, progress=lambda d, t: seen.append((d, t)))
+    b = nav.run(nav.navigate_preset(), ws, progress=False)
+    assert a == b and seen[-1] == (4, 4) and all(t == 4 for _, t in seen)
+
+
+def test_an_exception_in_progress_stops_the_runs_with_the_partial_list():
+    from braitenberg import nav
+
+    ws = nav.worlds("barn", 3, 5)
+
+    def stop(done: int, total: int) -> None:
+        raise RuntimeError("enough")
+
+    with pytest.raises(RuntimeError, match="enough") as e:
+        nav.run(nav.navigate_preset(), ws, threads=1, progress=stop)
+    partial = e.value.partial  # type: ignore[attr-defined]
+    assert len(partial) == 3 and all(p is None or p["outcome"] for p in partial)

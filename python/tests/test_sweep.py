@@ -152,3 +152,100 @@ def test_dask_local_cluster_equals_local_sweep(base, local):
         workers = client.run(os.getpid)
         assert len(workers) == 2 and os.getpid() not in workers.values()
     assert_same(res, local)
+
+
+# --- progress and Ctrl-C ----------------------------------------------------------------------
+
+
+def test_progress_callback_counts_every_run_once(base, local):
+    seen: list[tuple[int, int]] = []
+    got = sim.sweep(base, GRID, progress=lambda d, t: seen.append((d, t)))
+    assert_same(got, local)
+    assert seen[-1] == (6, 6)
+    assert all(t == 6 for _, t in seen)
+    assert [d for d, _ in seen] == sorted({d for d, _ in seen})  # grows, never repeats
+
+
+def test_progress_bar_modes(base, capsys):
+    import io
+
+    from braitenberg import progress as pg
+
+    # not a terminal and progress=None: quiet; progress=True: lines at every tenth
+    sim.run_batch([base, base], progress=None)
+    assert capsys.readouterr().err == ""
+    out = io.StringIO()
+    r = pg.reporter(True, 20, "runs", stream=out)
+    for k in range(1, 21):
+        r(k, 20)
+    r.close()
+    lines = out.getvalue().splitlines()
+    assert lines[-1].startswith("runs: 20/20 (100 %)") and 5 <= len(lines) <= 11
+    with pytest.raises(TypeError, match="progress must be"):
+        pg.reporter("yes", 3, "runs")  # type: ignore[arg-type]
+
+
+def test_an_exception_in_the_progress_callback_stops_the_batch(base):
+    long = base.with_overrides({"duration_s": 5000.0, "stop_on_collision": False,
+                                "after_goal": "same"})
+
+    def boom(done: int, total: int) -> None:
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here") as e:
+        sim.run_batch([long] * 4, progress=boom)
+    assert getattr(e.value, "partial", None) == [None] * 4
+
+
+def test_ctrl_c_keeps_the_finished_runs(tmp_path):
+    """SIGINT during a batch: runs not finished are dropped, those finished are returned on the
+    exception, and `braitenberg sweep` writes them and exits 130."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "batch.py"
+    script.write_text(
+        "import sys\n"
+        "from braitenberg import sim\n"
+        f"base = sim.Scenario.load({str(SCENARIOS / 'avoid_gain.toml')!r})\n"
+        "short = base.with_overrides({'duration_s': 1.0})\n"
+        "long = base.with_overrides({'duration_s': 20000.0, 'stop_on_collision': False,"
+        " 'after_goal': 'same'})\n"
+        "print('ready', flush=True)\n"
+        "try:\n"
+        "    sim.run_batch([short, long, long], threads=2)\n"
+        "except sim.Interrupted as e:\n"
+        "    print('done', e.done, 'total', e.total,"
+        " [r is not None for r in e.recordings], flush=True)\n"
+        "    sys.exit(130)\n", encoding="utf-8")
+    p = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE, text=True)
+    assert p.stdout is not None
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.5)
+    started = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert time.perf_counter() - started < 20
+    assert p.returncode == 130, out
+    assert "done 1 total 3 [True, False, False]" in out
+
+    # the command line: a sweep interrupted writes what finished and exits 130 (SIGINT as
+    # soon as `--progress` reports the first run done)
+    cli = subprocess.Popen(
+        [sys.executable, "-m", "braitenberg", "sweep", str(SCENARIOS / "avoid_gain.toml"),
+         "--set", "stop_on_collision=false", "--set", "after_goal=same", "--progress",
+         "--grid", "duration_s=1,20000", "--threads", "1", "--out", str(tmp_path / "o")],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert cli.stderr is not None
+    lines = [cli.stderr.readline()]
+    while not lines[-1].startswith("runs: 1/2"):
+        assert lines[-1].startswith("runs: 0/2"), lines
+        lines.append(cli.stderr.readline())
+    cli.send_signal(signal.SIGINT)
+    out, err = cli.communicate(timeout=60)
+    assert cli.returncode == 130, err
+    assert "interrupted: 1 of 2 runs finished" in err
+    table = (tmp_path / "o" / "avoid_gain_sweep.csv").read_text().splitlines()
+    assert len(table) == 2 and table[1].startswith("1")

@@ -15,11 +15,14 @@
 //! # Ok::<(), braitenberg_sim::SimError>(())
 //! ```
 
+use core::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
 use rayon::prelude::*;
 
 use crate::error::SimError;
 use crate::recording::{Recording, RunSummary};
 use crate::scenario::Scenario;
+use crate::simulation::StepOutcome;
 
 /// One finished run.
 #[derive(Debug, Clone)]
@@ -45,6 +48,118 @@ pub fn run_scenario(scenario: &Scenario) -> Result<RunOutput, SimError> {
         summary: recording.summary(),
         recording,
     })
+}
+
+/// Progress and cancellation shared between a running batch and whoever watches it (a
+/// progress bar, a Ctrl-C handler on another thread).
+///
+/// ```
+/// use braitenberg_sim::batch::{self, BatchWatch};
+/// use braitenberg_sim::scenario::Scenario;
+/// use braitenberg_sim::WorldFormat;
+/// let s = Scenario::from_str("duration_s = 1.0\n[world]\narena = { width_m = 5.0, height_m = 5.0 }\n[robot]\nstart = { x_m = 1.0, y_m = 1.0, heading_deg = 0.0 }\n", WorldFormat::Toml)?;
+/// let watch = BatchWatch::new();
+/// let runs = batch::run_all_watched(None, &[s.clone(), s], &watch)?;
+/// assert_eq!(watch.done(), 2);
+/// assert!(runs.iter().all(|r| matches!(r, Ok(Some(_)))));
+/// # Ok::<(), braitenberg_sim::SimError>(())
+/// ```
+#[derive(Debug, Default)]
+pub struct BatchWatch {
+    done: AtomicUsize,
+    cancel: AtomicBool,
+}
+
+impl BatchWatch {
+    /// Nothing done, not cancelled.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Runs finished so far (successfully or with an error; cancelled runs do not count).
+    pub fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+
+    /// Asks every run of the batch to stop: runs not started are skipped, runs in flight stop
+    /// within [`CANCEL_CHECK_TICKS`] ticks; both come back as `Ok(None)`.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// Counts one more run done (for runners outside this module, such as the navigation
+    /// benchmark's).
+    pub fn count_done(&self) {
+        self.done.fetch_add(1, Ordering::Relaxed);
+    }
+
+    /// Whether [`BatchWatch::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+}
+
+/// How often a watched run looks at its [`BatchWatch`]'s cancel flag \[ticks\].
+pub const CANCEL_CHECK_TICKS: u64 = 256;
+
+/// [`run_scenario`] that counts itself done in `watch` and stops when `watch` is cancelled
+/// (`Ok(None)`: skipped, or stopped before its end). A run that finishes is bit-identical to
+/// [`run_scenario`]'s.
+///
+/// # Errors
+/// As [`run_scenario`].
+pub fn run_scenario_watched(
+    scenario: &Scenario,
+    watch: &BatchWatch,
+) -> Result<Option<RunOutput>, SimError> {
+    if watch.is_cancelled() {
+        return Ok(None);
+    }
+    let out = (|| {
+        let mut sim = scenario.build()?;
+        let mut ticks = 0u64;
+        loop {
+            if let StepOutcome::Ended(_) = sim.step()? {
+                break;
+            }
+            ticks += 1;
+            if ticks % CANCEL_CHECK_TICKS == 0 && watch.is_cancelled() {
+                return Ok(None);
+            }
+        }
+        let recording = sim.take_recording();
+        Ok(Some(RunOutput {
+            name: scenario.name.clone(),
+            summary: recording.summary(),
+            recording,
+        }))
+    })();
+    if !matches!(out, Ok(None)) {
+        watch.count_done();
+    }
+    out
+}
+
+/// Every scenario through [`run_scenario_watched`] in parallel (on rayon's global pool, or on
+/// a pool of `threads`); results in input order.
+///
+/// # Errors
+/// [`SimError::InvalidField`] (`threads`) as [`run_all_on`].
+pub fn run_all_watched(
+    threads: Option<usize>,
+    scenarios: &[Scenario],
+    watch: &BatchWatch,
+) -> Result<Vec<Result<Option<RunOutput>, SimError>>, SimError> {
+    let work = || {
+        scenarios
+            .par_iter()
+            .map(|s| run_scenario_watched(s, watch))
+            .collect()
+    };
+    match threads {
+        None => Ok(work()),
+        Some(t) => on_pool(t, work),
+    }
 }
 
 /// Runs every scenario on rayon's global pool; results in input order.

@@ -137,13 +137,19 @@ class FuzzySystem:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> FuzzySystem:
         """Reads a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension)."""
-    def save(self, path: str | os.PathLike[str]) -> None:
-        """Writes a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension)."""
+    def save(
+        self,
+        path: str | os.PathLike[str],
+        dialect: Literal["standard", "fuzzylite", "jfuzzylogic"] = "standard",
+    ) -> None:
+        """Writes a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension; FCL in ``dialect``)."""
     @classmethod
     def from_string(cls, text: str, format: str) -> FuzzySystem:
         """Reads a system from text in ``format`` (``"fis"``, ``"fll"`` or ``"fcl"``)."""
-    def to_string(self, format: str) -> str:
-        """The system as text in ``format`` (``"fis"``, ``"fll"`` or ``"fcl"``)."""
+    def to_string(
+        self, format: str, dialect: Literal["standard", "fuzzylite", "jfuzzylogic"] = "standard"
+    ) -> str:
+        """The system as text in ``format`` (``"fis"``, ``"fll"`` or ``"fcl"``; FCL in ``dialect``)."""
     def to_dict(self, rule_format: Literal["text", "postfix"] = "text") -> dict[str, Any]:
         """The description of this system."""
     def to_json(
@@ -742,9 +748,14 @@ class Scenario:
     def __ne__(self, other: object, /) -> bool: ...
 
 def run_batch_raw(
-    scenarios: Sequence[Scenario], threads: int | None = None, keep_recordings: bool = True
+    scenarios: Sequence[Scenario],
+    threads: int | None = None,
+    keep_recordings: bool = True,
+    progress: Callable[[int, int], object] | None = None,
 ) -> list[dict[str, Any]]:
-    """Runs every scenario on Rust threads; raw recording dicts in input order."""
+    """Runs every scenario on Rust threads; raw recording dicts in input order. ``progress``
+    is called ``(done, total)``; Ctrl-C raises ``KeyboardInterrupt`` with ``partial`` (the
+    list of results, ``None`` where a run did not finish)."""
 
 def builtin_scenarios() -> dict[str, str]:
     """The repository's scenario files built into the module: ``{file name: TOML text}``."""
@@ -763,8 +774,10 @@ def nav_run(
     worlds: Sequence[Mapping[str, Any]],
     params: Mapping[str, float] | None = None,
     threads: int | None = None,
+    progress: Callable[[int, int], object] | None = None,
 ) -> list[dict[str, Any]]:
-    """Runs a preset in every world; one scored run dict each."""
+    """Runs a preset in every world; one scored run dict each. ``progress(done, total)``;
+    Ctrl-C raises ``KeyboardInterrupt`` with ``partial``."""
 
 def nav_scenario(
     preset: Scenario, world: Mapping[str, Any], params: Mapping[str, float] | None = None

@@ -6,7 +6,7 @@ Subcommands::
     braitenberg sweep SCENARIO --grid PATH=V1,V2,... [--grid ...] [--set ...] [--threads N]
                       [--out DIR]
     braitenberg fuzzy eval FILE [--input NAME=VALUE ...] [--csv FILE] [--out FILE]
-    braitenberg fuzzy convert IN OUT
+    braitenberg fuzzy convert IN OUT [--dialect standard|fuzzylite|jfuzzylogic]
     braitenberg thesis --out DIR [--quiet] [--scenarios DIR] [--threads N]
     braitenberg view [SCENARIO] [--replay FILE.npz] [--host H] [--port P] [--allow-remote]
                      [--no-browser]
@@ -154,10 +154,14 @@ def load_system(spec: str) -> Any:
     return loader(str(path))
 
 
-def save_system(system: Any, spec: str) -> None:
-    """Writes ``system`` to ``spec`` in the format its extension names."""
+def save_system(system: Any, spec: str, dialect: str | None = None) -> None:
+    """Writes ``system`` to ``spec`` in the format its extension names (an ``.fcl`` file in
+    ``dialect``: ``standard``, ``fuzzylite`` or ``jfuzzylogic``)."""
     path = Path(spec)
     ext = path.suffix.lower()
+    if dialect is not None and dialect != "standard" and ext != ".fcl":
+        raise CliError(f"{spec}: --dialect {dialect} is for .fcl files; .fis, .fll and .json "
+                       "have one dialect each")
     if ext not in _FUZZY_FORMATS:
         raise CliError(f"{spec}: unknown fuzzy file format {ext or '(no extension)'!r}; use "
                        f"{', '.join(_FUZZY_FORMATS)}")
@@ -170,7 +174,10 @@ def save_system(system: Any, spec: str) -> None:
     if saver is None:
         raise CliError(f"{spec}: this build of braitenberg cannot write {ext} files "
                        "(FuzzySystem.save is missing); rebuild it with `make python-build`")
-    saver(str(path))
+    if dialect is None:
+        saver(str(path))
+    else:
+        saver(str(path), dialect=dialect)
 
 
 def _fmt(x: float) -> str:
@@ -275,7 +282,7 @@ def _fuzzy_convert(args: argparse.Namespace) -> int:
         raise CliError(f"fuzzy convert {args.input} {args.output}: the output is the input "
                        "file; give another output name")
     system = load_system(args.input)
-    save_system(system, args.output)
+    save_system(system, args.output, args.dialect)
     print(f"{args.input} -> {args.output} ({system.name}: {len(system.inputs)} inputs, "
           f"{len(system.outputs)} outputs, {len(system.rules)} rules)")
     return 0
@@ -429,8 +436,20 @@ def _sweep(args: argparse.Namespace) -> int:
     params = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
     scenarios = [base.with_overrides(p) for p in params]
     started = time.perf_counter()
-    recs = sim.run_batch(scenarios, threads=args.threads)
+    interrupted: sim.Interrupted | None = None
+    try:
+        recs = sim.run_batch(scenarios, threads=args.threads, progress=args.progress)
+    except sim.Interrupted as e:
+        # keep what finished: the table and files of those runs, then exit 130 (SIGINT)
+        interrupted = e
+        kept = [(p, r) for p, r in zip(params, e.recordings) if r is not None]
+        params = [p for p, _ in kept]
+        recs = [r for _, r in kept]
     wall = time.perf_counter() - started
+    if interrupted is not None and not recs:
+        print(f"interrupted: none of the {interrupted.total} runs finished; nothing written",
+              file=sys.stderr)
+        return 130
     rows = [{**p, **flatten_summary(r.summary)} for p, r in zip(params, recs)]
     columns: list[str] = []
     for row in rows:
@@ -459,6 +478,10 @@ def _sweep(args: argparse.Namespace) -> int:
                      title=f"{base.name}: sweep of {', '.join(keys)}")
         print(f"table -> {out / (stem + '_sweep.csv')}")
         print(f"plot -> {out / (stem + '_sweep.png')}")
+    if interrupted is not None:
+        print(f"interrupted: {interrupted.done} of {interrupted.total} runs finished; the table"
+              + (" and files hold" if args.out else " holds") + " those runs", file=sys.stderr)
+        return 130
     return 0
 
 
@@ -661,6 +684,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--threads", type=_threads, metavar="N",
                    help="worker threads, 1..1024 (default: all cores)")
     s.add_argument("--out", metavar="DIR", help="write the table (CSV) and an overlay plot")
+    s.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="report progress on stderr (default: a bar when stderr is a terminal; "
+                        "--progress also prints a line at every tenth when it is not)")
     s.set_defaults(func=_sweep)
 
     f = sub.add_parser("fuzzy", help="evaluate or convert fuzzy systems")
@@ -678,6 +704,9 @@ def build_parser() -> argparse.ArgumentParser:
     fc = fsub.add_parser("convert", help="convert between .fis, .fll, .fcl and .json")
     fc.add_argument("input", metavar="IN")
     fc.add_argument("output", metavar="OUT")
+    fc.add_argument("--dialect", choices=["standard", "fuzzylite", "jfuzzylogic"], default=None,
+                    help="the FCL dialect of an .fcl OUT: standard (IEC 61131-7, default), "
+                         "fuzzylite (loads in fuzzylite) or jfuzzylogic")
     fc.set_defaults(func=_fuzzy_convert)
 
     t = sub.add_parser("thesis", help="run every thesis experiment and write the report")

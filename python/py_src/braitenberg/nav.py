@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from braitenberg import _native, sim
+from braitenberg import progress as _progress
 
 FAMILIES = ("barn", "clutter", "traps")
 #: The files :func:`write` puts in its folder.
@@ -111,23 +112,38 @@ def run(
     threads: int | None = None,
     executor: concurrent.futures.Executor | None = None,
     chunk: int = 16,
+    progress: _progress.ProgressArg = None,
 ) -> list[dict[str, Any]]:
     """Runs ``preset`` in every world on all cores (recording off); one scored dict per run
     (``outcome`` ``"success"``/``"collision"``/``"timeout"``, ``time_s``, ``metric``, ...),
     in world order.
 
     With ``executor`` (a Dask ``Client.get_executor()``, a ``ProcessPoolExecutor``), the worlds
-    go out in chunks of ``chunk``, each run on its worker's cores.
+    go out in chunks of ``chunk``, each run on its worker's cores. ``progress``: see
+    :mod:`braitenberg.progress` (counted in worlds).
+
+    Raises:
+        KeyboardInterrupt: Ctrl-C; its ``partial`` lists the finished runs' dicts (``None``
+            for the worlds whose run did not finish).
     """
     worlds_ = [dict(w) for w in world_list]
-    if executor is None:
-        return _native.nav_run(preset._native, worlds_, _params(footprint_radius_m), threads)
-    if chunk < 1:
-        raise ValueError(f"chunk must be >= 1 (got {chunk})")
-    text = preset.to_string("toml")
-    futures = [executor.submit(_run_chunk, text, worlds_[i:i + chunk], footprint_radius_m)
-               for i in range(0, len(worlds_), chunk)]
-    return [r for f in futures for r in f.result()]
+    report = _progress.reporter(progress, len(worlds_), "worlds")
+    try:
+        if executor is None:
+            return list(_native.nav_run(preset._native, worlds_, _params(footprint_radius_m),
+                                        threads, report))
+        if chunk < 1:
+            raise ValueError(f"chunk must be >= 1 (got {chunk})")
+        text = preset.to_string("toml")
+        futures = [executor.submit(_run_chunk, text, worlds_[i:i + chunk], footprint_radius_m)
+                   for i in range(0, len(worlds_), chunk)]
+        done = 0
+        for f in concurrent.futures.as_completed(futures):
+            done += len(f.result())
+            report(done, len(worlds_))
+        return [r for f in futures for r in f.result()]
+    finally:
+        report.close()
 
 
 def scenario(
@@ -180,9 +196,11 @@ def bench(
     footprint_radius_m: float = 0.3,
     threads: int | None = None,
     executor: concurrent.futures.Executor | None = None,
+    progress: _progress.ProgressArg = None,
 ) -> BenchResult:
     """Generates ``count`` worlds of each family from the set seeded ``seed``, runs ``preset``
-    (default :func:`navigate_preset`) in each, and scores the runs.
+    (default :func:`navigate_preset`) in each, and scores the runs. ``progress``: see
+    :mod:`braitenberg.progress` (counted in runs over every family).
 
     Raises:
         ValueError: an unknown family.
@@ -197,18 +215,27 @@ def bench(
     all_runs: list[dict[str, Any]] = []
     tables: dict[str, dict[str, float]] = {}
     seconds: dict[str, float] = {}
-    for f in fams:
+    report = _progress.reporter(progress, count * len(fams), "nav bench")
+    for k, f in enumerate(fams):
         t0 = time.perf_counter()
         ws = worlds(f, count, seed, footprint_radius_m=footprint_radius_m, threads=threads)
         t1 = time.perf_counter()
-        rs = run(preset, ws, footprint_radius_m=footprint_radius_m, threads=threads,
-                 executor=executor)
+        def ran(done: int, _total: int, before: int = k * count) -> None:
+            report(before + done, count * len(fams))
+
+        try:
+            rs = run(preset, ws, footprint_radius_m=footprint_radius_m, threads=threads,
+                     executor=executor, progress=ran)
+        except BaseException:
+            report.close()
+            raise
         t2 = time.perf_counter()
         seconds[f"{f}_generate"] = t1 - t0
         seconds[f"{f}_run"] = t2 - t1
         tables[f] = table(rs)
         all_worlds += ws
         all_runs += rs
+    report.close()
     return BenchResult(
         preset=preset.name,
         worlds=all_worlds,
@@ -408,11 +435,13 @@ def tune(
     threads: int | None = None,
     executor: concurrent.futures.Executor | None = None,
     rng_seed: int = 0,
+    progress: _progress.ProgressArg = None,
 ) -> TuneResult:
     """CMA-ES (the ``cmaes`` package) over ``space`` (``{override path: (low, high)}``, e.g.
     ``{"behaviors[0].clear_m": (0.3, 1.5)}``) on ``count`` worlds per family of the training
     set ``seed``; the objective is :func:`score`. Judge the result on other seeds
-    (:func:`bench` with ``seed`` != the training seed).
+    (:func:`bench` with ``seed`` != the training seed). ``progress``: see
+    :mod:`braitenberg.progress` (counted in candidates evaluated).
 
     Raises:
         ImportError: ``cmaes`` is not installed (``pip install braitenberg[tune]``).
@@ -446,7 +475,7 @@ def tune(
     def evaluate(vals: Mapping[str, float]) -> float:
         candidate = preset.with_overrides(dict(vals))
         return score({f: table(run(candidate, ws, footprint_radius_m=footprint_radius_m,
-                                   threads=threads, executor=executor))
+                                   threads=threads, executor=executor, progress=False))
                       for f, ws in world_sets.items()})
 
     # Start at the preset's own values (clipped into the box) when it has them.
@@ -469,18 +498,25 @@ def tune(
     opt = CMA(mean=np.array(x0), sigma=0.25, bounds=np.array([[0.0, 1.0]] * len(names)),
               seed=rng_seed, population_size=population)
     history: list[dict[str, Any]] = []
-    start_vals = values(x0)
-    best_vals, best_score = start_vals, evaluate(start_vals)
-    history.append({"generation": 0, "score": best_score, **start_vals})
-    for g in range(1, generations + 1):
-        told = []
-        for _ in range(opt.population_size):
-            x = opt.ask()
-            vals = values(x)
-            sc = evaluate(vals)
-            told.append((x, -sc))
-            history.append({"generation": g, "score": sc, **vals})
-            if sc > best_score:
-                best_vals, best_score = vals, sc
-        opt.tell(told)
+    total = 1 + generations * opt.population_size
+    report = _progress.reporter(progress, total, "tune")
+    try:
+        start_vals = values(x0)
+        best_vals, best_score = start_vals, evaluate(start_vals)
+        history.append({"generation": 0, "score": best_score, **start_vals})
+        report(1, total)
+        for g in range(1, generations + 1):
+            told = []
+            for _ in range(opt.population_size):
+                x = opt.ask()
+                vals = values(x)
+                sc = evaluate(vals)
+                told.append((x, -sc))
+                history.append({"generation": g, "score": sc, **vals})
+                report(len(history), total)
+                if sc > best_score:
+                    best_vals, best_score = vals, sc
+            opt.tell(told)
+    finally:
+        report.close()
     return TuneResult(best_vals, preset.with_overrides(dict(best_vals)), best_score, history)

@@ -45,9 +45,11 @@ import numpy as np
 import numpy.typing as npt
 
 from braitenberg import _native
+from braitenberg import progress as _progress
 from braitenberg._native import ScenarioError, SimulationError
 
 __all__ = [
+    "Interrupted",
     "Recording",
     "Scenario",
     "ScenarioError",
@@ -543,17 +545,59 @@ def run(scenario: Scenario) -> Recording:
     return Recording._from_raw(_native_of(scenario).run_raw(), scenario)
 
 
-def run_batch(scenarios: Iterable[Scenario], threads: int | None = None) -> list[Recording]:
+class Interrupted(KeyboardInterrupt):
+    """A batch or sweep stopped by Ctrl-C: what finished is kept.
+
+    Attributes:
+        recordings: :func:`run_batch`'s list in input order, ``None`` for every run that did
+            not finish (empty for a sweep).
+        result: :func:`sweep`'s :class:`SweepResult` of the finished runs (None for a batch).
+        done: how many runs finished.
+        total: how many runs the job had.
+    """
+
+    def __init__(self, done: int, total: int, *, recordings: list[Recording | None] | None
+                 = None, result: SweepResult | None = None) -> None:
+        super().__init__(f"interrupted: {done} of {total} runs finished")
+        self.done = done
+        self.total = total
+        self.recordings = recordings if recordings is not None else []
+        self.result = result
+
+
+def _batch_raw(natives: list[Any], threads: int | None, keep: bool,
+               progress: _progress.ProgressArg, desc: str) -> list[Any]:
+    """``_native.run_batch_raw`` with a progress reporter; on Ctrl-C, raises
+    ``KeyboardInterrupt`` carrying ``partial`` (``None`` where unfinished)."""
+    report = _progress.reporter(progress, len(natives), desc)
+    try:
+        return list(_native.run_batch_raw(natives, threads, keep, report))
+    finally:
+        report.close()
+
+
+def run_batch(scenarios: Iterable[Scenario], threads: int | None = None,
+              progress: _progress.ProgressArg = None) -> list[Recording]:
     """Runs every scenario in parallel on Rust threads (rayon); recordings in input order.
 
     ``threads`` (>= 1) sets the pool size (default: one per core). Every run is a pure
-    function of its scenario, so the results do not depend on ``threads``.
+    function of its scenario, so the results do not depend on ``threads``. ``progress``:
+    see :mod:`braitenberg.progress` (default: a bar when stderr is a terminal).
 
     Raises:
         ScenarioError, SimulationError: the first run that failed (attribute ``index``).
+        Interrupted: Ctrl-C; ``recordings`` holds the runs that finished.
     """
     scns = list(scenarios)
-    raws = _native.run_batch_raw([_native_of(s) for s in scns], threads, True)
+    try:
+        raws = _batch_raw([_native_of(s) for s in scns], threads, True, progress, "runs")
+    except KeyboardInterrupt as e:
+        partial = getattr(e, "partial", None)
+        if partial is None:
+            raise
+        recs: list[Recording | None] = [None if r is None else Recording._from_raw(r, s)
+                                        for r, s in zip(partial, scns)]
+        raise Interrupted(sum(r is not None for r in recs), len(scns), recordings=recs) from e
     return [Recording._from_raw(r, s) for r, s in zip(raws, scns)]
 
 
@@ -652,6 +696,7 @@ def sweep(
     executor: concurrent.futures.Executor | None = None,
     keep_recordings: bool = True,
     threads: int | None = None,
+    progress: _progress.ProgressArg = None,
 ) -> SweepResult:
     """Runs ``scenario`` at every point of a parameter grid (the Cartesian product).
 
@@ -663,37 +708,68 @@ def sweep(
     and returns a picklable :class:`Recording` (only the summary with
     ``keep_recordings=False``); the results equal the local ones bit for bit.
 
+    ``progress``: see :mod:`braitenberg.progress` (default: a bar when stderr is a
+    terminal).
+
     Raises:
         ScenarioError: a bad path or value (before anything runs), or a run's own error.
         TypeError, ValueError: a grid axis that is not a non-empty list.
+        Interrupted: Ctrl-C; ``result`` is the :class:`SweepResult` of the runs that finished.
     """
     native = _native_of(scenario)
     params = _grid(grid)
     scenarios = [Scenario(native.with_overrides(p)) for p in params]  # every error up front
+    keep = bool(keep_recordings)
     if executor is None:
-        raws = _native.run_batch_raw(
-            [s._native for s in scenarios], threads, bool(keep_recordings)
-        )
-        recordings = (
-            [Recording._from_raw(r, s) for r, s in zip(raws, scenarios)]
-            if keep_recordings
-            else []
-        )
-        summaries = [dict(r["summary"]) for r in raws]
-        ends = [str(r["end"]) for r in raws]
-    else:
-        text = scenario.to_string("toml")
-        futures = [executor.submit(_run_job, text, p, bool(keep_recordings)) for p in params]
-        results = [f.result() for f in futures]
-        if keep_recordings:
+        try:
+            raws: list[Any] = _batch_raw([s._native for s in scenarios], threads, keep,
+                                         progress, "sweep")
+        except KeyboardInterrupt as e:
+            partial = getattr(e, "partial", None)
+            if partial is None:
+                raise
+            got = [i for i, r in enumerate(partial) if r is not None]
+            raise Interrupted(len(got), len(params), result=_sweep_result(
+                [params[i] for i in got], [partial[i] for i in got],
+                [scenarios[i] for i in got], keep)) from e
+        return _sweep_result(params, raws, scenarios, keep)
+    text = scenario.to_string("toml")
+    report = _progress.reporter(progress, len(params), "sweep")
+    futures = [executor.submit(_run_job, text, p, keep) for p in params]
+    finished = 0
+    try:
+        for _ in concurrent.futures.as_completed(futures):
+            finished += 1
+            report(finished, len(params))
+    except KeyboardInterrupt as e:
+        for f in futures:
+            f.cancel()
+        got = [i for i, f in enumerate(futures)
+               if f.done() and not f.cancelled() and f.exception() is None]
+        raise Interrupted(len(got), len(params), result=_sweep_result(
+            [params[i] for i in got], [futures[i].result() for i in got], None, keep,
+            remote=True)) from e
+    finally:
+        report.close()
+    return _sweep_result(params, [f.result() for f in futures], None, keep, remote=True)
+
+
+def _sweep_result(params: list[dict[str, Any]], results: list[Any],
+                  scenarios: list[Scenario] | None, keep: bool, *,
+                  remote: bool = False) -> SweepResult:
+    """A :class:`SweepResult` from raw batch dicts (``remote=False``) or executor results."""
+    if remote:
+        if keep:
             recordings = list(results)
-            summaries = [r.summary for r in recordings]
-            ends = [r.end for r in recordings]
-        else:
-            recordings = []
-            summaries = [dict(r["summary"]) for r in results]
-            ends = [str(r["end"]) for r in results]
-    return SweepResult(params, summaries, recordings, ends)
+            return SweepResult(params, [r.summary for r in recordings], recordings,
+                               [r.end for r in recordings])
+        return SweepResult(params, [dict(r["summary"]) for r in results], [],
+                           [str(r["end"]) for r in results])
+    assert scenarios is not None
+    recordings = ([Recording._from_raw(r, s) for r, s in zip(results, scenarios)]
+                  if keep else [])
+    return SweepResult(params, [dict(r["summary"]) for r in results], recordings,
+                       [str(r["end"]) for r in results])
 
 
 class Simulation:

@@ -30,6 +30,7 @@ import json
 import math
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -74,9 +75,14 @@ class Progress:
         self.tty = bool(getattr(self.stream, "isatty", lambda: False)())
         self.width = width
         self.started = time.perf_counter()
+        self._lock = threading.Lock()
 
     def step(self, label: str) -> None:
-        """Marks one step done; ``label`` says what was done."""
+        """Marks one step done; ``label`` says what was done (thread-safe)."""
+        with self._lock:
+            self._step(label)
+
+    def _step(self, label: str) -> None:
         self.done = min(self.total, self.done + 1)
         if self.quiet:
             return
@@ -1598,9 +1604,9 @@ def _exp_navigation(ctx: _Ctx) -> rp.Experiment:
     thesis_stack = sim.Scenario.from_str(
         _native.builtin_scenarios()["goal_around_obstacle.toml"], "toml")
     ours = nav.bench(preset, families=nav.FAMILIES, count=NAV_REPORT_WORLDS,
-                     seed=NAV_REPORT_SEED, threads=ctx.threads)
+                     seed=NAV_REPORT_SEED, threads=ctx.threads, progress=False)
     theirs = [nav.table(nav.run(thesis_stack, [w for w in ours.worlds if w["family"] == f],
-                                threads=ctx.threads)) for f in nav.FAMILIES]
+                                threads=ctx.threads, progress=False)) for f in nav.FAMILIES]
     figs = []
     for stem, fn, caption in (
         ("navigation_difficulty", lambda path: nav.plot_difficulty(ours, save=path),
@@ -1746,7 +1752,8 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
     for d in (out, figs_dir, runs_dir):
         d.mkdir(parents=True, exist_ok=True)
     runs = _runs()
-    total_steps = 2 + len(runs) + sum(_FIGURE_COUNT.values()) + 1
+    # one step per run simulated and per replay saved, so the count advances evenly
+    total_steps = 1 + 2 * len(runs) + sum(_FIGURE_COUNT.values()) + 1
     progress = Progress(total_steps, quiet=quiet, stream=stream)
 
     bases: dict[str, Any] = {}
@@ -1768,15 +1775,20 @@ def run_thesis(out: Path | str, *, quiet: bool = False, scenarios: Path | str | 
         progress.step(f"figure {stem}")
         return rp.Figure(f"figures/{stem}.png", caption)
 
+    simulated = [0]
+
+    def ran(done: int, total: int) -> None:
+        while simulated[0] < done:
+            simulated[0] += 1
+            progress.step(f"simulated {simulated[0]} of {total} runs")
+
     measured: dict[str, Any] = {}
     with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
-        batch = pool.submit(sim.run_batch, scenario_list, threads=threads)
+        batch = pool.submit(sim.run_batch, scenario_list, threads=threads, progress=ran)
         # the fuzzy figures need no simulation: draw them while the runs go
         fuzzy_ctx = _Ctx(out, {}, {}, measured, draw)
         fuzzy = [_exp_fuzzy(fuzzy_ctx), _exp_fuzzy_sets(fuzzy_ctx)]
         recordings = batch.result()
-    progress.step(f"simulated {len(runs)} runs "
-                  f"({sum(int(r.summary['ticks']) for r in recordings)} ticks)")
     recs = {r.id: rec for r, rec in zip(runs, recordings)}
     by_id = {r.id: r for r in runs}
     # Compressed replays (zlib runs without the GIL) are written while the figures are drawn.

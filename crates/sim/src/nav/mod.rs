@@ -31,12 +31,13 @@ pub use grid::{ClearanceGrid, GridPath, MAX_GRID_CELLS};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::batch::{BatchWatch, CANCEL_CHECK_TICKS};
 use crate::behaviors::BehaviorSpec;
 use crate::collision::FootprintSpec;
 use crate::error::SimError;
 use crate::recording::EndReason;
 use crate::scenario::Scenario;
-use crate::simulation::AfterGoal;
+use crate::simulation::{AfterGoal, StepOutcome};
 
 /// BARN's time limit \[s\].
 pub const TIME_LIMIT_S: f64 = 100.0;
@@ -160,9 +161,51 @@ pub fn run_world(
     world: &NavWorld,
     params: &NavParams,
 ) -> Result<NavRun, SimError> {
+    // a watch nobody cancels: the run always finishes
+    run_world_watched(preset, world, params, &BatchWatch::new())?
+        .ok_or_else(|| SimError::field("run", "cancelled"))
+}
+
+/// [`run_world`] that counts itself done in `watch` and stops (`Ok(None)`) when `watch` is
+/// cancelled, checking every [`CANCEL_CHECK_TICKS`] ticks. A run that finishes scores the
+/// same as [`run_world`]'s.
+///
+/// # Errors
+/// As [`run_world`].
+pub fn run_world_watched(
+    preset: &Scenario,
+    world: &NavWorld,
+    params: &NavParams,
+    watch: &BatchWatch,
+) -> Result<Option<NavRun>, SimError> {
+    if watch.is_cancelled() {
+        return Ok(None);
+    }
+    let out = score_world(preset, world, params, watch);
+    if !matches!(out, Ok(None)) {
+        watch.count_done();
+    }
+    out
+}
+
+fn score_world(
+    preset: &Scenario,
+    world: &NavWorld,
+    params: &NavParams,
+    watch: &BatchWatch,
+) -> Result<Option<NavRun>, SimError> {
     let mut sim = scenario_for(preset, world, params).build()?;
     sim.set_record(false);
-    let end = sim.run()?;
+    let mut ticks = 0u64;
+    let end = loop {
+        if let StepOutcome::Ended(end) = sim.step()? {
+            break end;
+        }
+        ticks += 1;
+        if ticks % CANCEL_CHECK_TICKS == 0 && watch.is_cancelled() {
+            return Ok(None);
+        }
+    };
     let p = sim.posture();
     let final_goal_distance_m = libm::hypot(world.goal_m[0] - p.x_m, world.goal_m[1] - p.y_m);
     let outcome = match end {
@@ -171,7 +214,7 @@ pub fn run_world(
         EndReason::TimeLimit | EndReason::Running => Outcome::Timeout,
     };
     let time_s = sim.time_s();
-    Ok(NavRun {
+    Ok(Some(NavRun {
         family: world.family,
         seed: world.seed,
         outcome,
@@ -180,7 +223,7 @@ pub fn run_world(
         metric: barn_metric(outcome == Outcome::Success, world.path_length_m, time_s),
         final_goal_distance_m,
         difficulty: world.difficulty,
-    })
+    }))
 }
 
 /// Runs `preset` in every world on rayon's pool; results in world order.
@@ -195,6 +238,23 @@ pub fn run_worlds(
     worlds
         .par_iter()
         .map(|w| run_world(preset, w, params))
+        .collect()
+}
+
+/// [`run_worlds`] watched: progress in `watch`, and `None` for every world whose run was
+/// cancelled (see [`run_world_watched`]).
+///
+/// # Errors
+/// The first run's error, as [`run_worlds`].
+pub fn run_worlds_watched(
+    preset: &Scenario,
+    worlds: &[NavWorld],
+    params: &NavParams,
+    watch: &BatchWatch,
+) -> Result<Vec<Option<NavRun>>, SimError> {
+    worlds
+        .par_iter()
+        .map(|w| run_world_watched(preset, w, params, watch))
         .collect()
 }
 
