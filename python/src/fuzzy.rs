@@ -671,12 +671,18 @@ impl PyFuzzySystem {
     ///     DefinitionError: the format cannot express a construct of this system exactly
     ///         (kind ``"unsupported"``, ``construct`` names it; e.g. a curved term in FCL).
     ///     FileNotFoundError, OSError: the file cannot be written.
+    ///
+    /// ``dialect`` (FCL only): ``"standard"`` (IEC 61131-7, default), ``"fuzzylite"`` (loads in
+    /// fuzzylite: ``ACCU`` in ``DEFUZZIFY``, its term classes and rule text) or
+    /// ``"jfuzzylogic"`` (jFuzzyLogic's functions).
     #[allow(clippy::needless_pass_by_value)] // pyo3 extracts `os.PathLike` / str as an owned path
-    fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+    #[pyo3(signature = (path, dialect = "standard"))]
+    fn save(&self, py: Python<'_>, path: PathBuf, dialect: &str) -> PyResult<()> {
         let shown = path.display().to_string();
         let format = format_of_path(py, &path)?;
+        let dialect = dialect_named(py, dialect)?;
         let text = format
-            .write(self.system.definition())
+            .write_dialect(self.system.definition(), dialect)
             .map_err(|e| Raise::format(&e, Some(&shown), true).into_pyerr(py))?;
         std::fs::write(&path, text).map_err(|e| os_error(&e, &shown))
     }
@@ -703,15 +709,16 @@ impl PyFuzzySystem {
     }
 
     /// The system as text in ``format``: ``"fis"``, ``"fll"`` or ``"fcl"`` (what :meth:`save`
-    /// writes to a file).
+    /// writes to a file), FCL in ``dialect`` (``"standard"``, ``"fuzzylite"``, ``"jfuzzylogic"``).
     ///
     /// Raises:
     ///     InputError: an unknown format name.
     ///     DefinitionError: the format cannot express a construct of this system exactly.
-    #[pyo3(name = "to_string")]
-    fn to_text(&self, py: Python<'_>, format: &str) -> PyResult<String> {
+    #[pyo3(name = "to_string", signature = (format, dialect = "standard"))]
+    fn to_text(&self, py: Python<'_>, format: &str, dialect: &str) -> PyResult<String> {
+        let dialect = dialect_named(py, dialect)?;
         format_named(py, format)?
-            .write(self.system.definition())
+            .write_dialect(self.system.definition(), dialect)
             .map_err(|e| Raise::format(&e, None, true).into_pyerr(py))
     }
 
@@ -1030,6 +1037,18 @@ fn format_named(py: Python<'_>, name: &str) -> PyResult<Format> {
             format!("unknown fuzzy file format {name:?}; use {FORMAT_NAMES}"),
         )),
     }
+}
+
+/// `"fuzzylite"`, ... -> the FCL dialect.
+fn dialect_named(py: Python<'_>, name: &str) -> PyResult<formats::Dialect> {
+    formats::Dialect::from_name(name).ok_or_else(|| {
+        argument_err(
+            py,
+            format!(
+                "unknown FCL dialect {name:?}; use \"standard\", \"fuzzylite\" or \"jfuzzylogic\""
+            ),
+        )
+    })
 }
 
 /// The format a path's extension names.

@@ -340,3 +340,193 @@ def test_python_bindings_name_inexpressible_constructs():
 
     with pytest.raises(ParseError, match="term class `Concave`"):
         FuzzySystem.load(str(EXAMPLES / "terms" / "concave.fll"))
+
+
+# Files in the dialects of fuzzylite's exporters, jFuzzyLogic's FCL and newer MATLAB, written by
+# hand from their documented formats (see crates/fuzzy/data/conformance/README.md), each with an
+# FLL twin that pyfuzzylite evaluates. pyfuzzylite 8 has no FCL or FIS importer, so the twin is
+# the reference. Stated bound per file: the output sets are piecewise linear (or the outputs are
+# Sugeno), so this crate is exact and the difference is pyfuzzylite's sampling at RESOLUTION
+# samples: centroids (1/resolution^2) <= 1e-6, bisectors and sets with vertical edges
+# (1/resolution) <= 1e-4, Sugeno outputs rounding only (1e-12); all of the output range.
+DIALECT_FILES = {
+    "fuzzylite_export_tipper.fcl": 1e-6,
+    "fuzzylite_export_sugeno.fcl": 1e-12,
+    "fuzzylite_export_heater.fis": 1e-4,
+    "jfuzzylogic_tipper.fcl": 1e-6,
+    "matlab_r2018b.fis": 1e-6,
+}
+
+# Held out: written from the documentation after the readers were done, not used while
+# developing them; run unchanged.
+HELDOUT_FILES = {
+    "heldout/jfuzzylogic_heater.fcl": 1e-12,
+    "heldout/fuzzylite_export_dimmer.fcl": 1e-4,
+}
+
+
+@pytest.mark.parametrize("name", sorted({**DIALECT_FILES, **HELDOUT_FILES}))
+def test_dialect_files_match_pyfuzzylite(fuzzy_file, tmp_path, name):
+    path = HANDWRITTEN / name
+    bound = {**DIALECT_FILES, **HELDOUT_FILES}[name]
+    dev = check(fuzzy_file, path, path.with_suffix(".fll"), tmp_path)
+    assert dev <= bound, f"{name}: {dev:.3e} over the stated {bound:.0e}"
+    # Through the Python bindings too.
+    dev = bindings_deviation(high_resolution_copy(path, tmp_path), path.with_suffix(".fll"))
+    assert dev <= bound, f"{name} (bindings): {dev:.3e} over the stated {bound:.0e}"
+
+
+# --- fuzzylite reads the fuzzylite-dialect FCL we write ---------------------------------------
+# pyfuzzylite 8 has no FCL importer, so `fuzzylite_fcl` reads FCL as fuzzylite's C++ FclImporter
+# (fuzzylite 7) is documented to: line by line, `//` and `#` comments and `%` lines skipped,
+# every `;` removed, one statement per line, upper-case keywords, `ACCU` only in DEFUZZIFY,
+# `DEFAULT := v [| NC]`, `LOCK : RANGE`, a rule is fuzzylite rule text after `RULE n :`. It builds
+# the engine from pyfuzzylite's own classes (term classes, norms, defuzzifiers, rule parser),
+# with fuzzylite's default resolution for integral defuzzifiers.
+_FCL_TNORM = {"MIN": "Minimum", "PROD": "AlgebraicProduct", "BDIF": "BoundedDifference",
+              "DPROD": "DrasticProduct", "EPROD": "EinsteinProduct", "HPROD": "HamacherProduct",
+              "NMIN": "NilpotentMinimum"}
+_FCL_SNORM = {"MAX": "Maximum", "ASUM": "AlgebraicSum", "BSUM": "BoundedSum", "NSUM": "NormalizedSum",
+              "DSUM": "DrasticSum", "ESUM": "EinsteinSum", "HSUM": "HamacherSum",
+              "NMAX": "NilpotentMaximum"}
+_FCL_DEFUZZ = {"COG": "Centroid", "COA": "Bisector", "LM": "SmallestOfMaximum",
+               "RM": "LargestOfMaximum", "MM": "MeanOfMaximum", "COGS": "WeightedAverage",
+               "COGSS": "WeightedSum"}
+
+
+def _is_number(s: str) -> bool:
+    try:
+        float(s)
+    except ValueError:
+        return False
+    return True
+
+
+def fuzzylite_fcl(text: str) -> fl.Engine:
+    factory = fl.settings.factory_manager
+    engine = fl.Engine()
+    blocks: list[tuple[str, list[str]]] = []
+    current: list[str] | None = None
+    for raw in text.splitlines():
+        line = raw.split("//")[0].split("#")[0].replace(";", "").strip()
+        if not line or line.startswith("%"):
+            continue
+        first = line.split()[0]
+        if first == "FUNCTION_BLOCK":
+            engine.name = line[len(first):].strip()
+        elif first == "END_FUNCTION_BLOCK":
+            break
+        elif first in ("VAR_INPUT", "VAR_OUTPUT", "FUZZIFY", "DEFUZZIFY", "RULEBLOCK"):
+            assert current is None, f"block {first} inside another: {line}"
+            current = [line]
+        elif first in ("END_VAR", "END_FUZZIFY", "END_DEFUZZIFY", "END_RULEBLOCK"):
+            assert current is not None
+            blocks.append((current[0].split()[0], current))
+            current = None
+        else:
+            assert current is not None, f"[syntax error] unknown block definition <{first}>"
+            current.append(line)
+    for tag, lines in blocks:
+        if tag in ("VAR_INPUT", "VAR_OUTPUT"):
+            for line in lines[1:]:
+                name, kind = (x.strip() for x in line.split(":"))
+                assert kind == "REAL", line
+                if tag == "VAR_INPUT":
+                    engine.input_variables.append(fl.InputVariable(name))
+                else:
+                    engine.output_variables.append(fl.OutputVariable(name))
+        elif tag in ("FUZZIFY", "DEFUZZIFY"):
+            var = engine.variable(lines[0].split()[1])
+            for line in lines[1:]:
+                key = line.split()[0]
+                value = line.split(":=", 1)[1].strip() if ":=" in line else line.split(":", 1)[1].strip()
+                if key == "RANGE":
+                    lo, hi = value.strip("()").replace(" ", "").split("..")
+                    var.range = (float(lo), float(hi))
+                elif key == "TERM":
+                    name = line.split()[1]
+                    if value.startswith("("):
+                        nums = value.replace("(", " ").replace(")", " ").replace(",", " ").split()
+                        term = fl.Discrete(name, fl.Discrete.to_xy(nums[0::2], nums[1::2]))
+                    elif _is_number(value):
+                        term = fl.Constant(name, float(value))
+                    else:
+                        cls, *params = value.split()
+                        term = factory.term.construct(cls)
+                        term.name = name
+                        term.configure(" ".join(params))
+                    term.update_reference(engine)
+                    var.terms.append(term)
+                elif key == "METHOD":
+                    var.defuzzifier = factory.defuzzifier.construct(_FCL_DEFUZZ[value])
+                elif key == "ACCU":
+                    var.aggregation = factory.snorm.construct(_FCL_SNORM[value])
+                elif key == "DEFAULT":
+                    parts = [p.strip() for p in value.split("|")]
+                    var.default_value = float(parts[0])
+                    var.lock_previous = len(parts) == 2 and parts[1] == "NC"
+                elif key == "LOCK":
+                    var.lock_range = "RANGE" in value
+                else:
+                    raise AssertionError(f"[syntax error] unexpected token <{key}>")
+        else:
+            block = fl.RuleBlock(lines[0].split()[1] if len(lines[0].split()) > 1 else "")
+            block.activation = fl.General()
+            for line in lines[1:]:
+                key = line.split()[0]
+                if key == "AND":
+                    block.conjunction = factory.tnorm.construct(_FCL_TNORM[line.split(":")[1].strip()])
+                elif key == "OR":
+                    block.disjunction = factory.snorm.construct(_FCL_SNORM[line.split(":")[1].strip()])
+                elif key == "ACT":
+                    block.implication = factory.tnorm.construct(_FCL_TNORM[line.split(":")[1].strip()])
+                elif key == "RULE":
+                    block.rules.append(fl.Rule.create(line.split(":", 1)[1].strip(), engine))
+                else:
+                    raise AssertionError(f"[syntax error] keyword <{key}> not recognized")
+            engine.rule_blocks.append(block)
+    for o in engine.output_variables:
+        if isinstance(o.defuzzifier, fl.IntegralDefuzzifier):
+            o.defuzzifier.resolution = RESOLUTION
+    return engine
+
+
+def fuzzylite_dialect_cases() -> list[str]:
+    cases = [f"conformance/{n}" for n in sorted({**DIALECT_FILES, **HELDOUT_FILES})]
+    cases += [f"thesis/{n}.fll" for n in THESIS]
+    cases += [f"fuzzylite-examples/{r}" for r in example_files() if r not in UNSUPPORTED]
+    return cases
+
+
+@pytest.mark.parametrize("rel", fuzzylite_dialect_cases())
+def test_fuzzylite_reads_the_fuzzylite_dialect_we_write(fuzzy_file, tmp_path, rel):
+    """Every file the engine reads, written as fuzzylite-dialect FCL (`fuzzy_file convert
+    --dialect fuzzylite`), read the way fuzzylite's FclImporter reads it, agrees with this
+    crate within 1e-5 of the output range (one sample of pyfuzzylite's grid for a bisector,
+    smallest or largest of maximum)."""
+    src = DATA / rel
+    out = tmp_path / (src.stem + ".fcl")
+    done = subprocess.run([fuzzy_file, "convert", str(src), str(out), "--dialect", "fuzzylite"],
+                          capture_output=True, text=True)
+    if done.returncode != 0:
+        pytest.skip(f"not expressible in fuzzylite's FCL: {done.stderr.strip()}")
+    text = out.read_text()
+    peer = fuzzylite_fcl(text)
+    rows = grid(peer)
+    names = [v.name for v in peer.input_variables]
+    header, mine = ours(fuzzy_file, high_resolution_copy(src, tmp_path), names, rows, tmp_path)
+    expected = theirs(peer, rows)
+    worst = 0.0
+    for k, o in enumerate(peer.output_variables):
+        a, b = expected[:, k], mine[:, k]
+        assert (np.isnan(a) == np.isnan(b)).all(), f"{rel} `{o.name}`"
+        both = ~np.isnan(a)
+        if both.any():
+            worst = max(worst, float(np.max(np.abs(a[both] - b[both]))) / (o.maximum - o.minimum))
+    # pyfuzzylite places a bisector, smallest or largest of maximum on its sample grid: there
+    # the bound is one sample (1/RESOLUTION of the range), elsewhere 1e-5.
+    on_grid = any(isinstance(o.defuzzifier, (fl.Bisector, fl.SmallestOfMaximum,
+                                             fl.LargestOfMaximum)) for o in peer.output_variables)
+    bound = max(1e-5, 1.0 / RESOLUTION) if on_grid else 1e-5
+    print(f"{rel} as fuzzylite FCL: max deviation {worst:.2e} (bound {bound:.0e})")
+    assert worst <= bound, f"{rel}: {worst:.3e}"

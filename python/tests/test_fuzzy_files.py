@@ -189,3 +189,44 @@ def test_pathlike_and_str_paths(tmp_path: Path) -> None:
     s = thesis.move_to_goal()
     s.save(os.fspath(tmp_path / "m.fll"))
     assert_same_outputs(FuzzySystem.load(os.fspath(tmp_path / "m.fll")), s)
+
+
+CONFORMANCE_DIR = THESIS_DIR.parent / "conformance"
+
+
+@pytest.mark.parametrize("dialect", ["standard", "fuzzylite", "jfuzzylogic"])
+def test_fcl_dialects_round_trip(tmp_path: Path, dialect: str) -> None:
+    src = FuzzySystem.load(THESIS_DIR / "obstacle_avoidance.fll")
+    text = src.to_string("fcl", dialect=dialect)
+    assert_same_outputs(FuzzySystem.from_string(text, "fcl"), src)
+    src.save(tmp_path / "o.fcl", dialect=dialect)
+    assert (tmp_path / "o.fcl").read_text(encoding="utf-8") == text
+    if dialect == "fuzzylite":
+        # fuzzylite refuses ACCU in a RULEBLOCK: it goes into each DEFUZZIFY block.
+        rule_block = text[text.index("RULEBLOCK"):]
+        assert "ACCU" not in rule_block and "ACCU : MAX;" in text
+
+
+def test_fcl_dialect_errors() -> None:
+    src = FuzzySystem.load(CONFORMANCE_DIR / "fuzzylite_export_tipper.fcl")
+    with pytest.raises(braitenberg.InputError, match="unknown FCL dialect"):
+        src.to_string("fcl", dialect="matlab")
+    with pytest.raises(braitenberg.DefinitionError, match="dialect `fuzzylite`"):
+        src.to_string("fis", dialect="fuzzylite")
+    # Gaussians have no IEC point list; fuzzylite's dialect names them.
+    with pytest.raises(braitenberg.DefinitionError, match="point lists and singletons"):
+        src.to_string("fcl")
+    assert "TERM poor := Gaussian 0 1.5;" in src.to_string("fcl", dialect="fuzzylite")
+
+
+def test_cli_convert_dialect(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from braitenberg import cli
+
+    out = tmp_path / "t.fcl"
+    src = str(CONFORMANCE_DIR / "jfuzzylogic_tipper.fcl")
+    assert cli.main(["fuzzy", "convert", src, str(out), "--dialect", "fuzzylite"]) == 0
+    assert "ACCU : MAX;" in out.read_text(encoding="utf-8")
+    assert_same_outputs(FuzzySystem.load(out), FuzzySystem.load(src))
+    assert cli.main(["fuzzy", "convert", src, str(tmp_path / "t.fis"), "--dialect",
+                     "fuzzylite"]) != 0
+    assert "--dialect fuzzylite is for .fcl files" in capsys.readouterr().err

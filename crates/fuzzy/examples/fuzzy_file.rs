@@ -24,8 +24,9 @@ mod cli {
     const USAGE: &str = "usage:
       fuzzy_file eval FILE name=value ...
       fuzzy_file eval FILE --csv INPUTS.csv
-      fuzzy_file convert IN OUT
-    FILE, IN and OUT end in .fis (MATLAB), .fll (fuzzylite) or .fcl (IEC 61131-7).";
+      fuzzy_file convert IN OUT [--dialect standard|fuzzylite|jfuzzylogic]
+    FILE, IN and OUT end in .fis (MATLAB), .fll (fuzzylite) or .fcl (IEC 61131-7; --dialect
+    picks the FCL dialect of OUT).";
 
     pub(crate) fn main() -> ExitCode {
         let args: Vec<String> = std::env::args().skip(1).collect();
@@ -50,9 +51,14 @@ mod cli {
                     eval_pairs(&sys, &args[2..])
                 }
             }
-            Some("convert") if args.len() == 3 => {
+            Some("convert") if args.len() == 3 || (args.len() == 5 && args[3] == "--dialect") => {
+                let dialect = match args.get(4) {
+                    Some(name) => formats::Dialect::from_name(name)
+                        .ok_or_else(|| format!("unknown dialect `{name}`\n{USAGE}"))?,
+                    None => formats::Dialect::Standard,
+                };
                 let def = formats::load(&args[1]).map_err(|e| e.to_string())?;
-                formats::save(&args[2], &def).map_err(|e| e.to_string())
+                formats::save_dialect(&args[2], &def, dialect).map_err(|e| e.to_string())
             }
             _ => Err(String::from(USAGE)),
         }

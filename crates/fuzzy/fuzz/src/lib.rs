@@ -8,12 +8,13 @@
 //! - whatever reads (as `f64`, and as `f32`) is a valid system;
 //! - writing it back in the same format gives text that reads back to the same definition, and
 //!   writing that again gives the same text (the writer is a fixpoint);
-//! - writing it in each other format that can hold it gives text that reads back to a system
-//!   with the same outputs on a grid of inputs (errors included).
+//! - writing it in each other format (and FCL dialect: standard, fuzzylite, jFuzzyLogic) that
+//!   can hold it gives text that reads back to a system with the same outputs on a grid of
+//!   inputs (errors included), and writing that again gives the same text.
 //!
 //! Any violation panics with the input, the written text and what differed.
 
-use braitenberg_fuzzy::formats::{self, Format, FormatError, fcl, fis, fll};
+use braitenberg_fuzzy::formats::{self, Dialect, Format, FormatError, fcl, fis, fll};
 use braitenberg_fuzzy::{Definition, FuzzySystem};
 
 type Def = Definition<'static, f64>;
@@ -110,9 +111,17 @@ fn round_trips(format: Format, def: &Def) {
     if let Err(e) = FuzzySystem::new(def.clone()) {
         panic!("{own}: the reader returned an invalid system: {e}\n{def:?}");
     }
-    for target in FORMATS {
-        let to = name(target);
-        let text = match target.write(def) {
+    let targets = FORMATS.iter().map(|&f| (f, Dialect::Standard)).chain([
+        (Format::Fcl, Dialect::Fuzzylite),
+        (Format::Fcl, Dialect::JFuzzyLogic),
+    ]);
+    for (target, dialect) in targets {
+        let to = if dialect == Dialect::Standard {
+            name(target)
+        } else {
+            dialect.name()
+        };
+        let text = match target.write_dialect(def, dialect) {
             Ok(text) => text,
             Err(e) => {
                 well_formed(&e, "");
@@ -123,13 +132,20 @@ fn round_trips(format: Format, def: &Def) {
             Ok(back) => back,
             Err(e) => panic!("{own} -> {to}: the written text does not read back: {e}\n{text}"),
         };
-        if target == format {
+        // The same format keeps the definition: FCL in the fuzzylite dialect (it names every
+        // shape), or in the others when the shapes are IEC's own (point lists, singletons).
+        let keeps = match (target, dialect) {
+            (Format::Fcl, Dialect::Fuzzylite) => true,
+            (Format::Fcl, _) => iec_shapes(def),
+            (_, d) => d == Dialect::Standard,
+        };
+        if target == format && keeps {
             assert!(
                 same_definition(def, &back),
                 "{own}: read(write(x)) differs from x\n{text}\nbefore: {def:?}\nafter:  {back:?}"
             );
         }
-        match target.write(&back) {
+        match target.write_dialect(&back, dialect) {
             Ok(again) => assert_eq!(
                 again, text,
                 "{own} -> {to}: writing the read-back definition gives other text"
@@ -138,6 +154,19 @@ fn round_trips(format: Format, def: &Def) {
         }
         same_outputs(def, &back, &format!("{own} -> {to}\n{text}"));
     }
+}
+
+/// Only IEC 61131-7's shapes (point lists and singletons).
+fn iec_shapes(def: &Def) -> bool {
+    use braitenberg_fuzzy::MembershipFunction as Mf;
+    let iec = |m: &Mf<'_, f64>| matches!(m, Mf::PiecewiseLinear { .. } | Mf::Singleton { .. });
+    def.inputs
+        .iter()
+        .all(|v| v.terms.iter().all(|t| iec(&t.membership)))
+        && def
+            .outputs
+            .iter()
+            .all(|v| v.terms.iter().all(|t| iec(&t.membership)))
 }
 
 /// `k` of `n` evenly spaced fractions of a universe, without overflow for huge universes.

@@ -28,28 +28,51 @@
 //! END_FUNCTION_BLOCK
 //! ```
 //!
+//! # Dialects
+//! The reader takes IEC 61131-7 and the extensions of the two tools that write most FCL files,
+//! fuzzylite 6 to 8 (`FclExporter`) and jFuzzyLogic, in one file or mixed; a construct whose
+//! meaning differs between them, or from the engine, is an error naming it (with its line and
+//! column), never an approximation. The writer writes the dialect asked for ([`Dialect`]:
+//! the standard by default, [`Dialect::Fuzzylite`], [`Dialect::JFuzzyLogic`]).
+//!
 //! # Mapping
 //! | FCL | engine | notes |
 //! |---|---|---|
-//! | `TERM t := (x1, y1) (x2, y2) ..;` | `PiecewiseLinear` | flat beyond the first and last point, as IEC 61131-7 says |
-//! | `TERM t := 3.0;` | `Singleton` | two singletons of one output at the same value: error (IEC accumulates per term, the engine per position) |
-//! | (written) `Triangle`, `Trapezoid`, `Rectangle`, `Ramp` | their point lists | read back as `PiecewiseLinear` (the same function; interpolation may round differently, by an ulp); curved shapes and Sugeno terms: write error |
-//! | `RANGE := (a .. b);` | the universe | in `DEFUZZIFY` (IEC) and `FUZZIFY` (jFuzzyLogic); absent: the extent of the terms' points |
+//! | `TERM t := (x1, y1) (x2, y2) ..;` | `PiecewiseLinear` | flat beyond the first and last point, as IEC 61131-7 says (jFuzzyLogic too) |
+//! | `TERM t := 3.0;` | `Singleton` (`Constant` in an output defuzzified by `COGS`/`COGSS` without `ACCU`: fuzzylite's Takagi-Sugeno) | two singletons of one output at the same value: error (IEC accumulates per term, the engine per position) |
+//! | fuzzylite classes `Triangle`, `Trapezoid` (`-inf`/`inf` shoulders), `Rectangle`, `Ramp`, `Gaussian`, `GaussianProduct`, `Bell`, `Sigmoid`, `SigmoidDifference`, `SigmoidProduct`, `SShape`, `ZShape`, `PiShape`, `Discrete`, `Constant`, `Linear` | as in [`fll`](super::fll) | a last extra parameter (height) must be 1; S/Z/Pi shapes with a step: error; `Linear` without its constant term gets 0 |
+//! | jFuzzyLogic `trian a b c`, `trape a b c d`, `gauss m s`, `gauss2 m1 s1 m2 s2`, `gbell a b m`, `sigm g c` | `Triangle`, `Trapezoid`, `Gaussian`, `Gaussian2`, `Bell { width: a, slope: b, center: m }`, `Sigmoid { slope: g, center: c }` | `trape` with a vertical edge on an input: error (jFuzzyLogic gives 0 at the edge, the engine 1; on an output the one point does not change the integral) |
+//! | jFuzzyLogic `dsigm g1 c1 g2 c2` | `SigmoidDifference` | only with `g1 == g2` and the second sigmoid behind the first (jFuzzyLogic clips `s1 - s2` at 0, the engine takes `abs`) |
+//! | jFuzzyLogic `singletons (x, 1)` | `Singleton` | several points or another degree: error |
+//! | `cosine`, `function`, fuzzylite `Cosine`, `Concave`, `Spike`, `Function`, ...; variables in place of numbers | — | error naming the shape |
+//! | `RANGE := (a .. b);` | the universe | in `DEFUZZIFY` (IEC), `FUZZIFY` (fuzzylite, jFuzzyLogic), after a declaration in `VAR_INPUT`/`VAR_OUTPUT` (jFuzzyLogic); absent: the extent of the terms' points |
 //! | `METHOD : COG` / `COGS` | `Centroid` | `COG` needs non-singleton terms and `COGS` singletons (else error) |
-//! | `METHOD : COA`, `LM`, `RM` | `Bisector`, `SmallestOfMaximum`, `LargestOfMaximum` | `MOM` and others: error |
+//! | `METHOD : COGS` / `COGSS` without an `ACCU` for the output | `WeightedAverage` / `WeightedSum` (fuzzylite's Takagi-Sugeno) | numbers, `Constant` and `Linear` terms only; `COGSS` with `ACCU`: error |
+//! | `METHOD : COA`, `LM`, `RM` | `Bisector`, `SmallestOfMaximum`, `LargestOfMaximum` | `MM`, `COGF` and others: error |
 //! | `DEFAULT := v` / `NC` | `NoRuleFired::Default(v)` / `HoldPrevious(0)` | `NC` keeps the last value; before the first it is 0, the IEC 61131-3 initial value of a REAL; a missing `DEFAULT`: error |
-//! | `AND : MIN`/`PROD`/`BDIF` | `TNorm::Minimum`/`AlgebraicProduct`/`BoundedDifference` | |
-//! | `OR : MAX`/`ASUM`/`BSUM` | `SNorm::Maximum`/`AlgebraicSum`/`BoundedSum` | only one of `AND`/`OR` given: the other is its De Morgan dual |
-//! | `ACT : MIN`/`PROD` | implication | |
-//! | `ACCU : MAX`/`BSUM` | aggregation | `NSUM`: error |
-//! | `IF a IS t AND b IS NOT u ...` | antecedent | `NOT (..)` allowed; `AND` and `OR` mixed without parentheses: error (IEC gives no precedence) |
-//! | `THEN y IS t, z IS u WITH w` | consequents, weight | |
+//! | fuzzylite `DEFAULT := nan` / `v \| NC` / `LOCK : PREVIOUS` | `NoRuleFired::Error` / `HoldPrevious(v)` | `nan \| NC`: error |
+//! | fuzzylite `LOCK : RANGE` | `clamp_to_universe` | with a default outside the range: error |
+//! | fuzzylite `ENABLED : TRUE` | — | `FALSE`: error |
+//! | `AND : MIN`/`PROD`/`BDIF` (fuzzylite also `DPROD`/`EPROD`/`HPROD`/`NMIN`) | the t-norms of the same names | jFuzzyLogic's `DMIN`, `NIPMIN`, `HAMACHER`: error (not checked against the engine's) |
+//! | `OR : MAX`/`ASUM`/`BSUM` (fuzzylite also `DSUM`/`ESUM`/`HSUM`/`NMAX`) | the s-norms | only one of `AND`/`OR` given: the other is its De Morgan dual |
+//! | `ACT : MIN`/`PROD` (fuzzylite: any t-norm above) | implication | |
+//! | `ACCU : MAX`/`BSUM`/`ASUM` (jFuzzyLogic `PROBOR`; fuzzylite's s-norms), in the `RULEBLOCK` (IEC, jFuzzyLogic) or the `DEFUZZIFY` block (fuzzylite) | aggregation | `NSUM`, jFuzzyLogic's unbounded `SUM`: error; outputs with different `ACCU`s: error |
+//! | `IF a IS t AND b IS NOT u ...` | antecedent | `NOT (..)` allowed; `AND` and `OR` mixed without parentheses: error (IEC gives no precedence, fuzzylite binds `and` tighter, jFuzzyLogic reads left to right) |
+//! | fuzzylite's rule text (`if a is very t then ...`, no `;`) | hedges `very`, `somewhat`, `extremely` (`Intensify`), `seldom`, `any` | as in [`fll`](super::fll); a rule ends at `;` or where the next `RULE` starts |
+//! | `THEN y IS t, z IS u WITH w` (fuzzylite: `and` between conclusions) | consequents, weight | |
 //! | inputs | `OutOfRange::Allow` | IEC evaluates the terms at the given value |
-//! | `OPTION`, `VAR`, hedges, jFuzzyLogic shapes (`trian`, `gauss`, ...) | — | error naming the construct |
+//! | comments `(* *)`, `//`; `#` and lines starting with `%` (fuzzylite); `/* */` (jFuzzyLogic) | — | |
+//! | `OPTION`, `VAR`, a second `FUNCTION_BLOCK` | — | error naming the construct |
 //!
-//! Writing also refuses a `Clamp` input unless clamping cannot change any degree (every term
-//! flat beyond the universe), a `Reject` input, `NoRuleFired::Error`, `HoldPrevious` with a
-//! value other than 0, Sugeno outputs and hedges.
+//! Writing, in every dialect, refuses a `Clamp` input unless clamping cannot change any degree
+//! (every term flat beyond the universe), a `Reject` input and hedges in conclusions. The
+//! standard and jFuzzyLogic dialects also refuse `NoRuleFired::Error`, `HoldPrevious` with a
+//! value other than 0, Sugeno outputs, hedges, and shapes they have no exact form for
+//! (standard: anything but point lists and singletons; jFuzzyLogic adds its `trian`, `trape`,
+//! `gauss`, `gauss2`, `gbell`, `sigm`). The fuzzylite dialect refuses singletons of inputs (a
+//! number is a constant function there), `MeanOfMaximum`, point lists with a vertical edge and
+//! `NOT` over a parenthesised expression; the resolution of curved sets is not written
+//! (fuzzylite's FCL has none).
 
 // File parsing is not a hot path; the error carries owned text for its message.
 #![allow(clippy::result_large_err)]
@@ -58,6 +81,7 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
 
+use super::shapes::{self, ShapeError, Vocabulary};
 use super::{Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, tree, validate, without_bom};
 use crate::defuzz::Defuzzifier;
 use crate::membership::MembershipFunction as Mf;
@@ -140,10 +164,17 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
             }
             continue;
         }
-        if c == b'/' && b.get(i + 1) == Some(&b'/') {
-            while i < b.len() && b[i] != b'\n' {
-                i += 1;
+        if let Some(skip) = comment_len(text, i, ls) {
+            // Line comments end at the line end; `/* */` may span lines.
+            for &d in &b[i..i + skip] {
+                if d == b'\n' {
+                    line += 1;
+                }
             }
+            if let Some(nl) = text[i..i + skip].rfind('\n') {
+                ls = i + nl + 1;
+            }
+            i += skip;
             continue;
         }
         let start = i;
@@ -157,7 +188,10 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
                 "too many tokens",
             ));
         }
-        let tok = if c.is_ascii_alphabetic() || c == b'_' {
+        let tok = if let Some((len, v)) = signed_infinity(&text[i..]) {
+            i += len;
+            Tok::Num(v)
+        } else if c.is_ascii_alphabetic() || c == b'_' {
             while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_') {
                 i += 1;
             }
@@ -212,6 +246,7 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
                     b'(' => "(",
                     b')' => ")",
                     b',' => ",",
+                    b'|' => "|",
                     _ => {
                         let ch = text[i..].chars().next().unwrap_or('?');
                         return Err(FormatError::syntax(
@@ -219,7 +254,7 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
                             line,
                             column,
                             "input",
-                            "a name, a number or one of := : ; ( ) , ..",
+                            "a name, a number or one of := : ; ( ) , .. |",
                             ch.to_string_lossy(),
                         ));
                     }
@@ -242,6 +277,44 @@ fn lex(text: &str) -> Result<Vec<T<'_>>, FormatError> {
         text: "",
     });
     Ok(out)
+}
+
+/// The length of a comment starting at byte `i` (line start `ls`), if one starts there:
+/// `// ..` (IEC, fuzzylite, jFuzzyLogic) and `# ..` (fuzzylite) to the end of the line, a line
+/// whose first non-blank character is `%` (fuzzylite skips those), and `/* .. */`
+/// (jFuzzyLogic). `(* .. *)` is handled by the lexer (its error names an unclosed comment).
+fn comment_len(text: &str, i: usize, ls: usize) -> Option<usize> {
+    let rest = &text[i..];
+    let to_eol = || rest.find('\n').unwrap_or(rest.len());
+    if rest.starts_with("//") || rest.starts_with('#') {
+        return Some(to_eol());
+    }
+    if rest.starts_with('%') && text[ls..i].trim().is_empty() {
+        return Some(to_eol());
+    }
+    if rest.starts_with("/*") {
+        let body = rest.strip_prefix("/*").unwrap_or(rest);
+        return Some(body.find("*/").map_or(rest.len(), |e| e + 4));
+    }
+    None
+}
+
+/// `-inf`, `+inf` (fuzzylite writes open trapezoid shoulders so) as a number token.
+fn signed_infinity(rest: &str) -> Option<(usize, f64)> {
+    let sign = match rest.as_bytes().first()? {
+        b'-' => -1.0,
+        b'+' => 1.0,
+        _ => return None,
+    };
+    let word = rest.get(1..4)?;
+    let next = rest.as_bytes().get(4);
+    if word.eq_ignore_ascii_case("inf")
+        && !next.is_some_and(|b| b.is_ascii_alphanumeric() || *b == b'_')
+    {
+        Some((4, sign * f64::INFINITY))
+    } else {
+        None
+    }
 }
 
 trait Lossy {
@@ -306,6 +379,7 @@ impl<'s> P<'s> {
                 ";" => ";",
                 "(" => "(",
                 ")" => ")",
+                "|" => "|",
                 _ => ",",
             })
         {
@@ -387,7 +461,29 @@ struct RawVar<'s> {
     range: Option<(f64, f64, usize)>,
     method: Option<(&'s str, usize, usize)>,
     default: Option<NoRuleFired<f64>>,
+    /// `ACCU` inside this `DEFUZZIFY` block (fuzzylite's placement).
+    accu: Option<SNorm>,
+    /// fuzzylite's `DEFAULT := v | NC` or `LOCK : PREVIOUS`.
+    lock_previous: bool,
+    /// fuzzylite's `LOCK : RANGE`.
+    lock_range: bool,
     line: usize,
+}
+
+/// The blocks of a function block, before the variables are assembled.
+#[derive(Default)]
+struct Raw<'s> {
+    in_names: Vec<(&'s str, usize)>,
+    out_names: Vec<(&'s str, usize)>,
+    /// jFuzzyLogic's `RANGE` after a declaration in `VAR_INPUT`/`VAR_OUTPUT`.
+    var_ranges: Vec<(&'s str, (f64, f64, usize))>,
+    fuzz: Vec<RawVar<'s>>,
+    defuzz: Vec<RawVar<'s>>,
+    blocks: Vec<BlockOps>,
+    /// An `ACCU` line in a `RULEBLOCK` (IEC and jFuzzyLogic's placement).
+    rule_block_accu: bool,
+    /// Token ranges of the rules.
+    rule_toks: Vec<(usize, usize)>,
 }
 
 /// Reads an FCL file.
@@ -411,289 +507,17 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
         toks: lex(text)?,
         pos: 0,
     };
-    p.expect_kw("FUNCTION_BLOCK", "file")?;
-    let (fb_name, _) = p.ident("FUNCTION_BLOCK", "a function block name")?;
-    let mut in_names: Vec<(&str, usize)> = Vec::new();
-    let mut out_names: Vec<(&str, usize)> = Vec::new();
-    let mut fuzz: Vec<RawVar<'_>> = Vec::new();
-    let mut defuzz: Vec<RawVar<'_>> = Vec::new();
-    // (and, or, act, accu, line)
-    let mut blocks: Vec<BlockOps> = Vec::new();
-    let mut rule_toks: Vec<(usize, usize)> = Vec::new(); // token ranges of rules
-    loop {
-        let t = p.peek();
-        if p.kw("END_FUNCTION_BLOCK") {
-            break;
-        }
-        if p.kw("VAR_INPUT") || p.kw("VAR_OUTPUT") {
-            let output = matches!(t.tok, Tok::Ident(w) if w.eq_ignore_ascii_case("VAR_OUTPUT"));
-            while !p.kw("END_VAR") {
-                let (name, nt) = p.ident("variable declaration", "a variable name or END_VAR")?;
-                p.expect_sym(":", "variable declaration")?;
-                if !p.kw("REAL") {
-                    return Err(p.unsup("variable type", "only REAL variables"));
-                }
-                if p.peek().tok == Tok::Sym(":=") {
-                    return Err(
-                        p.unsup("initial value of a variable", "initial values are not used")
-                    );
-                }
-                p.expect_sym(";", "variable declaration")?;
-                let list = if output {
-                    &mut out_names
-                } else {
-                    &mut in_names
-                };
-                if list.len() >= 255 {
-                    return Err(p.unsup("variables", "at most 255 inputs and 255 outputs"));
-                }
-                list.push((name, nt.line));
-            }
-            continue;
-        }
-        if p.kw("FUZZIFY") || p.kw("DEFUZZIFY") {
-            let output = matches!(t.tok, Tok::Ident(w) if w.eq_ignore_ascii_case("DEFUZZIFY"));
-            let end = if output {
-                "END_DEFUZZIFY"
-            } else {
-                "END_FUZZIFY"
-            };
-            let (name, _) = p.ident(
-                if output { "DEFUZZIFY" } else { "FUZZIFY" },
-                "a variable name",
-            )?;
-            let mut v = RawVar {
-                name,
-                terms: Vec::new(),
-                range: None,
-                method: None,
-                default: None,
-                line: t.line,
-            };
-            while !p.kw(end) {
-                let kt = p.peek();
-                if p.kw("TERM") {
-                    let (tname, _) = p.ident("TERM", "a term name")?;
-                    p.expect_sym(":=", "TERM")?;
-                    let mf = if let Tok::Num(x) = p.peek().tok {
-                        p.bump();
-                        Mf::Singleton { value: x }
-                    } else if p.peek().tok == Tok::Sym("(") {
-                        let mut pts = Vec::new();
-                        while p.sym("(") {
-                            if pts.len() >= MAX_ITEMS {
-                                return Err(p.unsup("TERM", "too many points"));
-                            }
-                            let x = p.number("point")?;
-                            p.expect_sym(",", "point")?;
-                            let y = p.number("point")?;
-                            p.expect_sym(")", "point")?;
-                            pts.push((x, y));
-                        }
-                        Mf::PiecewiseLinear {
-                            points: Seq::Owned(pts),
-                        }
-                    } else if let Tok::Ident(w) = p.peek().tok {
-                        return Err(p.unsup(
-                            &format!("membership function `{w}` of term `{tname}`"),
-                            "only point lists and singletons (IEC 61131-7)",
-                        ));
-                    } else {
-                        return Err(p.err("TERM", "a number or a list of points"));
-                    };
-                    p.expect_sym(";", "TERM")?;
-                    if v.terms.len() >= 255 {
-                        return Err(p.unsup("terms", "at most 255 terms per variable"));
-                    }
-                    let term = Term {
-                        name: Text::Owned(String::from(tname)),
-                        membership: mf,
-                    };
-                    term.check(name).map_err(|e| {
-                        FormatError::definition(
-                            F,
-                            kt.line,
-                            format!("term `{tname}` of `{name}`"),
-                            e,
-                        )
-                    })?;
-                    v.terms.push((String::from(tname), term.membership));
-                } else if p.kw("RANGE") {
-                    p.expect_sym(":=", "RANGE")?;
-                    p.expect_sym("(", "RANGE")?;
-                    let a = p.number("RANGE")?;
-                    p.expect_sym("..", "RANGE")?;
-                    let b = p.number("RANGE")?;
-                    p.expect_sym(")", "RANGE")?;
-                    p.expect_sym(";", "RANGE")?;
-                    if v.range.is_some() {
-                        return Err(FormatError::syntax(
-                            F,
-                            kt.line,
-                            kt.col,
-                            name,
-                            "one such line per block",
-                            kt.text,
-                        ));
-                    }
-                    v.range = Some((a, b, kt.line));
-                } else if output && p.kw("METHOD") {
-                    p.expect_sym(":", "METHOD")?;
-                    let (m, mt) = p.ident("METHOD", "COG, COGS, COA, LM or RM")?;
-                    p.expect_sym(";", "METHOD")?;
-                    if v.method.is_some() {
-                        return Err(FormatError::syntax(
-                            F,
-                            kt.line,
-                            kt.col,
-                            name,
-                            "one such line per block",
-                            kt.text,
-                        ));
-                    }
-                    v.method = Some((m, mt.line, mt.col));
-                } else if output && p.kw("DEFAULT") {
-                    p.expect_sym(":=", "DEFAULT")?;
-                    if v.default.is_some() {
-                        return Err(FormatError::syntax(
-                            F,
-                            kt.line,
-                            kt.col,
-                            name,
-                            "one DEFAULT line per block",
-                            kt.text,
-                        ));
-                    }
-                    if p.kw("NC") {
-                        v.default = Some(NoRuleFired::HoldPrevious(0.0));
-                    } else {
-                        v.default = Some(NoRuleFired::Default(p.number("DEFAULT")?));
-                    }
-                    p.expect_sym(";", "DEFAULT")?;
-                } else if output && p.is_kw("ACCU") {
-                    let b = blocks_accu(&mut p)?;
-                    blocks.push((None, None, None, Some(b), kt.line));
-                } else {
-                    let expected = if output {
-                        "TERM, METHOD, DEFAULT, RANGE, ACCU or END_DEFUZZIFY"
-                    } else {
-                        "TERM, RANGE or END_FUZZIFY"
-                    };
-                    if let Tok::Ident(w) = kt.tok {
-                        return Err(p.unsup(
-                            &format!("`{w}` in {}", if output { "DEFUZZIFY" } else { "FUZZIFY" }),
-                            &format!("expected {expected}"),
-                        ));
-                    }
-                    return Err(p.err(if output { "DEFUZZIFY" } else { "FUZZIFY" }, expected));
-                }
-            }
-            if output {
-                defuzz.push(v);
-            } else {
-                fuzz.push(v);
-            }
-            continue;
-        }
-        if p.kw("RULEBLOCK") {
-            let _ = p.ident("RULEBLOCK", "a rule block name")?;
-            let (mut and, mut or, mut act, mut accu) = (None, None, None, None);
-            while !p.kw("END_RULEBLOCK") {
-                let kt = p.peek();
-                if p.kw("AND") {
-                    p.expect_sym(":", "AND")?;
-                    let (m, _) = p.ident("AND", "MIN, PROD or BDIF")?;
-                    and = Some(match m.to_ascii_uppercase().as_str() {
-                        "MIN" => TNorm::Minimum,
-                        "PROD" => TNorm::AlgebraicProduct,
-                        "BDIF" => TNorm::BoundedDifference,
-                        _ => {
-                            return Err(FormatError::unsupported(
-                                F,
-                                kt.line,
-                                kt.col,
-                                format!("AND : {m}"),
-                                "only MIN, PROD and BDIF",
-                            ));
-                        }
-                    });
-                    p.expect_sym(";", "AND")?;
-                } else if p.kw("OR") {
-                    p.expect_sym(":", "OR")?;
-                    let (m, _) = p.ident("OR", "MAX, ASUM or BSUM")?;
-                    or = Some(match m.to_ascii_uppercase().as_str() {
-                        "MAX" => SNorm::Maximum,
-                        "ASUM" => SNorm::AlgebraicSum,
-                        "BSUM" => SNorm::BoundedSum,
-                        _ => {
-                            return Err(FormatError::unsupported(
-                                F,
-                                kt.line,
-                                kt.col,
-                                format!("OR : {m}"),
-                                "only MAX, ASUM and BSUM",
-                            ));
-                        }
-                    });
-                    p.expect_sym(";", "OR")?;
-                } else if p.kw("ACT") {
-                    p.expect_sym(":", "ACT")?;
-                    let (m, _) = p.ident("ACT", "MIN or PROD")?;
-                    act = Some(match m.to_ascii_uppercase().as_str() {
-                        "MIN" => TNorm::Minimum,
-                        "PROD" => TNorm::AlgebraicProduct,
-                        _ => {
-                            return Err(FormatError::unsupported(
-                                F,
-                                kt.line,
-                                kt.col,
-                                format!("ACT : {m}"),
-                                "only MIN and PROD",
-                            ));
-                        }
-                    });
-                    p.expect_sym(";", "ACT")?;
-                } else if p.is_kw("ACCU") {
-                    accu = Some(blocks_accu(&mut p)?);
-                } else if p.kw("RULE") {
-                    let start = p.pos;
-                    let mut guard = 0usize;
-                    while p.peek().tok != Tok::Sym(";") {
-                        if p.peek().tok == Tok::End {
-                            return Err(p.err("RULE", "`;` ending the rule"));
-                        }
-                        p.bump();
-                        guard += 1;
-                        if guard > 100_000 {
-                            return Err(p.unsup("RULE", "too long"));
-                        }
-                    }
-                    if rule_toks.len() >= MAX_ITEMS {
-                        return Err(p.unsup("rules", "too many rules"));
-                    }
-                    rule_toks.push((start, p.pos));
-                    p.bump();
-                } else {
-                    if let Tok::Ident(w) = kt.tok {
-                        return Err(p.unsup(
-                            &format!("`{w}` in RULEBLOCK"),
-                            "expected AND, OR, ACT, ACCU, RULE or END_RULEBLOCK",
-                        ));
-                    }
-                    return Err(p.err("RULEBLOCK", "AND, OR, ACT, ACCU, RULE or END_RULEBLOCK"));
-                }
-            }
-            blocks.push((and, or, act, accu, t.line));
-            continue;
-        }
-        if let Tok::Ident(w) = t.tok {
-            return Err(p.unsup(&format!("`{w}`"), "expected VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK"));
-        }
-        return Err(p.err(
-            "FUNCTION_BLOCK",
-            "VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK",
-        ));
-    }
+    let (fb_name, raw) = sections(&mut p)?;
+    let Raw {
+        in_names,
+        out_names,
+        var_ranges,
+        fuzz,
+        defuzz,
+        blocks,
+        rule_block_accu,
+        rule_toks,
+    } = raw;
     if p.peek().tok != Tok::End {
         return Err(p.unsup("a second FUNCTION_BLOCK", "one function block per file"));
     }
@@ -728,55 +552,15 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
             accu = Some(c);
         }
     }
-    let dual_or = |t: TNorm| match t {
-        TNorm::AlgebraicProduct => SNorm::AlgebraicSum,
-        TNorm::BoundedDifference => SNorm::BoundedSum,
-        _ => SNorm::Maximum,
-    };
-    let dual_and = |s: SNorm| match s {
-        SNorm::AlgebraicSum => TNorm::AlgebraicProduct,
-        SNorm::BoundedSum => TNorm::BoundedDifference,
-        _ => TNorm::Minimum,
-    };
     let conjunction = and.or(or.map(dual_and));
     let disjunction = or.or(and.map(dual_or));
-    // Variables.
-    let mut fuzz_left = fuzz;
-    let mut inputs = Vec::new();
-    for &(name, line) in &in_names {
-        let v = var_of(&mut fuzz_left, name).ok_or_else(|| {
-            FormatError::syntax(
-                F,
-                line,
-                1,
-                format!("input `{name}`"),
-                "a FUZZIFY block for it",
-                "",
-            )
-        })?;
-        let universe = universe_of::<R>(&v)?;
-        inputs.push(InputVariable {
-            name: Text::Owned(String::from(name)),
-            universe,
-            terms: Seq::Owned(terms_of(v.terms)),
-            out_of_range: OutOfRange::Allow,
-        });
-    }
-    if let Some(v) = fuzz_left.first() {
-        return Err(FormatError::syntax(
-            F,
-            v.line,
-            1,
-            format!("FUZZIFY {}", v.name),
-            "a variable declared in VAR_INPUT",
-            v.name,
-        ));
-    }
+    let inputs = inputs_of::<R>(fuzz, &in_names, &var_ranges)?;
     let mut defuzz_left = defuzz;
     let mut outputs = Vec::new();
     let mut mamdani_curves = false;
+    let mut mamdani = false;
     for &(name, line) in &out_names {
-        let v = var_of(&mut defuzz_left, name).ok_or_else(|| {
+        let mut v = var_of(&mut defuzz_left, name).ok_or_else(|| {
             FormatError::syntax(
                 F,
                 line,
@@ -786,102 +570,17 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
                 "",
             )
         })?;
-        let universe = universe_of::<R>(&v)?;
-        let singletons = v.terms.iter().all(|t| matches!(t.1, Mf::Singleton { .. }));
-        mamdani_curves |= !singletons;
-        if singletons {
-            let vals: Vec<f64> = v
-                .terms
-                .iter()
-                .filter_map(|t| {
-                    if let Mf::Singleton { value } = t.1 {
-                        Some(value)
-                    } else {
-                        None
-                    }
-                })
-                .collect();
-            if vals
-                .iter()
-                .enumerate()
-                .any(|(i, a)| vals[i + 1..].contains(a))
-            {
-                return Err(FormatError::unsupported(
-                    F,
-                    v.line,
-                    1,
-                    format!("two singleton terms of `{name}` at one value"),
-                    "IEC accumulates per term; the engine merges singletons at one position",
-                ));
-            }
+        if v.range.is_none() {
+            v.range = declared_range(&var_ranges, name);
         }
-        let (m, ml, mc) = v.method.ok_or_else(|| {
-            FormatError::syntax(
-                F,
-                v.line,
-                1,
-                format!("DEFUZZIFY {name}"),
-                "a METHOD line",
-                "",
-            )
-        })?;
-        let defuzzifier = match m.to_ascii_uppercase().as_str() {
-            "COG" if !singletons => Defuzzifier::Centroid,
-            "COGS" if singletons => Defuzzifier::Centroid,
-            "COG" => {
-                return Err(FormatError::unsupported(
-                    F,
-                    ml,
-                    mc,
-                    format!("METHOD COG on the singletons of `{name}`"),
-                    "IEC 61131-7 defuzzifies singletons with COGS",
-                ));
-            }
-            "COGS" => {
-                return Err(FormatError::unsupported(
-                    F,
-                    ml,
-                    mc,
-                    format!("METHOD COGS on `{name}`"),
-                    "COGS needs singleton terms only",
-                ));
-            }
-            "COA" => Defuzzifier::Bisector,
-            "LM" => Defuzzifier::SmallestOfMaximum,
-            "RM" => Defuzzifier::LargestOfMaximum,
-            _ => {
-                return Err(FormatError::unsupported(
-                    F,
-                    ml,
-                    mc,
-                    format!("METHOD {m}"),
-                    "only COG, COGS, COA, LM and RM",
-                ));
-            }
-        };
-        let nrf = v.default.ok_or_else(|| {
-            FormatError::syntax(
-                F,
-                v.line,
-                1,
-                format!("DEFUZZIFY {name}"),
-                "a DEFAULT line",
-                "",
-            )
-        })?;
-        let no_rule_fired = match nrf {
-            NoRuleFired::Default(d) => NoRuleFired::Default(R::from_f64(d)),
-            NoRuleFired::HoldPrevious(d) => NoRuleFired::HoldPrevious(R::from_f64(d)),
-            NoRuleFired::Error => NoRuleFired::Error,
-        };
-        outputs.push(OutputVariable {
-            name: Text::Owned(String::from(name)),
-            universe,
-            terms: Seq::Owned(terms_of(v.terms)),
-            defuzzifier,
-            no_rule_fired,
-            clamp_to_universe: false,
-        });
+        let aggregated = v.accu.is_some() || rule_block_accu;
+        let o = output_of::<R>(v, aggregated, in_names.len())?;
+        mamdani |= !o.defuzzifier.is_sugeno();
+        mamdani_curves |= !o.defuzzifier.is_sugeno()
+            && o.terms
+                .iter()
+                .any(|t| !matches!(t.membership, Mf::Singleton { .. }));
+        outputs.push(o);
     }
     if let Some(v) = defuzz_left.first() {
         return Err(FormatError::syntax(
@@ -908,8 +607,20 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
         }
         None => TNorm::Minimum,
     };
-    let aggregation =
-        accu.ok_or_else(|| FormatError::syntax(F, bline, 1, "RULEBLOCK", "an `ACCU :` line", ""))?;
+    let aggregation = match accu {
+        Some(a) => a,
+        None if mamdani => {
+            return Err(FormatError::syntax(
+                F,
+                bline,
+                1,
+                "RULEBLOCK",
+                "an `ACCU :` line",
+                "",
+            ));
+        }
+        None => SNorm::Maximum,
+    };
     // Rules.
     let mut rules = Vec::new();
     for (r, &(start, end)) in rule_toks.iter().enumerate() {
@@ -949,20 +660,741 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
     validate(F, def)
 }
 
+// ---- reading, step by step: sections -> variables -> terms -> rules ----------------------
+
+const SECTIONS: &str = "VAR_INPUT, VAR_OUTPUT, FUZZIFY, DEFUZZIFY, RULEBLOCK or END_FUNCTION_BLOCK";
+
+fn is_section(w: &str) -> bool {
+    [
+        "VAR_INPUT",
+        "VAR_OUTPUT",
+        "FUZZIFY",
+        "DEFUZZIFY",
+        "RULEBLOCK",
+    ]
+    .iter()
+    .any(|k| k.eq_ignore_ascii_case(w))
+}
+
+/// `FUNCTION_BLOCK [name] .. END_FUNCTION_BLOCK`: the name (empty if none, as jFuzzyLogic and
+/// fuzzylite allow) and the blocks.
+fn sections<'s>(p: &mut P<'s>) -> Result<(&'s str, Raw<'s>), FormatError> {
+    p.expect_kw("FUNCTION_BLOCK", "file")?;
+    let name = match p.peek().tok {
+        Tok::Ident(w) if !is_section(w) && !is_reserved(w) => {
+            p.bump();
+            w
+        }
+        Tok::Ident(w) if is_section(w) || w.eq_ignore_ascii_case("END_FUNCTION_BLOCK") => "",
+        _ => return Err(p.err("FUNCTION_BLOCK", "a function block name")),
+    };
+    let mut raw = Raw::default();
+    loop {
+        let t = p.peek();
+        let word = |k: &str| matches!(t.tok, Tok::Ident(w) if w.eq_ignore_ascii_case(k));
+        if p.kw("END_FUNCTION_BLOCK") {
+            break;
+        }
+        if p.kw("VAR_INPUT") || p.kw("VAR_OUTPUT") {
+            var_decls(p, word("VAR_OUTPUT"), &mut raw)?;
+        } else if p.kw("FUZZIFY") || p.kw("DEFUZZIFY") {
+            let output = word("DEFUZZIFY");
+            let v = var_block(p, output, t.line, &mut raw)?;
+            if output {
+                raw.defuzz.push(v);
+            } else {
+                raw.fuzz.push(v);
+            }
+        } else if p.kw("RULEBLOCK") {
+            rule_block(p, t.line, &mut raw)?;
+        } else if let Tok::Ident(w) = t.tok {
+            return Err(p.unsup(&format!("`{w}`"), &format!("expected {SECTIONS}")));
+        } else {
+            return Err(p.err("FUNCTION_BLOCK", SECTIONS));
+        }
+    }
+    Ok((name, raw))
+}
+
+/// The declarations of a `VAR_INPUT`/`VAR_OUTPUT` block, after its keyword.
+fn var_decls<'s>(p: &mut P<'s>, output: bool, raw: &mut Raw<'s>) -> Result<(), FormatError> {
+    while !p.kw("END_VAR") {
+        let (name, nt) = p.ident("variable declaration", "a variable name or END_VAR")?;
+        p.expect_sym(":", "variable declaration")?;
+        if !p.kw("REAL") {
+            return Err(p.unsup("variable type", "only REAL variables"));
+        }
+        if p.peek().tok == Tok::Sym(":=") {
+            return Err(p.unsup("initial value of a variable", "initial values are not used"));
+        }
+        p.expect_sym(";", "variable declaration")?;
+        if p.is_kw("RANGE") {
+            // jFuzzyLogic: `x : REAL; RANGE := (a .. b);`
+            let r = range(p)?;
+            raw.var_ranges.push((name, r));
+        }
+        let list = if output {
+            &mut raw.out_names
+        } else {
+            &mut raw.in_names
+        };
+        if list.len() >= 255 {
+            return Err(p.unsup("variables", "at most 255 inputs and 255 outputs"));
+        }
+        list.push((name, nt.line));
+    }
+    Ok(())
+}
+
+/// `RANGE := (a .. b);` (at `RANGE`).
+fn range(p: &mut P<'_>) -> Result<(f64, f64, usize), FormatError> {
+    let kt = p.bump();
+    p.expect_sym(":=", "RANGE")?;
+    p.expect_sym("(", "RANGE")?;
+    let a = p.number("RANGE")?;
+    p.expect_sym("..", "RANGE")?;
+    let b = p.number("RANGE")?;
+    p.expect_sym(")", "RANGE")?;
+    p.expect_sym(";", "RANGE")?;
+    Ok((a, b, kt.line))
+}
+
+fn once<X>(slot: Option<&X>, kt: T<'_>, var: &str) -> Result<(), FormatError> {
+    if slot.is_some() {
+        Err(FormatError::syntax(
+            F,
+            kt.line,
+            kt.col,
+            var,
+            "one such line per block",
+            kt.text,
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// A `FUZZIFY`/`DEFUZZIFY` block, after its keyword.
+fn var_block<'s>(
+    p: &mut P<'s>,
+    output: bool,
+    line: usize,
+    raw: &mut Raw<'s>,
+) -> Result<RawVar<'s>, FormatError> {
+    let block = if output { "DEFUZZIFY" } else { "FUZZIFY" };
+    let end = if output {
+        "END_DEFUZZIFY"
+    } else {
+        "END_FUZZIFY"
+    };
+    let (name, _) = p.ident(block, "a variable name")?;
+    let mut v = RawVar {
+        name,
+        terms: Vec::new(),
+        range: None,
+        method: None,
+        default: None,
+        accu: None,
+        lock_previous: false,
+        lock_range: false,
+        line,
+    };
+    while !p.kw(end) {
+        let kt = p.peek();
+        if p.kw("TERM") {
+            if v.terms.len() >= 255 {
+                return Err(p.unsup("terms", "at most 255 terms per variable"));
+            }
+            let (tname, mf) = term_def(p, name, output)?;
+            let term = Term {
+                name: Text::Owned(String::from(tname)),
+                membership: mf,
+            };
+            if !matches!(term.membership, Mf::Linear { .. }) {
+                term.check(name).map_err(|e| {
+                    FormatError::definition(F, kt.line, format!("term `{tname}` of `{name}`"), e)
+                })?;
+            }
+            v.terms.push((String::from(tname), term.membership));
+        } else if p.is_kw("RANGE") {
+            once(v.range.as_ref(), kt, name)?;
+            v.range = Some(range(p)?);
+        } else if p.is_kw("ENABLED") {
+            enabled(p, block)?;
+        } else if output && p.kw("METHOD") {
+            p.expect_sym(":", "METHOD")?;
+            let (m, mt) = p.ident("METHOD", "COG, COGS, COA, LM or RM")?;
+            p.expect_sym(";", "METHOD")?;
+            once(v.method.as_ref(), kt, name)?;
+            v.method = Some((m, mt.line, mt.col));
+        } else if output && p.kw("DEFAULT") {
+            once(v.default.as_ref(), kt, name)?;
+            let (d, nc) = default_value(p)?;
+            v.default = Some(d);
+            v.lock_previous |= nc;
+        } else if output && p.is_kw("ACCU") {
+            once(v.accu.as_ref(), kt, name)?;
+            if let Some(b) = blocks_accu(p)? {
+                raw.blocks.push((None, None, None, Some(b), kt.line));
+                v.accu = Some(b);
+            }
+        } else if output && p.kw("LOCK") {
+            lock(p, &mut v)?;
+        } else {
+            let expected = if output {
+                "TERM, METHOD, DEFAULT, RANGE, ACCU, LOCK or END_DEFUZZIFY"
+            } else {
+                "TERM, RANGE or END_FUZZIFY"
+            };
+            if let Tok::Ident(w) = kt.tok {
+                return Err(p.unsup(
+                    &format!("`{w}` in {block}"),
+                    &format!("expected {expected}"),
+                ));
+            }
+            return Err(p.err(block, expected));
+        }
+    }
+    Ok(v)
+}
+
+/// `ENABLED : TRUE;` (fuzzylite 6); `FALSE` is refused.
+fn enabled(p: &mut P<'_>, block: &str) -> Result<(), FormatError> {
+    let kt = p.bump();
+    p.expect_sym(":", "ENABLED")?;
+    if p.kw("TRUE") {
+        p.expect_sym(";", "ENABLED")
+    } else if p.is_kw("FALSE") {
+        Err(FormatError::unsupported(
+            F,
+            kt.line,
+            kt.col,
+            format!("ENABLED : FALSE in {block}"),
+            "the engine has no disabled variables or rule blocks",
+        ))
+    } else {
+        Err(p.err("ENABLED", "TRUE or FALSE"))
+    }
+}
+
+/// fuzzylite's `LOCK : PREVIOUS | RANGE;` (after `LOCK`).
+fn lock(p: &mut P<'_>, v: &mut RawVar<'_>) -> Result<(), FormatError> {
+    p.expect_sym(":", "LOCK")?;
+    loop {
+        if p.kw("PREVIOUS") || p.kw("VALID") {
+            v.lock_previous = true;
+        } else if p.kw("RANGE") {
+            v.lock_range = true;
+        } else {
+            return Err(p.err("LOCK", "PREVIOUS or RANGE"));
+        }
+        if !p.sym("|") {
+            break;
+        }
+    }
+    p.expect_sym(";", "LOCK")
+}
+
+/// `DEFAULT := v | NC | nan [| NC];` (after `DEFAULT`): the policy and whether `| NC` locks
+/// the previous value (fuzzylite).
+fn default_value(p: &mut P<'_>) -> Result<(NoRuleFired<f64>, bool), FormatError> {
+    p.expect_sym(":=", "DEFAULT")?;
+    let at = p.peek();
+    if p.kw("NC") {
+        p.expect_sym(";", "DEFAULT")?;
+        return Ok((NoRuleFired::HoldPrevious(0.0), false));
+    }
+    let value = if p.kw("NAN") {
+        f64::NAN
+    } else {
+        p.number("DEFAULT")?
+    };
+    let nc = if p.sym("|") {
+        if !p.kw("NC") {
+            return Err(p.err("DEFAULT", "NC after `|`"));
+        }
+        true
+    } else {
+        false
+    };
+    p.expect_sym(";", "DEFAULT")?;
+    if value.is_nan() {
+        if nc {
+            return Err(FormatError::unsupported(
+                F,
+                at.line,
+                at.col,
+                "DEFAULT := nan | NC",
+                "fuzzylite keeps the last value and gives NaN before the first; the engine has no such policy",
+            ));
+        }
+        return Ok((NoRuleFired::Error, false));
+    }
+    Ok((NoRuleFired::Default(value), nc))
+}
+
+/// `TERM name := shape;` after `TERM`: the name and the shape. Shapes: IEC point lists and
+/// singletons, fuzzylite's term classes, jFuzzyLogic's functions.
+fn term_def<'s>(
+    p: &mut P<'s>,
+    var: &str,
+    output: bool,
+) -> Result<(&'s str, Mf<'static, f64>), FormatError> {
+    let (tname, _) = p.ident("TERM", "a term name")?;
+    p.expect_sym(":=", "TERM")?;
+    let at = p.peek();
+    let construct = format!("term `{tname}` of `{var}`");
+    let mf = match at.tok {
+        Tok::Num(x) => {
+            p.bump();
+            Mf::Singleton { value: x }
+        }
+        Tok::Sym("(") => Mf::PiecewiseLinear {
+            points: Seq::Owned(point_list(p)?),
+        },
+        Tok::Ident(w) => {
+            let shape_err = |e: ShapeError| match e {
+                ShapeError::Syntax(expected, found) => {
+                    FormatError::syntax(F, at.line, at.col, &construct, expected, found)
+                }
+                ShapeError::Unsupported(what, why) => FormatError::unsupported(
+                    F,
+                    at.line,
+                    at.col,
+                    format!("{what} in {construct}"),
+                    why,
+                ),
+            };
+            if let Some(e) = shapes::refused(w) {
+                return Err(shape_err(e));
+            }
+            let Some(vocabulary) = shapes::vocabulary(w) else {
+                return Err(p.unsup(
+                    &format!("membership function `{w}` of term `{tname}`"),
+                    "not a point list, a singleton, a fuzzylite term class or a jFuzzyLogic function",
+                ));
+            };
+            p.bump();
+            let params = if p.peek().tok == Tok::Sym("(") {
+                // jFuzzyLogic's `singletons (x, y) ..`, fuzzylite's `Discrete` as points.
+                point_list(p)?
+                    .into_iter()
+                    .flat_map(|(x, y)| [x, y])
+                    .collect()
+            } else {
+                parameters(p, &construct)?
+            };
+            match vocabulary {
+                Vocabulary::Fuzzylite => shapes::fuzzylite(w, &params),
+                Vocabulary::JFuzzyLogic => shapes::jfuzzylogic(w, &params, !output),
+            }
+            .map_err(shape_err)?
+        }
+        _ => return Err(p.err("TERM", "a number, a list of points or a shape name")),
+    };
+    p.expect_sym(";", "TERM")?;
+    Ok((tname, mf))
+}
+
+/// `(x, y) (x, y) ..` at `(`.
+fn point_list(p: &mut P<'_>) -> Result<Vec<(f64, f64)>, FormatError> {
+    let mut pts = Vec::new();
+    while p.sym("(") {
+        if pts.len() >= MAX_ITEMS {
+            return Err(p.unsup("TERM", "too many points"));
+        }
+        let x = p.number("point")?;
+        p.expect_sym(",", "point")?;
+        let y = p.number("point")?;
+        p.expect_sym(")", "point")?;
+        pts.push((x, y));
+    }
+    Ok(pts)
+}
+
+/// The numbers of a named shape, up to `;` (`inf`, `-inf` and `nan` as fuzzylite writes them).
+fn parameters(p: &mut P<'_>, construct: &str) -> Result<Vec<f64>, FormatError> {
+    let mut out = Vec::new();
+    loop {
+        match p.peek().tok {
+            Tok::Num(v) => out.push(v),
+            Tok::Ident(w) if w.eq_ignore_ascii_case("inf") => out.push(f64::INFINITY),
+            Tok::Ident(w) if w.eq_ignore_ascii_case("nan") => {
+                return Err(p.err(construct, "a number (not nan)"));
+            }
+            Tok::Ident(_) => {
+                return Err(p.unsup(construct, "variables in place of numbers are not supported"));
+            }
+            _ => return Ok(out),
+        }
+        if out.len() > MAX_ITEMS {
+            return Err(p.unsup(construct, "too many parameters"));
+        }
+        p.bump();
+    }
+}
+
+/// A `RULEBLOCK` (after the keyword): its operators and the token ranges of its rules. A rule
+/// ends at `;` or, as fuzzylite writes them, where the next `RULE` or `END_RULEBLOCK` starts.
+fn rule_block(p: &mut P<'_>, line: usize, raw: &mut Raw<'_>) -> Result<(), FormatError> {
+    if matches!(p.peek().tok, Tok::Ident(w) if !is_reserved(w))
+        && p.toks.get(p.pos + 1).is_none_or(|t| t.tok != Tok::Sym(":"))
+    {
+        p.bump(); // the name (optional: fuzzylite writes blocks without one)
+    }
+    let (mut and, mut or, mut act, mut accu) = (None, None, None, None);
+    let norm = |p: &mut P<'_>, key: &str| -> Result<Option<&'static str>, FormatError> {
+        p.expect_sym(":", key)?;
+        let (m, mt) = p.ident(key, "an operator name")?;
+        p.expect_sym(";", key)?;
+        if m.eq_ignore_ascii_case("NONE") {
+            return Ok(None);
+        }
+        let u = m.to_ascii_uppercase();
+        let known = [
+            "MIN", "PROD", "BDIF", "DPROD", "EPROD", "HPROD", "NMIN", "MAX", "ASUM", "PROBOR",
+            "BSUM", "DSUM", "ESUM", "HSUM", "NMAX",
+        ];
+        let name = known.iter().find(|k| **k == u).copied().ok_or_else(|| {
+            FormatError::unsupported(
+                F,
+                mt.line,
+                mt.col,
+                format!("{key} : {m}"),
+                if key == "OR" { SNORMS } else { TNORMS },
+            )
+        })?;
+        Ok(Some(name))
+    };
+    while !p.kw("END_RULEBLOCK") {
+        let kt = p.peek();
+        let bad = |key: &str, m: &str| {
+            FormatError::unsupported(
+                F,
+                kt.line,
+                kt.col,
+                format!("{key} : {m}"),
+                if key == "OR" { SNORMS } else { TNORMS },
+            )
+        };
+        if p.kw("AND") || p.kw("ACT") {
+            let key = if matches!(kt.tok, Tok::Ident(w) if w.eq_ignore_ascii_case("AND")) {
+                "AND"
+            } else {
+                "ACT"
+            };
+            if let Some(m) = norm(p, key)? {
+                let t = tnorm_named(m).ok_or_else(|| bad(key, m))?;
+                if key == "AND" {
+                    and = Some(t);
+                } else {
+                    act = Some(t);
+                }
+            }
+        } else if p.kw("OR") {
+            if let Some(m) = norm(p, "OR")? {
+                or = Some(snorm_named(m).ok_or_else(|| bad("OR", m))?);
+            }
+        } else if p.is_kw("ACCU") {
+            accu = blocks_accu(p)?;
+            raw.rule_block_accu |= accu.is_some();
+        } else if p.is_kw("ENABLED") {
+            enabled(p, "RULEBLOCK")?;
+        } else if p.kw("RULE") {
+            let start = p.pos;
+            loop {
+                let t = p.peek();
+                match t.tok {
+                    Tok::Sym(";") => break,
+                    Tok::End => return Err(p.err("RULE", "`;` ending the rule")),
+                    Tok::Ident(w)
+                        if w.eq_ignore_ascii_case("RULE")
+                            || w.eq_ignore_ascii_case("END_RULEBLOCK") =>
+                    {
+                        break;
+                    }
+                    _ => {
+                        p.bump();
+                    }
+                }
+                if p.pos - start > 100_000 {
+                    return Err(p.unsup("RULE", "too long"));
+                }
+            }
+            if raw.rule_toks.len() >= MAX_ITEMS {
+                return Err(p.unsup("rules", "too many rules"));
+            }
+            raw.rule_toks.push((start, p.pos));
+            p.sym(";");
+        } else if let Tok::Ident(w) = kt.tok {
+            return Err(p.unsup(
+                &format!("`{w}` in RULEBLOCK"),
+                "expected AND, OR, ACT, ACCU, RULE or END_RULEBLOCK",
+            ));
+        } else {
+            return Err(p.err("RULEBLOCK", "AND, OR, ACT, ACCU, RULE or END_RULEBLOCK"));
+        }
+    }
+    raw.blocks.push((and, or, act, accu, line));
+    Ok(())
+}
+
+/// The range declared with the variable (jFuzzyLogic), if any.
+fn declared_range(ranges: &[(&str, (f64, f64, usize))], name: &str) -> Option<(f64, f64, usize)> {
+    ranges
+        .iter()
+        .find(|(n, _)| n.eq_ignore_ascii_case(name))
+        .map(|&(_, r)| r)
+}
+
+/// The input variables, in declaration order.
+fn inputs_of<R: Real>(
+    fuzz: Vec<RawVar<'_>>,
+    names: &[(&str, usize)],
+    ranges: &[(&str, (f64, f64, usize))],
+) -> Result<Vec<InputVariable<'static, R>>, FormatError> {
+    let mut left = fuzz;
+    let mut inputs = Vec::new();
+    for &(name, line) in names {
+        let mut v = var_of(&mut left, name).ok_or_else(|| {
+            FormatError::syntax(
+                F,
+                line,
+                1,
+                format!("input `{name}`"),
+                "a FUZZIFY block for it",
+                "",
+            )
+        })?;
+        if v.range.is_none() {
+            v.range = declared_range(ranges, name);
+        }
+        let universe = universe_of::<R>(&v)?;
+        inputs.push(InputVariable {
+            name: Text::Owned(String::from(name)),
+            universe,
+            terms: Seq::Owned(terms_of(v.terms)),
+            out_of_range: OutOfRange::Allow,
+        });
+    }
+    if let Some(v) = left.first() {
+        return Err(FormatError::syntax(
+            F,
+            v.line,
+            1,
+            format!("FUZZIFY {}", v.name),
+            "a variable declared in VAR_INPUT",
+            v.name,
+        ));
+    }
+    Ok(inputs)
+}
+
+/// Sugeno terms of an output defuzzified by `COGS`/`COGSS` without aggregation (fuzzylite's
+/// weighted average/sum per rule): numbers are constants, `Linear` gets its constant term.
+fn sugeno_terms(v: &mut RawVar<'_>, n_inputs: usize) -> Result<(), FormatError> {
+    for (tname, m) in &mut v.terms {
+        match m {
+            Mf::Singleton { value } => *m = Mf::Constant { value: *value },
+            Mf::Constant { .. } => {}
+            Mf::Linear { coefficients } => {
+                let mut c = coefficients.to_vec();
+                if c.len() == n_inputs {
+                    c.push(0.0);
+                }
+                if c.len() != n_inputs + 1 {
+                    return Err(FormatError::syntax(
+                        F,
+                        v.line,
+                        1,
+                        format!("Linear term `{tname}` of `{}`", v.name),
+                        format!("{n_inputs} or {} coefficients", n_inputs + 1),
+                        format!("{} coefficients", c.len()),
+                    ));
+                }
+                *m = Mf::Linear {
+                    coefficients: Seq::Owned(c),
+                };
+            }
+            _ => {
+                return Err(FormatError::unsupported(
+                    F,
+                    v.line,
+                    1,
+                    format!(
+                        "term `{tname}` of `{}` with METHOD COGS/COGSS and no ACCU",
+                        v.name
+                    ),
+                    "a weighted average or sum per rule needs constant or Linear terms",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The defuzzifier of an output from its `METHOD`; `sugeno` when the output is a weighted
+/// average/sum per rule (`COGS`/`COGSS` without `ACCU`).
+fn defuzzifier_of(v: &RawVar<'_>, aggregated: bool) -> Result<Defuzzifier, FormatError> {
+    let name = v.name;
+    let (m, ml, mc) = v.method.ok_or_else(|| {
+        FormatError::syntax(
+            F,
+            v.line,
+            1,
+            format!("DEFUZZIFY {name}"),
+            "a METHOD line",
+            "",
+        )
+    })?;
+    let singletons = v.terms.iter().all(|t| matches!(t.1, Mf::Singleton { .. }));
+    let unsup = |what: String, why: &str| FormatError::unsupported(F, ml, mc, what, why);
+    Ok(match m.to_ascii_uppercase().as_str() {
+        "COGS" if !aggregated => Defuzzifier::WeightedAverage,
+        "COGSS" if !aggregated => Defuzzifier::WeightedSum,
+        "COG" if !singletons => Defuzzifier::Centroid,
+        "COGS" if singletons => Defuzzifier::Centroid,
+        "COG" => {
+            return Err(unsup(
+                format!("METHOD COG on the singletons of `{name}`"),
+                "IEC 61131-7 defuzzifies singletons with COGS",
+            ));
+        }
+        "COGS" => {
+            return Err(unsup(
+                format!("METHOD COGS on `{name}`"),
+                "COGS with ACCU needs singleton terms only (fuzzylite's weighted average grouped by term)",
+            ));
+        }
+        "COGSS" => {
+            return Err(unsup(
+                format!("METHOD COGSS with ACCU on `{name}`"),
+                "fuzzylite's weighted sum grouped by term has no engine defuzzifier",
+            ));
+        }
+        "COA" => Defuzzifier::Bisector,
+        "LM" => Defuzzifier::SmallestOfMaximum,
+        "RM" => Defuzzifier::LargestOfMaximum,
+        "MM" => {
+            return Err(unsup(
+                format!("METHOD MM of `{name}`"),
+                "fuzzylite takes (smallest + largest maximum) / 2 and jFuzzyLogic the mean of its maximising samples; the engine the length-weighted mean of the maxima",
+            ));
+        }
+        _ => {
+            return Err(unsup(
+                format!("METHOD {m}"),
+                "only COG, COGS, COA, LM, RM and fuzzylite's COGSS",
+            ));
+        }
+    })
+}
+
+/// An output variable from its `DEFUZZIFY` block; `aggregated` if an `ACCU` applies to it.
+fn output_of<R: Real>(
+    mut v: RawVar<'_>,
+    aggregated: bool,
+    n_inputs: usize,
+) -> Result<OutputVariable<'static, R>, FormatError> {
+    let name = v.name;
+    let defuzzifier = defuzzifier_of(&v, aggregated)?;
+    if defuzzifier.is_sugeno() {
+        sugeno_terms(&mut v, n_inputs)?;
+    } else if let Some((tname, _)) = v.terms.iter().find(|t| t.1.is_sugeno()) {
+        return Err(FormatError::unsupported(
+            F,
+            v.line,
+            1,
+            format!("term `{tname}` of `{name}`"),
+            "constant and Linear terms need METHOD COGS or COGSS without ACCU",
+        ));
+    } else if v.terms.iter().all(|t| matches!(t.1, Mf::Singleton { .. })) {
+        let vals: Vec<f64> = v
+            .terms
+            .iter()
+            .filter_map(|t| match t.1 {
+                Mf::Singleton { value } => Some(value),
+                _ => None,
+            })
+            .collect();
+        if vals
+            .iter()
+            .enumerate()
+            .any(|(i, a)| vals[i + 1..].contains(a))
+        {
+            return Err(FormatError::unsupported(
+                F,
+                v.line,
+                1,
+                format!("two singleton terms of `{name}` at one value"),
+                "IEC accumulates per term; the engine merges singletons at one position",
+            ));
+        }
+    }
+    let universe = universe_of::<R>(&v)?;
+    let nrf = v.default.ok_or_else(|| {
+        FormatError::syntax(
+            F,
+            v.line,
+            1,
+            format!("DEFUZZIFY {name}"),
+            "a DEFAULT line",
+            "",
+        )
+    })?;
+    let nrf = match nrf {
+        NoRuleFired::Default(d) if v.lock_previous => NoRuleFired::HoldPrevious(d),
+        NoRuleFired::Error if v.lock_previous => {
+            return Err(FormatError::unsupported(
+                F,
+                v.line,
+                1,
+                format!("DEFAULT := nan with LOCK : PREVIOUS on `{name}`"),
+                "fuzzylite keeps the last value and gives NaN before the first; the engine has no such policy",
+            ));
+        }
+        other => other,
+    };
+    if let (true, NoRuleFired::Default(d) | NoRuleFired::HoldPrevious(d)) = (v.lock_range, nrf) {
+        if !(universe.min.to_f64() <= d && d <= universe.max.to_f64()) {
+            return Err(FormatError::unsupported(
+                F,
+                v.line,
+                1,
+                format!("LOCK : RANGE on `{name}` with a default outside the range"),
+                "fuzzylite clamps the default too; the engine does not",
+            ));
+        }
+    }
+    let no_rule_fired = match nrf {
+        NoRuleFired::Default(d) => NoRuleFired::Default(R::from_f64(d)),
+        NoRuleFired::HoldPrevious(d) => NoRuleFired::HoldPrevious(R::from_f64(d)),
+        NoRuleFired::Error => NoRuleFired::Error,
+    };
+    Ok(OutputVariable {
+        name: Text::Owned(String::from(name)),
+        universe,
+        terms: Seq::Owned(terms_of(v.terms)),
+        defuzzifier,
+        no_rule_fired,
+        clamp_to_universe: v.lock_range,
+    })
+}
+
 fn var_of<'s>(list: &mut Vec<RawVar<'s>>, name: &str) -> Option<RawVar<'s>> {
     list.iter()
         .position(|v| v.name.eq_ignore_ascii_case(name))
         .map(|i| list.remove(i))
 }
 
-fn blocks_accu(p: &mut P<'_>) -> Result<SNorm, FormatError> {
+/// `ACCU : name;` (at `ACCU`): the aggregation, `None` for fuzzylite's `NONE`.
+fn blocks_accu(p: &mut P<'_>) -> Result<Option<SNorm>, FormatError> {
     let kt = p.peek();
     p.expect_kw("ACCU", "ACCU")?;
     p.expect_sym(":", "ACCU")?;
-    let (m, _) = p.ident("ACCU", "MAX or BSUM")?;
+    let (m, _) = p.ident("ACCU", "MAX, BSUM, ASUM, PROBOR, NSUM or NONE")?;
     let s = match m.to_ascii_uppercase().as_str() {
-        "MAX" => SNorm::Maximum,
-        "BSUM" => SNorm::BoundedSum,
+        "NONE" => None,
         "NSUM" => {
             return Err(FormatError::unsupported(
                 F,
@@ -972,18 +1404,104 @@ fn blocks_accu(p: &mut P<'_>) -> Result<SNorm, FormatError> {
                 "the normalised sum divides by the largest total, which the engine has no norm for",
             ));
         }
-        _ => {
+        "SUM" => {
             return Err(FormatError::unsupported(
                 F,
                 kt.line,
                 kt.col,
-                format!("ACCU : {m}"),
-                "only MAX and BSUM",
+                "ACCU : SUM",
+                "jFuzzyLogic's sum is unbounded; the engine's norms stay in [0, 1]",
             ));
         }
+        u => Some(snorm_named(u).ok_or_else(|| {
+            FormatError::unsupported(F, kt.line, kt.col, format!("ACCU : {m}"), SNORMS)
+        })?),
     };
     p.expect_sym(";", "ACCU")?;
     Ok(s)
+}
+
+const TNORMS: &str = "only MIN, PROD, BDIF and fuzzylite's DPROD, EPROD, HPROD, NMIN";
+const SNORMS: &str = "only MAX, ASUM (PROBOR), BSUM and fuzzylite's DSUM, ESUM, HSUM, NMAX";
+
+/// A t-norm by its FCL name (IEC 61131-7, fuzzylite's additions), upper case.
+fn tnorm_named(m: &str) -> Option<TNorm> {
+    Some(match m {
+        "MIN" => TNorm::Minimum,
+        "PROD" => TNorm::AlgebraicProduct,
+        "BDIF" => TNorm::BoundedDifference,
+        "DPROD" => TNorm::DrasticProduct,
+        "EPROD" => TNorm::EinsteinProduct,
+        "HPROD" => TNorm::HamacherProduct,
+        "NMIN" => TNorm::NilpotentMinimum,
+        _ => return None,
+    })
+}
+
+/// An s-norm by its FCL name (IEC 61131-7, fuzzylite's additions, jFuzzyLogic's `PROBOR`).
+fn snorm_named(m: &str) -> Option<SNorm> {
+    Some(match m {
+        "MAX" => SNorm::Maximum,
+        "ASUM" | "PROBOR" => SNorm::AlgebraicSum,
+        "BSUM" => SNorm::BoundedSum,
+        "DSUM" => SNorm::DrasticSum,
+        "ESUM" => SNorm::EinsteinSum,
+        "HSUM" => SNorm::HamacherSum,
+        "NMAX" => SNorm::NilpotentMaximum,
+        _ => return None,
+    })
+}
+
+/// The FCL name of a t-norm (the inverse of [`tnorm_named`]).
+const fn tnorm_name(t: TNorm) -> &'static str {
+    match t {
+        TNorm::Minimum => "MIN",
+        TNorm::AlgebraicProduct => "PROD",
+        TNorm::BoundedDifference => "BDIF",
+        TNorm::DrasticProduct => "DPROD",
+        TNorm::EinsteinProduct => "EPROD",
+        TNorm::HamacherProduct => "HPROD",
+        TNorm::NilpotentMinimum => "NMIN",
+    }
+}
+
+/// The FCL name of an s-norm (the inverse of [`snorm_named`]).
+const fn snorm_name(s: SNorm) -> &'static str {
+    match s {
+        SNorm::Maximum => "MAX",
+        SNorm::AlgebraicSum => "ASUM",
+        SNorm::BoundedSum => "BSUM",
+        SNorm::DrasticSum => "DSUM",
+        SNorm::EinsteinSum => "ESUM",
+        SNorm::HamacherSum => "HSUM",
+        SNorm::NilpotentMaximum => "NMAX",
+    }
+}
+
+/// The De Morgan dual of a t-norm (for a rule block that gives only `AND`).
+const fn dual_or(t: TNorm) -> SNorm {
+    match t {
+        TNorm::Minimum => SNorm::Maximum,
+        TNorm::AlgebraicProduct => SNorm::AlgebraicSum,
+        TNorm::BoundedDifference => SNorm::BoundedSum,
+        TNorm::DrasticProduct => SNorm::DrasticSum,
+        TNorm::EinsteinProduct => SNorm::EinsteinSum,
+        TNorm::HamacherProduct => SNorm::HamacherSum,
+        TNorm::NilpotentMinimum => SNorm::NilpotentMaximum,
+    }
+}
+
+/// The De Morgan dual of an s-norm (for a rule block that gives only `OR`).
+const fn dual_and(s: SNorm) -> TNorm {
+    match s {
+        SNorm::Maximum => TNorm::Minimum,
+        SNorm::AlgebraicSum => TNorm::AlgebraicProduct,
+        SNorm::BoundedSum => TNorm::BoundedDifference,
+        SNorm::DrasticSum => TNorm::DrasticProduct,
+        SNorm::EinsteinSum => TNorm::EinsteinProduct,
+        SNorm::HamacherSum => TNorm::HamacherProduct,
+        SNorm::NilpotentMaximum => TNorm::NilpotentMinimum,
+    }
 }
 
 fn terms_of<R: Real>(terms: Vec<(String, Mf<'static, f64>)>) -> Vec<Term<'static, R>> {
@@ -991,20 +1509,7 @@ fn terms_of<R: Real>(terms: Vec<(String, Mf<'static, f64>)>) -> Vec<Term<'static
         .into_iter()
         .map(|(name, m)| Term {
             name: Text::Owned(name),
-            membership: match m {
-                Mf::Singleton { value } => Mf::Singleton {
-                    value: R::from_f64(value),
-                },
-                Mf::PiecewiseLinear { points } => Mf::PiecewiseLinear {
-                    points: Seq::Owned(
-                        points
-                            .iter()
-                            .map(|&(x, y)| (R::from_f64(x), R::from_f64(y)))
-                            .collect(),
-                    ),
-                },
-                _ => Mf::Singleton { value: R::ZERO },
-            },
+            membership: shapes::cast(m),
         })
         .collect()
 }
@@ -1183,24 +1688,58 @@ fn unary<R: Real>(
         return Err(p.err(construct, "the name of an input variable"));
     };
     p.expect_kw("IS", construct)?;
-    let neg = p.kw("NOT");
-    let (t, _) = p.ident(construct, "a term")?;
-    let Some(k) = inputs[i]
-        .terms
-        .iter()
-        .position(|x| x.name.eq_ignore_ascii_case(t))
-    else {
-        p.pos -= 1;
-        return Err(p.err(construct, &format!("a term of `{v}`")));
+    let hedges = hedges(p);
+    let k = if hedges.last() == Some(&Node::Hedge(crate::operators::Hedge::Any)) && !term_follows(p)
+    {
+        0 // fuzzylite's `x is any`: the hedge ignores the term
+    } else {
+        let (t, _) = p.ident(construct, "a term")?;
+        let Some(k) = inputs[i]
+            .terms
+            .iter()
+            .position(|x| x.name.eq_ignore_ascii_case(t))
+        else {
+            p.pos -= 1;
+            return Err(p.err(construct, &format!("a term of `{v}`")));
+        };
+        k
     };
     nodes.push(Node::Is {
         input: i as u8,
         term: k as u8,
     });
-    if neg {
-        nodes.push(Node::Not);
-    }
+    nodes.extend(hedges.iter().rev());
     Ok(())
+}
+
+/// `true` if the next token can be a term name.
+fn term_follows(p: &P<'_>) -> bool {
+    matches!(p.peek().tok, Tok::Ident(w) if !is_reserved(w))
+}
+
+/// The words between `IS` and the term: IEC's `NOT`, and fuzzylite's hedges (`very`,
+/// `somewhat`, `extremely`, `seldom`, `any`, `not`), as in its rule text. A hedge word
+/// directly before the end of the proposition is the term's name instead.
+fn hedges(p: &mut P<'_>) -> Vec<Node> {
+    let mut out = Vec::new();
+    while let Tok::Ident(w) = p.peek().tok {
+        let lower = w.to_ascii_lowercase();
+        let Some(h) = super::fll::hedge_of(&lower) else {
+            break;
+        };
+        let next = p.toks.get(p.pos + 1).map(|t| t.tok);
+        let before_term =
+            matches!(next, Some(Tok::Ident(n)) if !is_reserved(n) || n.eq_ignore_ascii_case("NOT"));
+        if !(before_term || lower == "any" || lower == "not") {
+            break;
+        }
+        out.push(h);
+        p.bump();
+        if out.len() > 30 {
+            break;
+        }
+    }
+    out
 }
 
 // ---- writing ----------------------------------------------------------------------------
@@ -1309,75 +1848,73 @@ fn cond_text<R: Real>(
     })
 }
 
-/// Writes a definition as an FCL file (point-list and singleton shapes only).
+/// The FCL dialect a file is written in.
+///
+/// Every dialect writes only what its tool reads with the same meaning; what it cannot hold
+/// exactly is an [`ErrorKind::Unsupported`](super::ErrorKind::Unsupported) error naming the
+/// construct.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
+pub enum Dialect {
+    /// IEC 61131-7: point lists and singletons, `ACCU` in the `RULEBLOCK`.
+    #[default]
+    Standard,
+    /// fuzzylite 6 to 8 (its `FclImporter`): fuzzylite's term classes (`Triangle a b c`, ...),
+    /// `ACCU` in each `DEFUZZIFY` block, `DEFAULT := nan` and `v | NC`, `LOCK : RANGE`,
+    /// fuzzylite's rule text (hedges, `and`/`or` precedence), Takagi-Sugeno outputs (`COGS`,
+    /// `COGSS` without `ACCU`), every norm the engine has.
+    Fuzzylite,
+    /// jFuzzyLogic: its functions where they equal the engine's shapes (`trian`, `trape`,
+    /// `gauss`, `gauss2`, `gbell`, `sigm`), point lists otherwise; `ACCU` in the `RULEBLOCK`.
+    JFuzzyLogic,
+}
+
+impl Dialect {
+    /// The dialect for a name: `"standard"` (or `"iec"`), `"fuzzylite"`, `"jfuzzylogic"`
+    /// (case-insensitive).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name.to_ascii_lowercase().as_str() {
+            "standard" | "iec" | "iec61131-7" => Some(Self::Standard),
+            "fuzzylite" => Some(Self::Fuzzylite),
+            "jfuzzylogic" => Some(Self::JFuzzyLogic),
+            _ => None,
+        }
+    }
+
+    /// The name [`from_name`](Self::from_name) reads.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Standard => "standard",
+            Self::Fuzzylite => "fuzzylite",
+            Self::JFuzzyLogic => "jfuzzylogic",
+        }
+    }
+}
+
+/// Writes a definition as an FCL file in the standard dialect (point-list and singleton
+/// shapes only); see [`write_dialect`].
 ///
 /// # Errors
 /// [`ErrorKind::Unsupported`](super::ErrorKind::Unsupported) naming the first construct FCL
 /// cannot hold exactly (see the module docs), or a definition error.
 pub fn write<R: Real>(def: &Definition<'_, R>) -> Result<String, FormatError> {
+    write_dialect(def, Dialect::Standard)
+}
+
+/// Writes a definition as an FCL file in `dialect`.
+///
+/// # Errors
+/// [`ErrorKind::Unsupported`](super::ErrorKind::Unsupported) naming the first construct the
+/// dialect cannot hold exactly, or a definition error.
+pub fn write_dialect<R: Real>(
+    def: &Definition<'_, R>,
+    dialect: Dialect,
+) -> Result<String, FormatError> {
     use core::fmt::Write;
     crate::system::FuzzySystem::new(def.clone())
         .map_err(|e| FormatError::definition(F, 0, "system", e))?;
-    let ident = |s: &str, what: &dyn Fn() -> String| -> Result<(), FormatError> {
-        let ok = s
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-            && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
-            && !is_reserved(s);
-        if ok {
-            Ok(())
-        } else {
-            Err(wunsup(
-                what(),
-                "an FCL name has only letters, digits and `_` and is not a keyword",
-            ))
-        }
-    };
     ident(&def.name, &|| String::from("system name"))?;
-    let ops = def.operators;
-    let and = match ops.conjunction {
-        TNorm::Minimum => "MIN",
-        TNorm::AlgebraicProduct => "PROD",
-        TNorm::BoundedDifference => "BDIF",
-        t => {
-            return Err(wunsup(
-                format!("conjunction {t:?}"),
-                "FCL's AND is MIN, PROD or BDIF",
-            ));
-        }
-    };
-    let or = match ops.disjunction {
-        SNorm::Maximum => "MAX",
-        SNorm::AlgebraicSum => "ASUM",
-        SNorm::BoundedSum => "BSUM",
-        s => {
-            return Err(wunsup(
-                format!("disjunction {s:?}"),
-                "FCL's OR is MAX, ASUM or BSUM",
-            ));
-        }
-    };
-    let act = match ops.implication {
-        TNorm::Minimum => "MIN",
-        TNorm::AlgebraicProduct => "PROD",
-        t => {
-            return Err(wunsup(
-                format!("implication {t:?}"),
-                "FCL's ACT is MIN or PROD",
-            ));
-        }
-    };
-    let accu = match ops.aggregation {
-        SNorm::Maximum => "MAX",
-        SNorm::BoundedSum => "BSUM",
-        s => {
-            return Err(wunsup(
-                format!("aggregation {s:?}"),
-                "FCL's ACCU is MAX or BSUM",
-            ));
-        }
-    };
+    let ops = block_operators(def, dialect)?;
     let mut s = String::new();
     let _ = writeln!(s, "FUNCTION_BLOCK {}\n\nVAR_INPUT", &*def.name);
     for v in def.inputs.iter() {
@@ -1390,149 +1927,360 @@ pub fn write<R: Real>(def: &Definition<'_, R>) -> Result<String, FormatError> {
         let _ = writeln!(s, "    {} : REAL;", v.name);
     }
     let _ = writeln!(s, "END_VAR");
-    let term_line = |s: &mut String, t: &Term<'_, R>, var: &str| -> Result<(), FormatError> {
-        ident(&t.name, &|| format!("term `{}`", t.name))?;
-        match points(&t.membership) {
-            Some(Err(v)) => {
-                let _ = writeln!(s, "    TERM {} := {};", t.name, n(v));
-            }
-            Some(Ok(pts)) => {
-                let p: Vec<String> = pts
-                    .iter()
-                    .map(|&(x, y)| format!("({}, {})", n(x), n(y)))
-                    .collect();
-                let _ = writeln!(s, "    TERM {} := {};", t.name, p.join(" "));
-            }
-            None => {
-                return Err(wunsup(
-                    format!("term `{}` of `{var}`", t.name),
-                    "FCL has point lists and singletons only",
-                ));
-            }
-        }
-        Ok(())
-    };
     for v in def.inputs.iter() {
-        match v.out_of_range {
-            OutOfRange::Allow => {}
-            OutOfRange::Clamp
-                if v.terms
-                    .iter()
-                    .all(|t| clamp_is_identity(&t.membership, v.universe)) => {}
-            p => {
-                return Err(wunsup(
-                    format!("out-of-range policy {p:?} of `{}`", v.name),
-                    "FCL evaluates terms at the given value",
-                ));
-            }
-        }
-        let _ = writeln!(s, "\nFUZZIFY {}", v.name);
-        for t in v.terms.iter() {
-            term_line(&mut s, t, &v.name)?;
-        }
-        let _ = writeln!(
-            s,
-            "    RANGE := ({} .. {});",
-            n(v.universe.min),
-            n(v.universe.max)
-        );
-        let _ = writeln!(s, "END_FUZZIFY");
+        fuzzify_text(&mut s, v, dialect)?;
     }
     for v in def.outputs.iter() {
-        let singletons = v
-            .terms
-            .iter()
-            .all(|t| matches!(t.membership, Mf::Singleton { .. }));
-        let vals: Vec<R> = v
-            .terms
-            .iter()
-            .filter_map(|t| {
-                if let Mf::Singleton { value } = t.membership {
-                    Some(value)
-                } else {
-                    None
-                }
-            })
-            .collect();
-        if vals
-            .iter()
-            .enumerate()
-            .any(|(i, a)| vals[i + 1..].contains(a))
-        {
-            return Err(wunsup(
-                format!("two singleton terms of `{}` at one value", v.name),
-                "IEC accumulates per term; the engine merges singletons at one position",
-            ));
-        }
-        let method = match v.defuzzifier {
-            Defuzzifier::Centroid if singletons => "COGS",
-            Defuzzifier::Centroid => "COG",
-            Defuzzifier::Bisector => "COA",
-            Defuzzifier::SmallestOfMaximum => "LM",
-            Defuzzifier::LargestOfMaximum => "RM",
-            d => {
-                return Err(wunsup(
-                    format!("defuzzifier {d:?} of `{}`", v.name),
-                    "FCL has COG, COGS, COA, LM and RM",
-                ));
-            }
-        };
-        let default = match v.no_rule_fired {
-            NoRuleFired::Default(d) => n(d),
-            NoRuleFired::HoldPrevious(d) if d == R::ZERO => String::from("NC"),
-            p => {
-                return Err(wunsup(
-                    format!("no-rule policy {p:?} of `{}`", v.name),
-                    "FCL has DEFAULT := value and NC (hold, starting at 0)",
-                ));
-            }
-        };
-        let _ = writeln!(s, "\nDEFUZZIFY {}", v.name);
-        for t in v.terms.iter() {
-            term_line(&mut s, t, &v.name)?;
-        }
-        let _ = writeln!(s, "    METHOD : {method};");
-        let _ = writeln!(s, "    DEFAULT := {default};");
-        let _ = writeln!(
-            s,
-            "    RANGE := ({} .. {});",
-            n(v.universe.min),
-            n(v.universe.max)
-        );
-        let _ = writeln!(s, "END_DEFUZZIFY");
+        defuzzify_text(&mut s, v, def.operators.aggregation, dialect)?;
     }
-    let _ = writeln!(
-        s,
-        "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};"
-    );
+    let _ = writeln!(s, "\nRULEBLOCK rules");
+    for line in &ops {
+        let _ = writeln!(s, "    {line}");
+    }
     for (r, rule) in def.rules.iter().enumerate() {
-        let e = tree(&rule.antecedent).ok_or_else(|| {
-            wunsup(
-                format!("rule {}", r + 1),
-                "an antecedent of more than 1024 nodes (or a malformed one)",
-            )
-        })?;
-        let (c, _) = cond_text(&e, def, r)?;
-        let mut line = format!("    RULE {} : IF {c} THEN ", r + 1);
-        for (k, cs) in rule.consequents.iter().enumerate() {
-            if !cs.hedges.is_empty() {
-                return Err(wunsup(
-                    format!("rule {}: consequent hedges", r + 1),
-                    "FCL conclusions name a term",
-                ));
-            }
-            let o = &def.outputs[cs.output as usize];
-            if k > 0 {
-                line.push_str(", ");
-            }
-            let _ = write!(line, "{} IS {}", o.name, o.terms[cs.term as usize].name);
-        }
-        if rule.weight != R::ONE {
-            let _ = write!(line, " WITH {}", n(rule.weight));
-        }
-        line.push(';');
-        let _ = writeln!(s, "{line}");
+        let _ = writeln!(s, "    {}", rule_text(def, r, rule, dialect)?);
     }
     let _ = writeln!(s, "END_RULEBLOCK\n\nEND_FUNCTION_BLOCK");
     Ok(s)
+}
+
+/// An FCL name: letters, digits and `_`, not a keyword.
+fn ident(s: &str, what: &dyn Fn() -> String) -> Result<(), FormatError> {
+    let ok = s
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !is_reserved(s);
+    if ok {
+        Ok(())
+    } else {
+        Err(wunsup(
+            what(),
+            "an FCL name has only letters, digits and `_` and is not a keyword",
+        ))
+    }
+}
+
+/// The operator lines of the rule block.
+fn block_operators<R: Real>(
+    def: &Definition<'_, R>,
+    dialect: Dialect,
+) -> Result<Vec<String>, FormatError> {
+    let ops = def.operators;
+    if dialect == Dialect::Fuzzylite {
+        // fuzzylite has every norm of the engine; ACCU goes into the DEFUZZIFY blocks.
+        return Ok(vec![
+            format!("AND : {};", tnorm_name(ops.conjunction)),
+            format!("OR : {};", snorm_name(ops.disjunction)),
+            format!("ACT : {};", tnorm_name(ops.implication)),
+        ]);
+    }
+    let and = match ops.conjunction {
+        TNorm::Minimum | TNorm::AlgebraicProduct | TNorm::BoundedDifference => {
+            tnorm_name(ops.conjunction)
+        }
+        t => {
+            return Err(wunsup(
+                format!("conjunction {t:?}"),
+                "FCL's AND is MIN, PROD or BDIF",
+            ));
+        }
+    };
+    let or = match ops.disjunction {
+        SNorm::Maximum | SNorm::AlgebraicSum | SNorm::BoundedSum => snorm_name(ops.disjunction),
+        s => {
+            return Err(wunsup(
+                format!("disjunction {s:?}"),
+                "FCL's OR is MAX, ASUM or BSUM",
+            ));
+        }
+    };
+    let act = match ops.implication {
+        TNorm::Minimum | TNorm::AlgebraicProduct => tnorm_name(ops.implication),
+        t => {
+            return Err(wunsup(
+                format!("implication {t:?}"),
+                "FCL's ACT is MIN or PROD",
+            ));
+        }
+    };
+    let accu = match (ops.aggregation, dialect) {
+        (SNorm::Maximum | SNorm::BoundedSum, _) => snorm_name(ops.aggregation),
+        (SNorm::AlgebraicSum, Dialect::JFuzzyLogic) => "PROBOR",
+        (s, _) => {
+            return Err(wunsup(
+                format!("aggregation {s:?}"),
+                "FCL's ACCU is MAX or BSUM (and jFuzzyLogic's PROBOR)",
+            ));
+        }
+    };
+    Ok(vec![
+        format!("AND : {and};"),
+        format!("OR : {or};"),
+        format!("ACT : {act};"),
+        format!("ACCU : {accu};"),
+    ])
+}
+
+/// The text after `TERM name :=` in `dialect`; `input` for the terms of an input.
+fn shape_text<R: Real>(
+    m: &Mf<'_, R>,
+    construct: &dyn Fn() -> String,
+    dialect: Dialect,
+    input: bool,
+) -> Result<String, FormatError> {
+    let list = |pts: &[(R, R)]| {
+        pts.iter()
+            .map(|&(x, y)| format!("({}, {})", n(x), n(y)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let join = |p: &[R]| p.iter().map(|&x| n(x)).collect::<Vec<_>>().join(" ");
+    match dialect {
+        Dialect::Fuzzylite => match m {
+            Mf::Singleton { value } if !input => Ok(n(*value)),
+            Mf::Singleton { .. } => Err(wunsup(
+                construct(),
+                "fuzzylite has no singleton term for an input (a number is a constant function there)",
+            )),
+            Mf::Constant { value } => Ok(n(*value)),
+            Mf::PiecewiseLinear { points } => {
+                if points.windows(2).any(|w| w[0].0 == w[1].0) {
+                    return Err(wunsup(
+                        construct(),
+                        "a vertical edge (repeated x): fuzzylite takes the last point, the engine the largest degree",
+                    ));
+                }
+                Ok(list(points))
+            }
+            _ => super::fll::term_text(m, construct).map_err(|mut e| {
+                e.format = F;
+                e
+            }),
+        },
+        Dialect::JFuzzyLogic => match *m {
+            Mf::Triangle { left, peak, right } => {
+                Ok(format!("trian {}", join(&[left, peak, right])))
+            }
+            Mf::Trapezoid { a, b, c, d }
+                if a.is_finite() && d.is_finite() && (!input || (a < b && c < d)) =>
+            {
+                Ok(format!("trape {}", join(&[a, b, c, d])))
+            }
+            Mf::Gaussian { mean, sigma } => Ok(format!("gauss {}", join(&[mean, sigma]))),
+            Mf::Gaussian2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } if mean1 <= mean2 => Ok(format!("gauss2 {}", join(&[mean1, sigma1, mean2, sigma2]))),
+            Mf::Bell {
+                center,
+                width,
+                slope,
+            } if slope >= R::ZERO => Ok(format!("gbell {}", join(&[width, slope, center]))),
+            Mf::Sigmoid { center, slope } => Ok(format!("sigm {}", join(&[slope, center]))),
+            _ => standard_shape(m, construct, &list),
+        },
+        Dialect::Standard => standard_shape(m, construct, &list),
+    }
+}
+
+/// Writes a point list.
+type PointList<'f, R> = dyn Fn(&[(R, R)]) -> String + 'f;
+
+fn standard_shape<R: Real>(
+    m: &Mf<'_, R>,
+    construct: &dyn Fn() -> String,
+    list: &PointList<'_, R>,
+) -> Result<String, FormatError> {
+    match points(m) {
+        Some(Err(v)) => Ok(n(v)),
+        Some(Ok(pts)) => Ok(list(&pts)),
+        None => Err(wunsup(
+            construct(),
+            "FCL has point lists and singletons only",
+        )),
+    }
+}
+
+fn fuzzify_text<R: Real>(
+    s: &mut String,
+    v: &InputVariable<'_, R>,
+    dialect: Dialect,
+) -> Result<(), FormatError> {
+    use core::fmt::Write;
+    match v.out_of_range {
+        OutOfRange::Allow => {}
+        OutOfRange::Clamp
+            if v.terms
+                .iter()
+                .all(|t| clamp_is_identity(&t.membership, v.universe)) => {}
+        p => {
+            return Err(wunsup(
+                format!("out-of-range policy {p:?} of `{}`", v.name),
+                "FCL evaluates terms at the given value",
+            ));
+        }
+    }
+    let _ = writeln!(s, "\nFUZZIFY {}", v.name);
+    for t in v.terms.iter() {
+        ident(&t.name, &|| format!("term `{}`", t.name))?;
+        let construct = || format!("term `{}` of `{}`", t.name, v.name);
+        let shape = shape_text(&t.membership, &construct, dialect, true)?;
+        let _ = writeln!(s, "    TERM {} := {shape};", t.name);
+    }
+    let _ = writeln!(
+        s,
+        "    RANGE := ({} .. {});",
+        n(v.universe.min),
+        n(v.universe.max)
+    );
+    let _ = writeln!(s, "END_FUZZIFY");
+    Ok(())
+}
+
+fn defuzzify_text<R: Real>(
+    s: &mut String,
+    v: &OutputVariable<'_, R>,
+    aggregation: SNorm,
+    dialect: Dialect,
+) -> Result<(), FormatError> {
+    use core::fmt::Write;
+    let singletons = v
+        .terms
+        .iter()
+        .all(|t| matches!(t.membership, Mf::Singleton { .. }));
+    let vals: Vec<R> = v
+        .terms
+        .iter()
+        .filter_map(|t| match t.membership {
+            Mf::Singleton { value } => Some(value),
+            _ => None,
+        })
+        .collect();
+    if vals
+        .iter()
+        .enumerate()
+        .any(|(i, a)| vals[i + 1..].contains(a))
+    {
+        return Err(wunsup(
+            format!("two singleton terms of `{}` at one value", v.name),
+            "IEC accumulates per term; the engine merges singletons at one position",
+        ));
+    }
+    if !singletons && !vals.is_empty() && dialect == Dialect::Fuzzylite {
+        return Err(wunsup(
+            format!("singletons with other shapes in `{}`", v.name),
+            "fuzzylite reads a number as a constant function, which is a singleton only under COGS",
+        ));
+    }
+    let fuzzylite = dialect == Dialect::Fuzzylite;
+    let method = match v.defuzzifier {
+        Defuzzifier::Centroid if singletons => "COGS",
+        Defuzzifier::Centroid => "COG",
+        Defuzzifier::Bisector => "COA",
+        Defuzzifier::SmallestOfMaximum => "LM",
+        Defuzzifier::LargestOfMaximum => "RM",
+        Defuzzifier::WeightedAverage if fuzzylite => "COGS",
+        Defuzzifier::WeightedSum if fuzzylite => "COGSS",
+        d => {
+            return Err(wunsup(
+                format!("defuzzifier {d:?} of `{}`", v.name),
+                if fuzzylite {
+                    "fuzzylite's MeanOfMaximum is (smallest + largest) / 2, the engine's the length-weighted mean"
+                } else {
+                    "FCL has COG, COGS, COA, LM and RM (fuzzylite's dialect also COGS and COGSS for Sugeno outputs)"
+                },
+            ));
+        }
+    };
+    let default = match v.no_rule_fired {
+        NoRuleFired::Default(d) => n(d),
+        NoRuleFired::HoldPrevious(d) if fuzzylite => format!("{} | NC", n(d)),
+        NoRuleFired::Error if fuzzylite => String::from("nan"),
+        NoRuleFired::HoldPrevious(d) if d == R::ZERO => String::from("NC"),
+        p => {
+            return Err(wunsup(
+                format!("no-rule policy {p:?} of `{}`", v.name),
+                "FCL has DEFAULT := value and NC (hold, starting at 0)",
+            ));
+        }
+    };
+    // Without fuzzylite's `LOCK : RANGE`, clamping is not written: a Mamdani output (the only
+    // kind the other dialects hold) is defuzzified within its range anyway.
+    let _ = writeln!(s, "\nDEFUZZIFY {}", v.name);
+    for t in v.terms.iter() {
+        ident(&t.name, &|| format!("term `{}`", t.name))?;
+        let construct = || format!("term `{}` of `{}`", t.name, v.name);
+        let shape = shape_text(&t.membership, &construct, dialect, false)?;
+        let _ = writeln!(s, "    TERM {} := {shape};", t.name);
+    }
+    let _ = writeln!(s, "    METHOD : {method};");
+    if fuzzylite && !v.defuzzifier.is_sugeno() {
+        let _ = writeln!(s, "    ACCU : {};", snorm_name(aggregation));
+    }
+    let _ = writeln!(s, "    DEFAULT := {default};");
+    if v.clamp_to_universe && fuzzylite {
+        let _ = writeln!(s, "    LOCK : RANGE;");
+    }
+    let _ = writeln!(
+        s,
+        "    RANGE := ({} .. {});",
+        n(v.universe.min),
+        n(v.universe.max)
+    );
+    let _ = writeln!(s, "END_DEFUZZIFY");
+    Ok(())
+}
+
+/// One `RULE n : ...;` line.
+fn rule_text<R: Real>(
+    def: &Definition<'_, R>,
+    r: usize,
+    rule: &Rule<'_, R>,
+    dialect: Dialect,
+) -> Result<String, FormatError> {
+    use core::fmt::Write;
+    let e = tree(&rule.antecedent).ok_or_else(|| {
+        wunsup(
+            format!("rule {}", r + 1),
+            "an antecedent of more than 1024 nodes (or a malformed one)",
+        )
+    })?;
+    let fuzzylite = dialect == Dialect::Fuzzylite;
+    let (c, _) = if fuzzylite {
+        // fuzzylite's own rule text: `and` binds tighter than `or`, hedges, lower case.
+        super::fll::infix(&e, def, r).map_err(|mut e| {
+            e.format = F;
+            e
+        })?
+    } else {
+        cond_text(&e, def, r)?
+    };
+    let (kif, kthen, kis, kand, kwith) = if fuzzylite {
+        ("if", "then", "is", " and ", "with")
+    } else {
+        ("IF", "THEN", "IS", ", ", "WITH")
+    };
+    let mut line = format!("RULE {} : {kif} {c} {kthen} ", r + 1);
+    for (k, cs) in rule.consequents.iter().enumerate() {
+        if !cs.hedges.is_empty() {
+            return Err(wunsup(
+                format!("rule {}: consequent hedges", r + 1),
+                "FCL conclusions name a term",
+            ));
+        }
+        let o = &def.outputs[cs.output as usize];
+        if k > 0 {
+            line.push_str(kand);
+        }
+        let _ = write!(line, "{} {kis} {}", o.name, o.terms[cs.term as usize].name);
+    }
+    if rule.weight != R::ONE {
+        let _ = write!(line, " {kwith} {}", n(rule.weight));
+    }
+    line.push(';');
+    Ok(line)
 }

@@ -70,8 +70,23 @@
 //! | `%braitenberg-fuzzy: NoRuleFired='default',0` (or `'hold',0`, `'error'`) | `[OutputN]` | [`NoRuleFired`] |
 //! | `%braitenberg-fuzzy: ClampToUniverse=1` | `[OutputN]` | `OutputVariable::clamp_to_universe` |
 //!
-//! Other comment lines are ignored; `Version` is accepted and always written as `2.0`. The
-//! connective of a one-clause rule is not kept (it is written as `1`).
+//! Other comment lines (`%`, and `#` and `//` as fuzzylite writes them, also inside `[Rules]`)
+//! are ignored; `Version` is accepted and always written as `2.0`. The connective of a
+//! one-clause rule is not kept (it is written as `1`).
+//!
+//! # Generations and writers
+//! - MATLAB `writefis`/`writeFIS` from R2006 on: files without `Version`, `Version=2.0` and
+//!   `3.0`; `DisableStructuralChecks` (R2018b and later, no effect on evaluation) is accepted;
+//!   type-2 systems (`TypeReductionMethod`, `Type='mamdanitype2'`) and custom functions
+//!   (`AndMethod='myand'`, `MF1='a':'mymf',[..]`) are refused by name.
+//! - fuzzylite's `.fis` export (`#Code automatically generated with fuzzylite`, `Version=` 5
+//!   and later): its norm names (`bounded_difference`, `drastic_product`, `einstein_product`,
+//!   `hamacher_product`, `nilpotent_minimum`, `bounded_sum`, `drastic_sum`, `einstein_sum`,
+//!   `hamacher_sum`, `nilpotent_maximum`; `normalized_sum`, `sum`: error) and term types
+//!   `rampmf`, `rectmf`, `discretemf`. With a fuzzylite `Version`, every term means
+//!   fuzzylite's class (`trimf` is `Triangle`, ...), refused where fuzzylite and the engine
+//!   differ (S/Z/Pi shapes with a step, a repeated x). `binarymf`, `concavemf`, `cosinemf`,
+//!   `spikemf`, `function` and fractional (hedge) rule indices: error.
 
 // File parsing is not a hot path; the error carries owned text for its message.
 #![allow(clippy::result_large_err)]
@@ -80,6 +95,7 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
 
+use super::shapes::{self, ShapeError};
 use super::{
     Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, parse_num, tree, validate,
     with_char_columns, without_bom, words,
@@ -166,6 +182,11 @@ fn sections(text: &str) -> Result<Parsed<'_>, FormatError> {
             continue;
         }
         let lead = line.len() - line.trim_start().len();
+        if t.starts_with('#') || t.starts_with("//") {
+            // fuzzylite's export starts with a `#` comment and marks rule blocks in [Rules]
+            // with `# RuleBlock name`; its importer, like MATLAB's, skips comment lines.
+            continue;
+        }
         if let Some(c) = t.strip_prefix('%') {
             let c = c.trim_start();
             if let Some(rest) = c.strip_prefix(EXT) {
@@ -397,10 +418,20 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
                 "ImpMethod",
                 "AggMethod",
                 "DefuzzMethod",
+                // MATLAB R2018b and later (`mamfis`/`sugfis` objects): no effect on evaluation.
+                "DisableStructuralChecks",
             ]
             .iter()
             .any(|k| k.eq_ignore_ascii_case(e.key))
         };
+        if e.key.eq_ignore_ascii_case("TypeReductionMethod") {
+            return Err(unsup(
+                e.line,
+                1,
+                &format!("key `{}` in [System] (a type-2 system)", e.key),
+                "the engine has type-1 fuzzy sets only",
+            ));
+        }
         if !known {
             return Err(unsup(
                 e.line,
@@ -411,6 +442,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
         }
     }
     let name = quoted(sys.need("Name")?, "Name")?;
+    let by_fuzzylite = written_by_fuzzylite(sys);
     let (ty, tl, tc) = method(sys, "Type")?;
     let sugeno = match ty.to_ascii_lowercase().as_str() {
         "mamdani" => false,
@@ -431,12 +463,13 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let conjunction = match and {
         "min" => TNorm::Minimum,
         "prod" => TNorm::AlgebraicProduct,
+        x if fuzzylite_tnorm(x).is_some() => fuzzylite_tnorm(x).unwrap_or(TNorm::Minimum),
         _ => {
             return Err(unsup(
                 l,
                 c,
                 &format!("AndMethod '{and}'"),
-                "only 'min' and 'prod'",
+                "only 'min', 'prod' and fuzzylite's t-norm names (a custom MATLAB function cannot be mapped)",
             ));
         }
     };
@@ -444,12 +477,13 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let disjunction = match or {
         "max" => SNorm::Maximum,
         "probor" => SNorm::AlgebraicSum,
+        x if fuzzylite_snorm(x).is_some() => fuzzylite_snorm(x).unwrap_or(SNorm::Maximum),
         _ => {
             return Err(unsup(
                 l,
                 c,
                 &format!("OrMethod '{or}'"),
-                "only 'max' and 'probor'",
+                "only 'max', 'probor' and fuzzylite's s-norm names (a custom MATLAB function cannot be mapped)",
             ));
         }
     };
@@ -457,12 +491,13 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let implication = match imp {
         "min" => TNorm::Minimum,
         "prod" => TNorm::AlgebraicProduct,
+        x if fuzzylite_tnorm(x).is_some() => fuzzylite_tnorm(x).unwrap_or(TNorm::Minimum),
         _ => {
             return Err(unsup(
                 l,
                 c,
                 &format!("ImpMethod '{imp}'"),
-                "only 'min' and 'prod'",
+                "only 'min', 'prod' and fuzzylite's t-norm names (a custom MATLAB function cannot be mapped)",
             ));
         }
     };
@@ -471,6 +506,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
         "max" => SNorm::Maximum,
         "probor" => SNorm::AlgebraicSum,
         "sum" if sugeno => SNorm::BoundedSum,
+        x if fuzzylite_snorm(x).is_some() => fuzzylite_snorm(x).unwrap_or(SNorm::Maximum),
         "sum" => {
             return Err(unsup(
                 l,
@@ -484,7 +520,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
                 l,
                 c,
                 &format!("AggMethod '{agg}'"),
-                "only 'max' and 'probor'",
+                "only 'max', 'probor' and fuzzylite's s-norm names (a custom MATLAB function cannot be mapped)",
             ));
         }
     };
@@ -523,7 +559,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let mut inputs = Vec::new();
     for i in 1..=ni {
         let s = find("Input", i)?;
-        let (vname, universe, terms) = variable::<T>(s, false, sugeno)?;
+        let (vname, universe, terms) = variable::<T>(s, false, sugeno, by_fuzzylite)?;
         let mut out_of_range = OutOfRange::Allow;
         if let Some(e) = s.ext("OutOfRange") {
             out_of_range = match quoted(e, "OutOfRange")? {
@@ -551,7 +587,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let mut outputs = Vec::new();
     for i in 1..=no {
         let s = find("Output", i)?;
-        let (vname, universe, terms) = variable::<T>(s, true, sugeno)?;
+        let (vname, universe, terms) = variable::<T>(s, true, sugeno, by_fuzzylite)?;
         let lo = universe.min.to_f64();
         let hi = universe.max.to_f64();
         let cons = format!("DefuzzMethod '{dm}'");
@@ -653,6 +689,39 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     validate(F, def)
 }
 
+/// fuzzylite's names for the t-norms MATLAB lacks (its `.fis` export writes them).
+fn fuzzylite_tnorm(name: &str) -> Option<TNorm> {
+    Some(match name {
+        "bounded_difference" => TNorm::BoundedDifference,
+        "drastic_product" => TNorm::DrasticProduct,
+        "einstein_product" => TNorm::EinsteinProduct,
+        "hamacher_product" => TNorm::HamacherProduct,
+        "nilpotent_minimum" => TNorm::NilpotentMinimum,
+        _ => return None,
+    })
+}
+
+/// fuzzylite's names for the s-norms MATLAB lacks (`normalized_sum` and `sum` have no
+/// bounded engine norm).
+fn fuzzylite_snorm(name: &str) -> Option<SNorm> {
+    Some(match name {
+        "bounded_sum" => SNorm::BoundedSum,
+        "drastic_sum" => SNorm::DrasticSum,
+        "einstein_sum" => SNorm::EinsteinSum,
+        "hamacher_sum" => SNorm::HamacherSum,
+        "nilpotent_maximum" => SNorm::NilpotentMaximum,
+        _ => return None,
+    })
+}
+
+/// `true` for a file written by fuzzylite (its `Version=` is fuzzylite's own, 4 and later;
+/// MATLAB writes 2.0 or 3.0): its terms mean fuzzylite's term classes.
+fn written_by_fuzzylite(sys: &Section<'_>) -> bool {
+    sys.get("Version")
+        .and_then(|e| e.value.split('.').next()?.trim().parse::<u32>().ok())
+        .is_some_and(|major| major >= 4)
+}
+
 fn no_rule<T: Real>(e: &Entry<'_>) -> Result<NoRuleFired<T>, FormatError> {
     let v = e.value;
     let bad = || {
@@ -690,7 +759,12 @@ fn index_of(section: &str, kind: &str) -> Option<usize> {
 
 type Var<T> = (String, Universe<T>, Vec<Term<'static, T>>);
 
-fn variable<T: Real>(s: &Section<'_>, output: bool, sugeno: bool) -> Result<Var<T>, FormatError> {
+fn variable<T: Real>(
+    s: &Section<'_>,
+    output: bool,
+    sugeno: bool,
+    fuzzylite: bool,
+) -> Result<Var<T>, FormatError> {
     let kind = if output { "Output" } else { "Input" };
     for e in &s.entries {
         let ok = if e.ext {
@@ -747,7 +821,7 @@ fn variable<T: Real>(s: &Section<'_>, output: bool, sugeno: bool) -> Result<Var<
                     "",
                 )
             })?;
-        terms.push(mf::<T>(e, &name, output, sugeno, kind)?);
+        terms.push(mf::<T>(e, &name, (output, sugeno, fuzzylite), kind)?);
     }
     if let Some(e) = s
         .entries
@@ -768,8 +842,7 @@ fn variable<T: Real>(s: &Section<'_>, output: bool, sugeno: bool) -> Result<Var<
 fn mf<T: Real>(
     e: &Entry<'_>,
     var: &str,
-    output: bool,
-    sugeno: bool,
+    (output, sugeno, fuzzylite): (bool, bool, bool),
     kind: &str,
 ) -> Result<Term<'static, T>, FormatError> {
     let v = e.value;
@@ -825,6 +898,36 @@ fn mf<T: Real>(
             ))
         }
     };
+    let by_fuzzylite = if fuzzylite || matches!(ty, "rampmf" | "rectmf" | "discretemf") {
+        fuzzylite_term(ty, &p)
+    } else {
+        None
+    };
+    if let Some(r) = by_fuzzylite {
+        let membership = r.map_err(|err| match err {
+            ShapeError::Syntax(exp, found) => syn(
+                e.line,
+                pcol,
+                &format!("'{ty}' parameters of `{tname}`"),
+                &exp,
+                &found,
+            ),
+            ShapeError::Unsupported(what, why) => unsup(
+                e.line,
+                e.vcol + tstart,
+                &format!("{what} ('{ty}' term `{tname}` of `{var}`)"),
+                &why,
+            ),
+        })?;
+        let term = Term {
+            name: Text::Owned(String::from(tname)),
+            membership: shapes::cast(membership),
+        };
+        term.check(var).map_err(|err| {
+            FormatError::definition(F, e.line, format!("{} of `{var}`", e.key), err)
+        })?;
+        return Ok(term);
+    }
     let membership = match ty {
         "trimf" => {
             need(3)?;
@@ -961,6 +1064,42 @@ fn mf<T: Real>(
     term.check(var)
         .map_err(|err| FormatError::definition(F, e.line, format!("{} of `{var}`", e.key), err))?;
     Ok(term)
+}
+
+/// A `.fis` term type written by fuzzylite, as fuzzylite's term class (its semantics): the
+/// class and the parameters in fuzzylite's order. `None` for the types MATLAB's meaning
+/// covers (constant, linear) and unknown ones.
+fn fuzzylite_term(ty: &str, p: &[f64]) -> Option<Result<Mf<'static, f64>, ShapeError>> {
+    let pick =
+        |idx: &[usize]| -> Vec<f64> { idx.iter().filter_map(|&i| p.get(i).copied()).collect() };
+    let want = |n: usize| {
+        if p.len() == n {
+            Ok(())
+        } else {
+            Err(ShapeError::Syntax(
+                format!("{n} numbers"),
+                format!("{} numbers", p.len()),
+            ))
+        }
+    };
+    let (class, n, order): (&str, usize, &[usize]) = match ty {
+        "trimf" => ("Triangle", 3, &[0, 1, 2]),
+        "trapmf" => ("Trapezoid", 4, &[0, 1, 2, 3]),
+        "gaussmf" => ("Gaussian", 2, &[1, 0]),
+        "gauss2mf" => ("GaussianProduct", 4, &[1, 0, 3, 2]),
+        "gbellmf" => ("Bell", 3, &[2, 0, 1]),
+        "sigmf" => ("Sigmoid", 2, &[1, 0]),
+        "dsigmf" => ("SigmoidDifference", 4, &[1, 0, 2, 3]),
+        "psigmf" => ("SigmoidProduct", 4, &[1, 0, 2, 3]),
+        "smf" => ("SShape", 2, &[0, 1]),
+        "zmf" => ("ZShape", 2, &[0, 1]),
+        "pimf" => ("PiShape", 4, &[0, 1, 2, 3]),
+        "rampmf" => ("Ramp", 2, &[0, 1]),
+        "rectmf" => ("Rectangle", 2, &[0, 1]),
+        "discretemf" => return Some(shapes::fuzzylite("Discrete", p)),
+        _ => return None,
+    };
+    Some(want(n).and_then(|()| shapes::fuzzylite(class, &pick(order))))
 }
 
 fn rule<T: Real>(

@@ -957,7 +957,7 @@ struct P<'k, 's, T: 'static> {
 
 const HEDGES: [&str; 6] = ["not", "very", "somewhat", "extremely", "seldom", "any"];
 
-fn hedge_of(w: &str) -> Option<Node> {
+pub(crate) fn hedge_of(w: &str) -> Option<Node> {
     Some(match w {
         "not" => Node::Not,
         "very" => Node::Hedge(Hedge::Very),
@@ -1206,7 +1206,7 @@ fn join<T: Real>(p: &[T]) -> String {
     p.iter().map(|&x| n(x)).collect::<Vec<_>>().join(" ")
 }
 
-fn term_text<T: Real>(
+pub(crate) fn term_text<T: Real>(
     m: &Mf<'_, T>,
     construct: &dyn Fn() -> String,
 ) -> Result<String, FormatError> {
@@ -1356,7 +1356,7 @@ fn prop<T: Real>(e: &Expr, def: &Definition<'_, T>, r: usize) -> Result<String, 
 }
 
 /// Infix text and precedence (3 atom, 2 and, 1 or).
-fn infix<T: Real>(
+pub(crate) fn infix<T: Real>(
     e: &Expr,
     def: &Definition<'_, T>,
     r: usize,

@@ -2,9 +2,9 @@
 //!
 //! | format | module | read | write |
 //! |---|---|---|---|
-//! | MATLAB Fuzzy Logic Toolbox `.fis` (`writefis`, `Version=2.0` and older) | [`fis`] | yes | yes |
+//! | MATLAB Fuzzy Logic Toolbox `.fis` (`writefis`/`writeFIS`, no `Version` to `3.0`) and fuzzylite's `.fis` export | [`fis`] | yes | yes |
 //! | fuzzylite 6 FLL `.fll` (and the fuzzylite 5 keys `accumulation:`, `activation: <TNorm>`) | [`fll`] | yes | yes |
-//! | IEC 61131-7 Fuzzy Control Language `.fcl` | [`fcl`] | yes | yes (point-list shapes only) |
+//! | IEC 61131-7 Fuzzy Control Language `.fcl`, with fuzzylite's and jFuzzyLogic's extensions | [`fcl`] | yes | yes, in a [`Dialect`]: standard (point lists), `fuzzylite`, `jfuzzylogic` |
 //!
 //! [`load`] and [`save`] pick the format by the file extension; [`Format`] does the same for
 //! text in memory. Every reader has a generic `read_as::<T>` for `f32` definitions.
@@ -58,6 +58,9 @@ use crate::system::{Definition, FuzzySystem};
 pub mod fcl;
 pub mod fis;
 pub mod fll;
+mod shapes;
+
+pub use fcl::Dialect;
 
 /// The largest file the readers accept (16 MiB).
 pub const MAX_INPUT_BYTES: usize = 16 << 20;
@@ -243,10 +246,31 @@ impl Format {
     /// # Errors
     /// See the format's module.
     pub fn write<T: Real>(self, def: &Definition<'_, T>) -> Result<String, FormatError> {
-        match self {
-            Self::Fis => fis::write(def),
-            Self::Fll => fll::write(def),
-            Self::Fcl => fcl::write(def),
+        self.write_dialect(def, Dialect::Standard)
+    }
+
+    /// Writes a definition as text in this format and `dialect` (FCL: see [`Dialect`]; `.fis`
+    /// and `.fll` have one dialect each, [`Dialect::Standard`]).
+    ///
+    /// # Errors
+    /// See the format's module; another dialect than [`Dialect::Standard`] for `.fis` or
+    /// `.fll` is an [`ErrorKind::Unsupported`] error.
+    pub fn write_dialect<T: Real>(
+        self,
+        def: &Definition<'_, T>,
+        dialect: Dialect,
+    ) -> Result<String, FormatError> {
+        match (self, dialect) {
+            (Self::Fis, Dialect::Standard) => fis::write(def),
+            (Self::Fll, Dialect::Standard) => fll::write(def),
+            (Self::Fcl, d) => fcl::write_dialect(def, d),
+            (f, d) => Err(FormatError::unsupported(
+                format_name(f),
+                0,
+                0,
+                alloc::format!("dialect `{}`", d.name()),
+                "dialects are for .fcl files; .fis and .fll have one dialect each (standard)",
+            )),
         }
     }
 }
@@ -283,8 +307,21 @@ pub fn load(path: impl AsRef<Path>) -> Result<Definition<'static, f64>, FormatEr
 /// # Errors
 /// I/O errors, an unknown extension, or the format's write errors.
 pub fn save<T: Real>(path: impl AsRef<Path>, def: &Definition<'_, T>) -> Result<(), FormatError> {
+    save_dialect(path, def, Dialect::Standard)
+}
+
+/// Writes a definition to a file in `dialect` (see [`Format::write_dialect`]), picking the
+/// format by the extension.
+///
+/// # Errors
+/// As [`save`], and a dialect the format does not have.
+pub fn save_dialect<T: Real>(
+    path: impl AsRef<Path>,
+    def: &Definition<'_, T>,
+    dialect: Dialect,
+) -> Result<(), FormatError> {
     let path = path.as_ref();
-    let text = format_of(path)?.write(def)?;
+    let text = format_of(path)?.write_dialect(def, dialect)?;
     std::fs::write(path, text)
         .map_err(|e| FormatError::io(path.display().to_string(), e.to_string()))
 }

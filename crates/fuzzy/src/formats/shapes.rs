@@ -1,0 +1,499 @@
+//! Named membership-function shapes of the tools that write FCL and `.fis` files: fuzzylite's
+//! term classes (`Triangle a b c`, written by fuzzylite's FCL exporter) and jFuzzyLogic's FCL
+//! functions (`trian a b c`, `trape`, `gauss`, ...). One step of the readers: a shape name and
+//! its numeric parameters in, the engine's shape (or the reason it has none) out.
+//!
+//! A shape is mapped only where the engine computes the same function; where the source tool
+//! differs (even at one point of an input), the shape is refused with the reason.
+
+// Exact comparisons are the point here: a shape is mapped only where it is the same function.
+#![allow(clippy::float_cmp)]
+
+use alloc::format;
+use alloc::string::String;
+use alloc::vec::Vec;
+
+use crate::membership::MembershipFunction as Mf;
+use crate::seq::Seq;
+
+/// Why a shape is not read: a syntax problem (wrong parameter count) or a shape the engine
+/// cannot compute exactly.
+#[derive(Debug)]
+pub(crate) enum ShapeError {
+    /// Expected, found.
+    Syntax(String, String),
+    /// The construct, and why it cannot be mapped.
+    Unsupported(String, String),
+}
+
+/// Which tool's vocabulary a shape name belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Vocabulary {
+    /// fuzzylite's term classes (`Triangle`, `Trapezoid`, ...).
+    Fuzzylite,
+    /// jFuzzyLogic's FCL functions (`trian`, `trape`, ...).
+    JFuzzyLogic,
+}
+
+const JFL: [&str; 10] = [
+    "trian",
+    "trape",
+    "gauss",
+    "gauss2",
+    "gbell",
+    "sigm",
+    "dsigm",
+    "cosine",
+    "singletons",
+    "function",
+];
+
+const FUZZYLITE: [&str; 16] = [
+    "Triangle",
+    "Trapezoid",
+    "Rectangle",
+    "Ramp",
+    "Gaussian",
+    "GaussianProduct",
+    "Bell",
+    "Sigmoid",
+    "SigmoidDifference",
+    "SigmoidProduct",
+    "SShape",
+    "ZShape",
+    "PiShape",
+    "Discrete",
+    "Constant",
+    "Linear",
+];
+
+/// fuzzylite classes the engine has no shape for.
+const FUZZYLITE_OTHER: [&str; 8] = [
+    "Arc",
+    "Binary",
+    "Concave",
+    "Cosine",
+    "Function",
+    "SemiEllipse",
+    "Spike",
+    "Aggregated",
+];
+
+/// The vocabulary a shape name belongs to (jFuzzyLogic's names case-insensitively, as its
+/// lexer reads them; fuzzylite's class names case-insensitively too: they do not collide).
+pub(crate) fn vocabulary(name: &str) -> Option<Vocabulary> {
+    if JFL.iter().any(|k| k.eq_ignore_ascii_case(name)) {
+        Some(Vocabulary::JFuzzyLogic)
+    } else if FUZZYLITE
+        .iter()
+        .chain(FUZZYLITE_OTHER.iter())
+        .any(|k| k.eq_ignore_ascii_case(name))
+    {
+        Some(Vocabulary::Fuzzylite)
+    } else {
+        None
+    }
+}
+
+fn count(name: &str, p: &[f64], n: usize) -> Result<(), ShapeError> {
+    if p.len() == n {
+        Ok(())
+    } else {
+        Err(ShapeError::Syntax(
+            format!("{n} parameters for {name}"),
+            format!("{} parameters", p.len()),
+        ))
+    }
+}
+
+/// A fuzzylite term class with its parameters (fuzzylite's order; an extra last parameter is
+/// the height, of which only 1 is accepted). `Linear` keeps its coefficients as given (the
+/// caller completes a missing constant term once the inputs are known).
+pub(crate) fn fuzzylite(class: &str, params: &[f64]) -> Result<Mf<'static, f64>, ShapeError> {
+    let Some(canon) = FUZZYLITE.iter().find(|k| k.eq_ignore_ascii_case(class)) else {
+        return Err(ShapeError::Unsupported(
+            format!("term class `{class}`"),
+            String::from(
+                "not one of Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Discrete, Constant, Linear",
+            ),
+        ));
+    };
+    let fixed = match *canon {
+        "Triangle" | "Bell" => 3,
+        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
+        "Rectangle" | "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
+        "Constant" => 1,
+        _ => usize::MAX,
+    };
+    let mut p: Vec<f64> = params.to_vec();
+    let height = |h: f64| {
+        if h == 1.0 {
+            Ok(())
+        } else {
+            Err(ShapeError::Unsupported(
+                format!("height {h} of a {canon} term"),
+                String::from("the engine's terms have height 1"),
+            ))
+        }
+    };
+    if fixed != usize::MAX {
+        if p.len() == fixed + 1 {
+            height(p[fixed])?;
+            p.pop();
+        }
+        count(canon, &p, fixed)?;
+    }
+    let step = |a: f64, b: f64| {
+        if a < b {
+            Ok(())
+        } else {
+            Err(ShapeError::Unsupported(
+                format!("{canon} with a step ({a} >= {b})"),
+                String::from("fuzzylite steps at the start, the engine at the midpoint"),
+            ))
+        }
+    };
+    Ok(match *canon {
+        "Triangle" => Mf::Triangle {
+            left: p[0],
+            peak: p[1],
+            right: p[2],
+        },
+        "Trapezoid" => Mf::Trapezoid {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
+        "Rectangle" => Mf::Rectangle {
+            start: p[0],
+            end: p[1],
+        },
+        "Ramp" => Mf::Ramp {
+            start: p[0],
+            end: p[1],
+        },
+        "Gaussian" => Mf::Gaussian {
+            mean: p[0],
+            sigma: p[1],
+        },
+        "GaussianProduct" => Mf::Gaussian2 {
+            mean1: p[0],
+            sigma1: p[1],
+            mean2: p[2],
+            sigma2: p[3],
+        },
+        "Bell" => Mf::Bell {
+            center: p[0],
+            width: p[1],
+            slope: p[2],
+        },
+        "Sigmoid" => Mf::Sigmoid {
+            center: p[0],
+            slope: p[1],
+        },
+        "SigmoidDifference" => Mf::SigmoidDifference {
+            center1: p[0],
+            slope1: p[1],
+            slope2: p[2],
+            center2: p[3],
+        },
+        "SigmoidProduct" => Mf::SigmoidProduct {
+            center1: p[0],
+            slope1: p[1],
+            slope2: p[2],
+            center2: p[3],
+        },
+        "SShape" => {
+            step(p[0], p[1])?;
+            Mf::SShape {
+                start: p[0],
+                end: p[1],
+            }
+        }
+        "ZShape" => {
+            step(p[0], p[1])?;
+            Mf::ZShape {
+                start: p[0],
+                end: p[1],
+            }
+        }
+        "PiShape" => {
+            step(p[0], p[1])?;
+            step(p[2], p[3])?;
+            Mf::PiShape {
+                a: p[0],
+                b: p[1],
+                c: p[2],
+                d: p[3],
+            }
+        }
+        "Constant" => Mf::Constant { value: p[0] },
+        "Discrete" => {
+            if p.len() % 2 == 1 {
+                height(p[p.len() - 1])?;
+                p.pop();
+            }
+            discrete(p.chunks(2).map(|c| (c[0], c[1])).collect())?
+        }
+        _ => Mf::Linear {
+            coefficients: Seq::Owned(p),
+        },
+    })
+}
+
+/// fuzzylite's `Discrete` (also its FCL point lists): a repeated `x` is refused, because
+/// fuzzylite takes the last point there and the engine the largest degree.
+pub(crate) fn discrete(points: Vec<(f64, f64)>) -> Result<Mf<'static, f64>, ShapeError> {
+    if points.windows(2).any(|w| w[0].0 == w[1].0) {
+        return Err(ShapeError::Unsupported(
+            String::from("a point list with a repeated x"),
+            String::from(
+                "fuzzylite takes the last point at a repeated x, the engine the largest degree",
+            ),
+        ));
+    }
+    Ok(Mf::PiecewiseLinear {
+        points: Seq::Owned(points),
+    })
+}
+
+/// A jFuzzyLogic FCL function with its parameters (jFuzzyLogic's order). `input` says whether
+/// the term belongs to an input, where single points matter (an output's sets are integrated,
+/// so a difference at one point does not change the defuzzified value).
+pub(crate) fn jfuzzylogic(
+    name: &str,
+    params: &[f64],
+    input: bool,
+) -> Result<Mf<'static, f64>, ShapeError> {
+    let lower = name.to_ascii_lowercase();
+    let p = params;
+    Ok(match lower.as_str() {
+        "trian" => {
+            count("trian", p, 3)?;
+            // jFuzzyLogic: 1 at the peak first, then 0 outside [min, max], then the two
+            // slopes: the engine's triangle, also with a vertical edge.
+            Mf::Triangle {
+                left: p[0],
+                peak: p[1],
+                right: p[2],
+            }
+        }
+        "trape" => {
+            count("trape", p, 4)?;
+            // jFuzzyLogic gives 0 at x <= a and x >= d before it gives 1 on [b, c]: with a
+            // vertical edge (a == b or c == d) the edge point has degree 0, the engine's 1.
+            if input && (p[0] == p[1] || p[2] == p[3]) {
+                return Err(ShapeError::Unsupported(
+                    format!("trape {} {} {} {} of an input", p[0], p[1], p[2], p[3]),
+                    String::from(
+                        "with a vertical edge (a == b or c == d) jFuzzyLogic gives degree 0 at the edge, the engine 1; write the edge as a point list",
+                    ),
+                ));
+            }
+            Mf::Trapezoid {
+                a: p[0],
+                b: p[1],
+                c: p[2],
+                d: p[3],
+            }
+        }
+        "gauss" => {
+            count("gauss", p, 2)?;
+            Mf::Gaussian {
+                mean: p[0],
+                sigma: p[1],
+            }
+        }
+        "gauss2" => {
+            count("gauss2", p, 4)?;
+            if p[0] > p[2] {
+                return Err(ShapeError::Unsupported(
+                    String::from("gauss2 with mean1 > mean2"),
+                    String::from("jFuzzyLogic refuses it"),
+                ));
+            }
+            Mf::Gaussian2 {
+                mean1: p[0],
+                sigma1: p[1],
+                mean2: p[2],
+                sigma2: p[3],
+            }
+        }
+        "gbell" => {
+            count("gbell", p, 3)?;
+            // `gbell a b mean`: 1 / (1 + |(x - mean) / a|^(2b)).
+            Mf::Bell {
+                width: p[0],
+                slope: p[1],
+                center: p[2],
+            }
+        }
+        "sigm" => {
+            count("sigm", p, 2)?;
+            // `sigm gain center`: 1 / (1 + exp(-gain (x - center))).
+            Mf::Sigmoid {
+                slope: p[0],
+                center: p[1],
+            }
+        }
+        "dsigm" => {
+            count("dsigm", p, 4)?;
+            // jFuzzyLogic: max(s1 - s2, 0); the engine: |s1 - s2|. They agree where s1 >= s2
+            // everywhere: equal gains, the second sigmoid shifted the way the gain points.
+            let (a1, c1, a2, c2) = (p[0], p[1], p[2], p[3]);
+            let ordered = a1 == a2 && ((a1 >= 0.0 && c1 <= c2) || (a1 <= 0.0 && c1 >= c2));
+            if !ordered {
+                return Err(ShapeError::Unsupported(
+                    format!("dsigm {a1} {c1} {a2} {c2}"),
+                    String::from(
+                        "jFuzzyLogic clips the difference of the sigmoids at 0, the engine takes its absolute value; they agree only for equal gains with the second sigmoid behind the first",
+                    ),
+                ));
+            }
+            Mf::SigmoidDifference {
+                slope1: a1,
+                center1: c1,
+                slope2: a2,
+                center2: c2,
+            }
+        }
+        "singletons" => {
+            if p.len() == 2 && p[1] == 1.0 {
+                Mf::Singleton { value: p[0] }
+            } else {
+                return Err(ShapeError::Unsupported(
+                    String::from("`singletons` with several points or a degree other than 1"),
+                    String::from("the engine's singleton is one point of degree 1"),
+                ));
+            }
+        }
+        "cosine" => {
+            return Err(ShapeError::Unsupported(
+                String::from("membership function `cosine`"),
+                String::from("the engine has no cosine shape"),
+            ));
+        }
+        _ => {
+            return Err(ShapeError::Unsupported(
+                format!("membership function `{name}`"),
+                String::from("the engine has no shape defined by a formula"),
+            ));
+        }
+    })
+}
+
+/// The error for a shape name the engine has no shape for, whatever its parameters (checked
+/// before the parameters, which may not even be numbers: fuzzylite's `Function` has a formula).
+pub(crate) fn refused(name: &str) -> Option<ShapeError> {
+    if FUZZYLITE_OTHER.iter().any(|k| k.eq_ignore_ascii_case(name))
+        && !name.eq_ignore_ascii_case("cosine")
+    {
+        return Some(ShapeError::Unsupported(
+            format!("term class `{name}`"),
+            String::from("the engine has no such shape"),
+        ));
+    }
+    if name.eq_ignore_ascii_case("cosine") || name.eq_ignore_ascii_case("function") {
+        return jfuzzylogic(name, &[], false).err();
+    }
+    None
+}
+
+/// A shape read in `f64` as the definition's number type.
+pub(crate) fn cast<R: crate::real::Real>(m: Mf<'static, f64>) -> Mf<'static, R> {
+    let t = R::from_f64;
+    match m {
+        Mf::Triangle { left, peak, right } => Mf::Triangle {
+            left: t(left),
+            peak: t(peak),
+            right: t(right),
+        },
+        Mf::Trapezoid { a, b, c, d } => Mf::Trapezoid {
+            a: t(a),
+            b: t(b),
+            c: t(c),
+            d: t(d),
+        },
+        Mf::Rectangle { start, end } => Mf::Rectangle {
+            start: t(start),
+            end: t(end),
+        },
+        Mf::Ramp { start, end } => Mf::Ramp {
+            start: t(start),
+            end: t(end),
+        },
+        Mf::Singleton { value } => Mf::Singleton { value: t(value) },
+        Mf::Gaussian { mean, sigma } => Mf::Gaussian {
+            mean: t(mean),
+            sigma: t(sigma),
+        },
+        Mf::Gaussian2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => Mf::Gaussian2 {
+            mean1: t(mean1),
+            sigma1: t(sigma1),
+            mean2: t(mean2),
+            sigma2: t(sigma2),
+        },
+        Mf::Bell {
+            center,
+            width,
+            slope,
+        } => Mf::Bell {
+            center: t(center),
+            width: t(width),
+            slope: t(slope),
+        },
+        Mf::Sigmoid { center, slope } => Mf::Sigmoid {
+            center: t(center),
+            slope: t(slope),
+        },
+        Mf::SigmoidDifference {
+            slope1,
+            center1,
+            slope2,
+            center2,
+        } => Mf::SigmoidDifference {
+            slope1: t(slope1),
+            center1: t(center1),
+            slope2: t(slope2),
+            center2: t(center2),
+        },
+        Mf::SigmoidProduct {
+            slope1,
+            center1,
+            slope2,
+            center2,
+        } => Mf::SigmoidProduct {
+            slope1: t(slope1),
+            center1: t(center1),
+            slope2: t(slope2),
+            center2: t(center2),
+        },
+        Mf::SShape { start, end } => Mf::SShape {
+            start: t(start),
+            end: t(end),
+        },
+        Mf::ZShape { start, end } => Mf::ZShape {
+            start: t(start),
+            end: t(end),
+        },
+        Mf::PiShape { a, b, c, d } => Mf::PiShape {
+            a: t(a),
+            b: t(b),
+            c: t(c),
+            d: t(d),
+        },
+        Mf::PiecewiseLinear { points } => Mf::PiecewiseLinear {
+            points: Seq::Owned(points.iter().map(|&(x, y)| (t(x), t(y))).collect()),
+        },
+        Mf::Constant { value } => Mf::Constant { value: t(value) },
+        Mf::Linear { coefficients } => Mf::Linear {
+            coefficients: Seq::Owned(coefficients.iter().map(|&c| t(c)).collect()),
+        },
+    }
+}
