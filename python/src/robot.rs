@@ -80,19 +80,37 @@ fn rows(obj: &Bound<'_, PyAny>, cols: usize, what: &str) -> PyResult<(Vec<f64>, 
 }
 
 fn twist_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<BodyTwist> {
-    if let Ok(t) = obj.cast::<PyBodyTwist>() {
-        return Ok(t.get().inner);
-    }
-    let [vx, vy, w] = numbers::<3>(obj, what)?;
-    Ok(BodyTwist::new(vx, vy, w))
+    let t = if let Ok(t) = obj.cast::<PyBodyTwist>() {
+        t.get().inner
+    } else {
+        let [vx, vy, w] = numbers::<3>(obj, what)?;
+        BodyTwist::new(vx, vy, w)
+    };
+    t.check_finite().map_err(|e| robot_err(obj.py(), &e))?;
+    Ok(t)
+}
+
+/// The model's check of a steer pair given to one of its pure helpers.
+fn pair_arg(py: Python<'_>, beta_1_rad: f64, beta_2_rad: f64) -> PyResult<()> {
+    core_robot::check_steer_pair(beta_1_rad, beta_2_rad).map_err(|e| robot_err(py, &e))
 }
 
 fn posture_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Posture> {
-    if let Ok(p) = obj.cast::<PyPosture>() {
-        return Ok(p.get().inner);
-    }
-    let [x, y, h] = numbers::<3>(obj, what)?;
-    Ok(Posture::new(x, y, h))
+    let p = if let Ok(p) = obj.cast::<PyPosture>() {
+        p.get().inner
+    } else {
+        let [x, y, h] = numbers::<3>(obj, what)?;
+        Posture::new(x, y, h)
+    };
+    [
+        ("posture.x_m", p.x_m),
+        ("posture.y_m", p.y_m),
+        ("posture.heading_rad", p.heading_rad),
+    ]
+    .into_iter()
+    .try_for_each(|(name, v)| core_robot::check_finite(name, v))
+    .map_err(|e| robot_err(obj.py(), &e))?;
+    Ok(p)
 }
 
 fn wheels_arg(angles: &Bound<'_, PyAny>, speeds: &Bound<'_, PyAny>) -> PyResult<[WheelCommand; 4]> {
@@ -850,7 +868,9 @@ impl PyChassis {
     }
 
     fn angles(obj: &Bound<'_, PyAny>) -> PyResult<[f64; 4]> {
-        numbers::<4>(obj, "angles")
+        let a = numbers::<4>(obj, "angles")?;
+        core_robot::check_wheel_angles(&a).map_err(|e| robot_err(obj.py(), &e))?;
+        Ok(a)
     }
 }
 
@@ -1022,17 +1042,19 @@ impl PyChassis {
     // --- kinematics -------------------------------------------------------------------------
 
     /// The ICR fixed by the steer pair ``(beta_1, beta_2)`` [rad], from Sigma.
-    fn icr(&self, beta_1_rad: f64, beta_2_rad: f64) -> PyIcr {
-        PyIcr {
+    fn icr(&self, py: Python<'_>, beta_1_rad: f64, beta_2_rad: f64) -> PyResult<PyIcr> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(PyIcr {
             inner: self.inner.icr(beta_1_rad, beta_2_rad),
-        }
+        })
     }
 
     /// The ICR as the intersection of the axle lines of wheels 1 and 2.
-    fn icr_geometric(&self, beta_1_rad: f64, beta_2_rad: f64) -> PyIcr {
-        PyIcr {
+    fn icr_geometric(&self, py: Python<'_>, beta_1_rad: f64, beta_2_rad: f64) -> PyResult<PyIcr> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(PyIcr {
             inner: self.inner.icr_geometric(beta_1_rad, beta_2_rad),
-        }
+        })
     }
 
     /// ``Sigma(beta_c)`` of equation 4.10, shape ``(3,)`` [m, m, 1].
@@ -1041,8 +1063,9 @@ impl PyChassis {
         py: Python<'py>,
         beta_1_rad: f64,
         beta_2_rad: f64,
-    ) -> Bound<'py, PyArray1<f64>> {
-        vector3(py, &self.inner.sigma(beta_1_rad, beta_2_rad))
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(vector3(py, &self.inner.sigma(beta_1_rad, beta_2_rad)))
     }
 
     /// ``N(beta_c) = dSigma/dbeta_c`` of equations 4.17-4.18, shape ``(3, 2)``.
@@ -1052,6 +1075,7 @@ impl PyChassis {
         beta_1_rad: f64,
         beta_2_rad: f64,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
         nalgebra_matrix(py, &self.inner.sigma_derivative(beta_1_rad, beta_2_rad))
     }
 
@@ -1063,8 +1087,12 @@ impl PyChassis {
         py: Python<'py>,
         beta_1_rad: f64,
         beta_2_rad: f64,
-    ) -> Bound<'py, PyArray1<f64>> {
-        array4(py, &self.inner.betas_from_pair(beta_1_rad, beta_2_rad))
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(array4(
+            py,
+            &self.inner.betas_from_pair(beta_1_rad, beta_2_rad),
+        ))
     }
 
     /// Equations 4.5/4.6 as printed (right only for a clockwise-numbered rectangle):
@@ -1143,15 +1171,21 @@ impl PyChassis {
 
     /// The motion the pair asks for, normalised so the fastest wheel moves at 1 m/s:
     /// ``(unit_twist, eta_per_mps, degenerate)``.
-    fn pair_motion(&self, beta_1_rad: f64, beta_2_rad: f64) -> (PyBodyTwist, f64, bool) {
+    fn pair_motion(
+        &self,
+        py: Python<'_>,
+        beta_1_rad: f64,
+        beta_2_rad: f64,
+    ) -> PyResult<(PyBodyTwist, f64, bool)> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
         let m = self.inner.pair_motion(beta_1_rad, beta_2_rad);
-        (
+        Ok((
             PyBodyTwist {
                 inner: m.unit_twist,
             },
             m.eta_per_mps,
             m.degenerate,
-        )
+        ))
     }
 
     /// The thesis's ``eta`` of ``twist`` for the pair [1/s]: the least-squares coefficient
@@ -1160,10 +1194,12 @@ impl PyChassis {
     #[pyo3(signature = (beta_1_rad, beta_2_rad, *, twist))]
     fn eta_of(
         &self,
+        py: Python<'_>,
         beta_1_rad: f64,
         beta_2_rad: f64,
         twist: &Bound<'_, PyAny>,
     ) -> PyResult<Option<f64>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
         let t = twist_arg(twist, "twist")?;
         Ok(self.inner.eta_of(beta_1_rad, beta_2_rad, &t))
     }
@@ -1353,13 +1389,18 @@ impl PyChassis {
         py: Python<'py>,
         beta_1_rad: f64,
         beta_2_rad: f64,
-    ) -> Bound<'py, PyArray1<f64>> {
-        array4(py, &self.inner.effort_coefficients(beta_1_rad, beta_2_rad))
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(array4(
+            py,
+            &self.inner.effort_coefficients(beta_1_rad, beta_2_rad),
+        ))
     }
 
     /// ``h1(beta) = Sigma^T (M + E J_phi E^T) Sigma`` of equation 4.14 [kg m^2].
-    fn h1(&self, beta_1_rad: f64, beta_2_rad: f64) -> f64 {
-        self.inner.h1(beta_1_rad, beta_2_rad)
+    fn h1(&self, py: Python<'_>, beta_1_rad: f64, beta_2_rad: f64) -> PyResult<f64> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
+        Ok(self.inner.h1(beta_1_rad, beta_2_rad))
     }
 
     /// ``Phi1(beta) = Sigma^T (M + E J_phi E^T) N(beta_c)`` of equation 4.15, shape ``(2,)``.
@@ -1368,9 +1409,10 @@ impl PyChassis {
         py: Python<'py>,
         beta_1_rad: f64,
         beta_2_rad: f64,
-    ) -> Bound<'py, PyArray1<f64>> {
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        pair_arg(py, beta_1_rad, beta_2_rad)?;
         let p = self.inner.phi1(beta_1_rad, beta_2_rad);
-        PyArray1::from_iter(py, p.iter().copied())
+        Ok(PyArray1::from_iter(py, p.iter().copied()))
     }
 
     /// The effort ``L = h1 eta_dot + Phi1 zeta eta`` of the corrected 4.13/4.19 [N m]:
@@ -1510,8 +1552,9 @@ pub(crate) fn integrate_rk4(
 
 /// Wraps an angle into ``[-pi, pi)`` [rad] (drift-free).
 #[pyfunction]
-pub(crate) fn wrap_angle(angle_rad: f64) -> f64 {
-    core_robot::wrap_angle(angle_rad)
+pub(crate) fn wrap_angle(py: Python<'_>, angle_rad: f64) -> PyResult<f64> {
+    core_robot::check_finite("angle_rad", angle_rad).map_err(|e| robot_err(py, &e))?;
+    Ok(core_robot::wrap_angle(angle_rad))
 }
 
 /// Splits the effort ``effort_nm`` (the right side of 4.19) over wheels with coefficients
@@ -1519,7 +1562,8 @@ pub(crate) fn wrap_angle(angle_rad: f64) -> f64 {
 /// all wheels, or 4 values each a limit or ``None``): ``(torques_nm (4,), saturated)``.
 ///
 /// Raises:
-///     RobotValueError: wrong argument shapes or an unknown distribution.
+///     RobotValueError: wrong argument shapes, an unknown distribution, a non-finite number or
+///     a negative limit.
 #[pyfunction]
 #[pyo3(signature = (a, effort_nm, *, distribution = "equal_magnitude", max_torque_nm = None))]
 pub(crate) fn distribute_torque<'py>(
@@ -1553,7 +1597,8 @@ pub(crate) fn distribute_torque<'py>(
             }
         }
     };
-    let split = core_robot::distribute_torque(&coeffs, effort_nm, d, &limits);
+    let split = core_robot::try_distribute_torque(&coeffs, effort_nm, d, &limits)
+        .map_err(|e| robot_err(py, &e))?;
     Ok((array4(py, &split.torques_nm), split.saturated))
 }
 

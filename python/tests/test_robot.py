@@ -805,3 +805,55 @@ def test_robot_type_refuses_non_finite_angles_instead_of_hanging():
             chassis.robot_type([bad, 0.0, 0.0, 0.0])
         assert "beta_rad[0]" in str(e.value)
     assert chassis.robot_type([0.0] * 4) == (1, 2)
+
+
+PAIR_HELPERS = ("icr", "icr_geometric", "sigma", "sigma_derivative", "pair_motion", "h1",
+                "phi1", "effort_coefficients", "wheel_angles_from_pair")
+ANGLE_HELPERS = ("c1", "e_matrix", "j1", "robot_type")
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_helpers_refuse_non_finite_inputs_like_step_does(bad):
+    """The pure helpers computed NaN from NaN (a 'point' ICR at NaN); they now raise the
+    model's own error naming the argument."""
+    c = Chassis.thesis()
+    for name in PAIR_HELPERS:
+        with pytest.raises(RobotValueError, match=r"beta_2_rad = .* is not finite"):
+            getattr(c, name)(0.1, bad)
+    for name in ANGLE_HELPERS:
+        with pytest.raises(RobotValueError, match=r"beta_rad\[2\] = .* is not finite"):
+            getattr(c, name)([0.0, 0.0, bad, 0.0])
+    twist = BodyTwist(bad, 0.0, 0.0)
+    for call in (lambda: c.spin_rates([0.0] * 4, twist),
+                 lambda: c.slip_residual_mps([0.0] * 4, twist),
+                 lambda: c.wheel_velocities(twist),
+                 lambda: c.contact_heading(0, twist),
+                 lambda: c.eta_of(0.1, 0.1, twist=twist)):
+        with pytest.raises(RobotValueError, match=r"twist.vx_mps"):
+            call()
+    with pytest.raises(RobotValueError, match=r"posture.heading_rad"):
+        c.posture_rate(Posture(0.0, 0.0, bad), BodyTwist(1.0, 0.0, 0.0))
+    with pytest.raises(RobotValueError, match="angle_rad"):
+        wrap_angle(bad)
+    # finite inputs still give the same numbers
+    assert np.all(np.isfinite(c.sigma(0.1, 0.3))) and c.h1(0.1, 0.3) > 0
+    assert wrap_angle(7.0) == pytest.approx(7.0 - 2 * math.pi, abs=1e-15)
+
+
+def test_distribute_torque_refuses_negative_and_non_finite_limits():
+    a = Chassis.thesis().effort_coefficients(0.1, 0.1)
+    with pytest.raises(RobotValueError, match=r"max_torque_nm\[0\] = -1 is invalid; it must be >= 0"):
+        distribute_torque(a, 1.0, max_torque_nm=-1)
+    with pytest.raises(RobotValueError, match=r"max_torque_nm\[1\] = -2"):
+        distribute_torque(a, 1.0, max_torque_nm=[None, -2.0, 1.0, 1.0])
+    with pytest.raises(RobotValueError, match=r"max_torque_nm\[0\] = NaN is not finite"):
+        distribute_torque(a, 1.0, max_torque_nm=float("nan"))
+    with pytest.raises(RobotValueError, match="effort_nm = NaN"):
+        distribute_torque(a, float("nan"))
+    with pytest.raises(RobotValueError, match=r"a\[0\] = NaN"):
+        distribute_torque([float("nan"), 1.0, 1.0, 1.0], 1.0)
+    # a zero limit is a valid (stalled) limit; the split itself is unchanged
+    t, sat = distribute_torque([1.0, 1.0, 1.0, 1.0], 4.0, max_torque_nm=0.0)
+    assert list(t) == [0.0] * 4 and sat
+    t, sat = distribute_torque([1.0, 1.0, 1.0, 1.0], 4.0)
+    assert list(t) == [1.0] * 4 and not sat

@@ -133,6 +133,52 @@ pub fn distribute_torque(
     }
 }
 
+/// [`distribute_torque`] for inputs from outside the model: every coefficient, the effort and
+/// every limit must be finite, and each limit `>= 0` (a negative limit would give torques of
+/// the wrong sign).
+///
+/// ```
+/// use braitenberg_robot::{try_distribute_torque, TorqueDistribution};
+/// let a = [-2.0, 2.0, 2.0, -2.0];
+/// let e = try_distribute_torque(&a, 8.0, TorqueDistribution::EqualMagnitude, &[Some(-1.0); 4]);
+/// assert!(e.unwrap_err().to_string().starts_with("max_torque_nm[0] = -1 is invalid"));
+/// ```
+///
+/// # Errors
+/// [`RobotError::NonFinite`] naming `a[i]`, `effort_nm` or `max_torque_nm[i]`;
+/// [`RobotError::InvalidParameter`] for a negative limit.
+pub fn try_distribute_torque(
+    a: &[f64; 4],
+    effort: f64,
+    distribution: TorqueDistribution,
+    max_torque_nm: &[Option<f64>; 4],
+) -> Result<TorqueSplit, crate::RobotError> {
+    const A: [&str; 4] = ["a[0]", "a[1]", "a[2]", "a[3]"];
+    const LIMIT: [&str; 4] = [
+        "max_torque_nm[0]",
+        "max_torque_nm[1]",
+        "max_torque_nm[2]",
+        "max_torque_nm[3]",
+    ];
+    for (name, &ai) in A.iter().zip(a) {
+        crate::check_finite(name, ai)?;
+    }
+    crate::check_finite("effort_nm", effort)?;
+    for (name, lim) in LIMIT.iter().zip(max_torque_nm) {
+        if let Some(l) = *lim {
+            crate::check_finite(name, l)?;
+            if l < 0.0 {
+                return Err(crate::RobotError::InvalidParameter {
+                    field: name,
+                    value: l,
+                    requirement: ">= 0 N m (a torque limit; None for no limit)",
+                });
+            }
+        }
+    }
+    Ok(distribute_torque(a, effort, distribution, max_torque_nm))
+}
+
 /// Equations 4.19-4.20 exactly as printed (with `eta_dot` for `eta`): `H_i = L sign(a_i) /
 /// sigma`, `sigma = sum a_i`, `tau_0 = L / (a . H)`, `tau = H tau_0`. Kept to document the
 /// printed form: it returns `None` where it divides by zero (`sum a_i = 0`, e.g. rotation

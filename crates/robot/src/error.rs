@@ -150,6 +150,43 @@ pub(crate) fn finite(what: &'static str, value: f64) -> Result<(), RobotError> {
     }
 }
 
+/// Checks an input the way the model's own entry points do: `Ok(())` if `value` is finite,
+/// else [`RobotError::NonFinite`] naming `what`. For callers that hand numbers to the
+/// model's pure helpers (which compute NaN from NaN rather than checking every input).
+///
+/// ```
+/// assert!(braitenberg_robot::check_finite("beta_1_rad", 0.3).is_ok());
+/// let e = braitenberg_robot::check_finite("beta_1_rad", f64::NAN).unwrap_err();
+/// assert_eq!(e.to_string(), "beta_1_rad = NaN is not finite; pass a finite number");
+/// ```
+///
+/// # Errors
+/// [`RobotError::NonFinite`].
+pub fn check_finite(what: &'static str, value: f64) -> Result<(), RobotError> {
+    finite_any(what, value)
+}
+
+/// [`check_finite`] for four wheel angles (named `beta_rad[0]` .. `beta_rad[3]`).
+///
+/// # Errors
+/// [`RobotError::NonFinite`] naming the first non-finite angle.
+pub fn check_wheel_angles(beta_rad: &[f64; 4]) -> Result<(), RobotError> {
+    const NAMES: [&str; 4] = ["beta_rad[0]", "beta_rad[1]", "beta_rad[2]", "beta_rad[3]"];
+    for (name, &b) in NAMES.iter().zip(beta_rad) {
+        finite_any(name, b)?;
+    }
+    Ok(())
+}
+
+/// [`check_finite`] for a steer pair (named `beta_1_rad`, `beta_2_rad`).
+///
+/// # Errors
+/// [`RobotError::NonFinite`] naming the first non-finite angle.
+pub fn check_steer_pair(beta_1_rad: f64, beta_2_rad: f64) -> Result<(), RobotError> {
+    finite_any("beta_1_rad", beta_1_rad)?;
+    finite_any("beta_2_rad", beta_2_rad)
+}
+
 /// `Ok(())` if `value` is finite (any magnitude: positions far from the origin are fine).
 pub(crate) fn finite_any(what: &'static str, value: f64) -> Result<(), RobotError> {
     if value.is_finite() {

@@ -100,8 +100,13 @@ pub use drive::{
     CarLike, CarLikeConfig, DifferentialDrive, DifferentialDriveConfig, Drive, DriveCommand,
     FourWheelSteer, TickRecord,
 };
-pub use dynamics::{TorqueDistribution, TorqueSplit, distribute_torque, printed_even_distribution};
-pub use error::{MAX_DT_S, MAX_INPUT_MAGNITUDE, RobotError};
+pub use dynamics::{
+    TorqueDistribution, TorqueSplit, distribute_torque, printed_even_distribution,
+    try_distribute_torque,
+};
+pub use error::{
+    MAX_DT_S, MAX_INPUT_MAGNITUDE, RobotError, check_finite, check_steer_pair, check_wheel_angles,
+};
 pub use integrate::{Integrator, integrate_arc, integrate_rk4};
 pub use kinematics::{ETA_SIGMA_MIN, Icr, PairMotion, RobotType};
 pub use limits::MotionLimits;

@@ -98,8 +98,15 @@ impl BodyTwist {
         self.vx_mps.is_finite() && self.vy_mps.is_finite() && self.yaw_rate_radps.is_finite()
     }
 
+    /// `Ok(())` if every component is finite and within
+    /// [`MAX_INPUT_MAGNITUDE`](crate::MAX_INPUT_MAGNITUDE), else the error naming it
+    /// (`twist.vx_mps`, ...).
+    ///
+    /// # Errors
+    /// [`RobotError::NonFinite`](crate::RobotError::NonFinite),
+    /// [`RobotError::OutOfRange`](crate::RobotError::OutOfRange).
     #[inline]
-    pub(crate) fn check_finite(&self) -> Result<(), crate::RobotError> {
+    pub fn check_finite(&self) -> Result<(), crate::RobotError> {
         crate::error::finite("twist.vx_mps", self.vx_mps)?;
         crate::error::finite("twist.vy_mps", self.vy_mps)?;
         crate::error::finite("twist.yaw_rate_radps", self.yaw_rate_radps)
