@@ -1,19 +1,20 @@
 # Two entry points for a fresh machine with only cargo and python3:
 #   make demo   sets everything up and runs the main job
-#   make test   sets everything up and passes every test (Rust and Python)
+#   make test   sets everything up and passes every test (Rust and Python, and the sdist and
+#               manylinux wheel installed into fresh venvs outside the repository)
 PYTHON ?= python3
 VENV   := .venv
 VPY    := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 OUT    ?= out
 
-.PHONY: demo test venv browser python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean
+.PHONY: demo test venv browser fuzzylite-tool python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean package-data sdist wheel package-check
 
 demo: python-build
-	$(VPY) -m braitenberg thesis --out $(OUT)/thesis
+	$(VPY) -m braitenberg thesis --out $(OUT)/thesis --overwrite
 	@echo "open $(OUT)/thesis/report.html (or report.md): every thesis experiment, its figures and numbers"
 
-test: rust-lint rust-test nostd python-test
+test: rust-lint rust-test nostd python-test package-check
 
 $(STAMP): python/requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -39,6 +40,48 @@ rust-test:
 	cargo test -p braitenberg-e2e --test golden --features std-float
 	cargo bench --no-run
 
+# Packaging (ARCHITECTURE.md, "The Python package"). The extension embeds python/scenarios/, a
+# copy of scenarios/ (an sdist holds python/ but not the repository root): after editing
+# scenarios/, `make package-data` (python/tests/test_data.py fails until the two agree).
+# Release builds use their own cargo target directory, so they never wait for, or invalidate,
+# the development build in target/release.
+DIST       := target/dist
+PKG_TARGET := $(CURDIR)/target/package-check
+PKG_DIR    := $(or $(TMPDIR),/tmp)/braitenberg-package-check
+
+package-data:
+	rm -f python/scenarios/*.toml
+	cp scenarios/*.toml python/scenarios/
+
+sdist: venv
+	rm -f $(DIST)/braitenberg-*.tar.gz
+	$(VENV)/bin/maturin sdist -m python/Cargo.toml -o $(DIST)
+
+# The release wheel: zig links the extension against glibc 2.17, maturin tags it manylinux2014
+# and refuses it if any symbol is newer; auditwheel prints the tag the symbols allow.
+wheel: venv
+	$(VPY) -m pip install --quiet -r python/requirements-release.txt
+	rm -f $(DIST)/braitenberg-*.whl
+	PATH=$(CURDIR)/$(VENV)/bin:$$PATH CARGO_TARGET_DIR=$(PKG_TARGET) $(VENV)/bin/maturin build \
+		--release --zig --compatibility manylinux2014 -m python/Cargo.toml -o $(DIST)
+	$(VPY) -m auditwheel show $(DIST)/braitenberg-*.whl
+
+# What a pip user gets: the sdist installed (compiled) into a fresh venv outside the
+# repository, README.md's Python block run there in an empty folder; then the release wheel
+# in a second fresh venv, the same block.
+package-check: sdist wheel
+	rm -rf $(PKG_DIR) && mkdir -p $(PKG_DIR)/sdist-run $(PKG_DIR)/wheel-run
+	$(VPY) ci/readme_python_block.py README.md > $(PKG_DIR)/readme.py
+	$(PYTHON) -m venv $(PKG_DIR)/sdist-venv
+	@echo "pip install $$(ls $(DIST)/braitenberg-*.tar.gz) (compiles the extension)"
+	CARGO_TARGET_DIR=$(PKG_TARGET) $(PKG_DIR)/sdist-venv/bin/pip install --quiet \
+		"$$(ls $(DIST)/braitenberg-*.tar.gz)[plot,data]"
+	cd $(PKG_DIR)/sdist-run && $(PKG_DIR)/sdist-venv/bin/python ../readme.py
+	$(PYTHON) -m venv $(PKG_DIR)/wheel-venv
+	$(PKG_DIR)/wheel-venv/bin/pip install --quiet "$$(ls $(DIST)/braitenberg-*.whl)[plot,data]"
+	cd $(PKG_DIR)/wheel-run && $(PKG_DIR)/wheel-venv/bin/python ../readme.py
+	@echo "package-check: the sdist and the manylinux wheel install and run README's Python block"
+
 # The no_std crates (fuzzy, robot, control) in a #![no_std] staticlib: built for the host and
 # linked into a C harness that runs one thesis control tick, and built for a Cortex-M4F.
 NOSTD_TARGET := thumbv7em-none-eabihf
@@ -57,7 +100,14 @@ browser:
 	@command -v chromium >/dev/null && command -v chromedriver >/dev/null || \
 		(apt-get update -q && apt-get install -y -q chromium chromium-driver)
 
-python-test: python-build browser
+# fuzzylite's own command-line tool (Debian's fuzzylite 6.0) for python/tests/test_fuzzylite_tool.py
+# and crates/fuzzy/data/conformance/fuzzylite6/regenerate.py.
+fuzzylite-tool:
+	@command -v fuzzylite >/dev/null || \
+		(apt-get update -q && apt-get install -y -q fuzzylite) || \
+		echo "fuzzylite could not be installed: python/tests/test_fuzzylite_tool.py skips"
+
+python-test: python-build browser fuzzylite-tool
 	$(VPY) -m pytest python/tests -q
 
 bench:

@@ -648,11 +648,13 @@ impl PyFuzzySystem {
             };
             Raise::format(&e, Some(&shown), false).into_pyerr(py)
         };
-        let meta = std::fs::metadata(&path).map_err(|e| os_error(&e, &shown))?;
-        if meta.len() > formats::MAX_INPUT_BYTES as u64 {
-            return Err(too_big(meta.len()));
-        }
-        let bytes = std::fs::read(&path).map_err(|e| os_error(&e, &shown))?;
+        let bytes = formats::read_bounded(&path, formats::MAX_INPUT_BYTES).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::FileTooLarge {
+                too_big(formats::MAX_INPUT_BYTES as u64 + 1)
+            } else {
+                os_error(&e, &shown)
+            }
+        })?;
         let text = formats::text_of(format_name(format), &bytes)
             .map_err(|e| Raise::format(&e, Some(&shown), false).into_pyerr(py))?;
         let def = format

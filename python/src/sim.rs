@@ -10,7 +10,7 @@ use std::sync::{Mutex, PoisonError};
 
 use braitenberg_sim::SimError;
 use braitenberg_sim::SonarReading;
-use braitenberg_sim::batch;
+use braitenberg_sim::batch::{self, Kept};
 use braitenberg_sim::behavior::Coordinated;
 use braitenberg_sim::collision::FootprintSpec;
 use braitenberg_sim::recording::{EndReason, Event, Recording};
@@ -156,13 +156,19 @@ fn recording_dict<'py>(
     rec: Recording,
     scenario: &Scenario,
 ) -> PyResult<Bound<'py, PyDict>> {
+    kept_dict(py, Kept::whole(rec.summary(), rec), scenario)
+}
+
+fn kept_dict<'py>(py: Python<'py>, k: Kept, scenario: &Scenario) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("names", rec.names())?;
-    summary_into(py, &d, &rec)?;
-    d.set_item("behavior_names", rec.behavior_names())?;
-    d.set_item("emotion_names", rec.emotion_names())?;
+    d.set_item("names", &k.names)?;
+    d.set_item("events", events_list(py, &k.events)?)?;
+    d.set_item("summary", to_py(py, "the run summary", &k.summary)?)?;
+    d.set_item("end", end_name(k.end))?;
+    d.set_item("behavior_names", &k.behaviors)?;
+    d.set_item("emotion_names", &k.emotions)?;
     let columns = PyList::empty(py);
-    for c in rec.into_columns() {
+    for c in k.columns {
         columns.append(PyArray1::from_vec(py, c))?;
     }
     d.set_item("columns", columns)?;
@@ -178,11 +184,12 @@ fn recording_dict<'py>(
     Ok(d)
 }
 
-fn summary_into(py: Python<'_>, d: &Bound<'_, PyDict>, rec: &Recording) -> PyResult<()> {
-    d.set_item("events", events_list(py, rec.events())?)?;
-    d.set_item("summary", to_py(py, "the run summary", &rec.summary())?)?;
-    d.set_item("end", end_name(rec.end()))?;
-    Ok(())
+fn summary_dict<'py>(py: Python<'py>, k: &Kept) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("events", events_list(py, &k.events)?)?;
+    d.set_item("summary", to_py(py, "the run summary", &k.summary)?)?;
+    d.set_item("end", end_name(k.end))?;
+    Ok(d)
 }
 
 fn events_list<'py>(py: Python<'py>, events: &[Event]) -> PyResult<Bound<'py, PyAny>> {
@@ -530,7 +537,8 @@ impl PyScenario {
 
 /// Runs every scenario on rayon's threads (``threads`` of them, default one per core) without
 /// the GIL; raw recording dicts in input order (with ``keep_recordings=False`` only
-/// ``events``, ``summary`` and ``end``).
+/// ``events``, ``summary`` and ``end``; with ``signals``, a list of names, only ``t_s`` and
+/// those columns, dropped on the worker as each run ends so memory stays bounded).
 ///
 /// ``progress``, if given, is called as ``progress(done, total)`` with the GIL held each time
 /// more runs have finished (and once at the end). Ctrl-C (or an exception from ``progress``)
@@ -542,18 +550,27 @@ impl PyScenario {
 /// Raises:
 ///     ScenarioError, SimulationError: the first run that failed (``index`` names it).
 #[pyfunction]
-#[pyo3(signature = (scenarios, threads = None, keep_recordings = true, progress = None))]
+#[pyo3(signature = (scenarios, threads = None, keep_recordings = true, progress = None, signals = None))]
 fn run_batch_raw<'py>(
     py: Python<'py>,
     scenarios: Vec<PyRef<'py, PyScenario>>,
     threads: Option<usize>,
     keep_recordings: bool,
     progress: Option<&Bound<'py, PyAny>>,
+    signals: Option<Vec<String>>,
 ) -> PyResult<Bound<'py, PyList>> {
     let list: Vec<Scenario> = scenarios.into_iter().map(|s| s.inner.clone()).collect();
     let watch = batch::BatchWatch::new();
+    // without recordings only the summary and events are kept: `t_s` alone
+    let signals = if keep_recordings {
+        signals
+    } else {
+        Some(Vec::new())
+    };
     let (outcome, stopped) = run_watched(py, progress, list.len(), &watch, || {
-        batch::run_all_watched(threads, &list, &watch)
+        batch::run_all_watched_with(threads, &list, &watch, |run| {
+            Kept::of(run, signals.as_deref())
+        })
     });
     let results = outcome.map_err(|e| sim_err(py, &e))?;
     let out = PyList::empty(py);
@@ -577,11 +594,9 @@ fn run_batch_raw<'py>(
             }
         };
         if keep_recordings {
-            out.append(recording_dict(py, run.recording, s)?)?;
+            out.append(kept_dict(py, run, s)?)?;
         } else {
-            let d = PyDict::new(py);
-            summary_into(py, &d, &run.recording)?;
-            out.append(d)?;
+            out.append(summary_dict(py, &run)?)?;
         }
     }
     if let Some(e) = stopped {
@@ -1161,57 +1176,33 @@ fn index_arg(py: Python<'_>, index: i64, kind: &'static str) -> PyResult<usize> 
 }
 
 /// The repository's `scenarios/*.toml` files, built into the module so that an installed
-/// package (which has no checkout beside it) can run the thesis report.
-const SCENARIO_FILES: [(&str, &str); 11] = [
-    (
-        "avoid_gain.toml",
-        include_str!("../../scenarios/avoid_gain.toml"),
-    ),
-    (
-        "blind_spot.toml",
-        include_str!("../../scenarios/blind_spot.toml"),
-    ),
-    (
-        "emotions.toml",
-        include_str!("../../scenarios/emotions.toml"),
-    ),
-    (
-        "goal_around_obstacle.toml",
-        include_str!("../../scenarios/goal_around_obstacle.toml"),
-    ),
-    (
-        "goal_loop.toml",
-        include_str!("../../scenarios/goal_loop.toml"),
-    ),
-    (
-        "wall_following.toml",
-        include_str!("../../scenarios/wall_following.toml"),
-    ),
-    (
-        "wall_gain.toml",
-        include_str!("../../scenarios/wall_gain.toml"),
-    ),
-    (
-        "wander_gain.toml",
-        include_str!("../../scenarios/wander_gain.toml"),
-    ),
-    (
-        "navigate.toml",
-        include_str!("../../scenarios/navigate.toml"),
-    ),
-    (
-        "vehicles.toml",
-        include_str!("../../scenarios/vehicles.toml"),
-    ),
-    (
-        "subsumption_problem.toml",
-        include_str!("../../scenarios/subsumption_problem.toml"),
-    ),
+/// package (which has no checkout beside it) has them (`braitenberg.data`, the thesis report,
+/// the navigation preset). They are read from `python/scenarios/`, a copy of `scenarios/`
+/// inside this crate, because an sdist holds the crate but not the repository root
+/// (`make package-data` refreshes the copy; `python/tests/test_data.py` fails when it differs).
+macro_rules! scenario_files {
+    ($($name:literal),* $(,)?) => {
+        [$(($name, include_str!(concat!("../scenarios/", $name)))),*]
+    };
+}
+const SCENARIO_FILES: [(&str, &str); 11] = scenario_files![
+    "avoid_gain.toml",
+    "blind_spot.toml",
+    "emotions.toml",
+    "goal_around_obstacle.toml",
+    "goal_loop.toml",
+    "wall_following.toml",
+    "wall_gain.toml",
+    "wander_gain.toml",
+    "navigate.toml",
+    "vehicles.toml",
+    "subsumption_problem.toml",
 ];
 
 /// The scenario files of the repository's ``scenarios/`` folder as they were when this
 /// module was built: ``{file name: TOML text}`` (``"avoid_gain.toml"``, ...). The thesis
-/// report uses them when no ``scenarios/`` folder is given or found.
+/// report uses them when no ``scenarios/`` folder is given or found; ``braitenberg.data``
+/// lists and loads them.
 #[pyfunction]
 fn builtin_scenarios() -> std::collections::BTreeMap<&'static str, &'static str> {
     SCENARIO_FILES.into_iter().collect()

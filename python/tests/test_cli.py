@@ -304,3 +304,40 @@ def test_view_errors(tmp_path: Path) -> None:
                        "none.npz")
     p = bt("view", "--port", "eighty")
     assert p.returncode == 2 and "invalid int value" in p.stderr
+
+
+def test_out_folders_are_not_overwritten_without_overwrite(tmp_path: Path) -> None:
+    t = tmp_path / "t"
+    t.mkdir()
+    (t / "report.md").write_text("an earlier report\n")
+    assert_clean_error(bt("thesis", "--out", str(t)), "report.md exist already", "--overwrite")
+    assert (t / "report.md").read_text() == "an earlier report\n"
+    o = tmp_path / "o"
+    o.mkdir()
+    (o / "avoid_gain_sweep.csv").write_text("kept\n")
+    assert_clean_error(bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid", "seed=1",
+                          "--out", str(o)), "avoid_gain_sweep.csv exist already", "--overwrite")
+    assert (o / "avoid_gain_sweep.csv").read_text() == "kept\n"
+    p = bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid", "seed=1", "--out", str(o),
+           "--overwrite", "--set", "duration_s=1")
+    assert p.returncode == 0, p.stderr
+    assert (o / "avoid_gain_sweep.csv").read_text().startswith("seed,")
+
+
+def test_csv_with_a_bom_and_duplicate_columns(tmp_path: Path) -> None:
+    fis = str(REPO / "crates/fuzzy/data/thesis/two_sensor_example.fis")
+    bom = tmp_path / "excel.csv"
+    bom.write_bytes(b"\xef\xbb\xbfleft,right\n8,20\n")  # Excel's "CSV UTF-8"
+    p = bt("fuzzy", "eval", fis, "--csv", str(bom))
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.splitlines()[1].startswith("8,20,-0.8686")
+    dup = tmp_path / "dup.csv"
+    dup.write_text("left,right,left\n8,20,3\n")
+    assert_clean_error(bt("fuzzy", "eval", fis, "--csv", str(dup)),
+                       "input 'left' has 2 columns (1, 3)")
+
+
+def test_a_damaged_replay_file_is_a_clean_error(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.npz"
+    bad.write_text("garbage")
+    assert_clean_error(bt("view", "--replay", str(bad)), "not an .npz archive")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -270,3 +272,49 @@ def test_names_that_rule_text_cannot_express_are_refused():
         )
     assert info.value.kind == "invalid_name"
     assert "front left" in str(info.value)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="needs /dev/zero")
+def test_device_files_and_fifos_are_refused_before_reading(tmp_path):
+    """A device reports size 0 and never ends; a FIFO blocks the open until a writer comes.
+    Both are refused by name, at once."""
+    import time
+
+    from braitenberg import sim
+    from braitenberg.fuzzy import FuzzySystem
+
+    (tmp_path / "zero.fis").symlink_to("/dev/zero")
+    (tmp_path / "zero.toml").symlink_to("/dev/zero")
+    os.mkfifo(tmp_path / "pipe.fll")
+    started = time.perf_counter()
+    for load, name in ((FuzzySystem.load, "zero.fis"), (FuzzySystem.load, "pipe.fll")):
+        with pytest.raises(OSError, match="not a regular file"):
+            load(str(tmp_path / name))
+    with pytest.raises(sim.ScenarioError, match="not a regular file"):
+        sim.Scenario.load(str(tmp_path / "zero.toml"))
+    assert time.perf_counter() - started < 5
+
+
+def test_a_utf8_bom_is_accepted_in_scenario_files(tmp_path):
+    from braitenberg import sim
+
+    text = (Path(__file__).resolve().parents[2] / "scenarios" / "avoid_gain.toml").read_text()
+    for ext, body in (("toml", text), ("yaml", sim.Scenario.from_str(text, "toml").to_string(
+            "yaml")), ("json", sim.Scenario.from_str(text, "toml").to_string("json"))):
+        p = tmp_path / f"bom.{ext}"
+        p.write_bytes(b"\xef\xbb\xbf" + body.encode())
+        assert sim.Scenario.load(str(p)).name == "avoid_gain", ext
+
+
+def test_move_obstacle_round_trip_is_exact():
+    """move_obstacle sets the position (it used to apply a delta, losing bits on a round
+    trip far away and back)."""
+    from braitenberg import sim
+
+    s = sim.Simulation(sim.Scenario.load(
+        str(Path(__file__).resolve().parents[2] / "scenarios" / "avoid_gain.toml")))
+    start = s.world_geometry()["obstacles"][0]
+    for x, y in ((1e9, -1e9), (0.1, 0.2), (12345.678, 1e-7), (0.1, 0.2)):
+        s.move_obstacle(0, x, y)
+    moved = s.world_geometry()["obstacles"][0]
+    assert moved == {**start, "center": [0.1, 0.2]}

@@ -416,7 +416,7 @@ def test_to_pandas(goal_rec, monkeypatch):
 
     monkeypatch.delitem(__import__("sys").modules, "pandas")
     monkeypatch.setattr(builtins, "__import__", no_pandas)
-    with pytest.raises(ImportError, match="pip install pandas"):
+    with pytest.raises(ImportError, match=r"pip install 'braitenberg\[data\]' \(or pip install pandas\)"):
         goal_rec.to_pandas()
 
 

@@ -249,3 +249,16 @@ def test_ctrl_c_keeps_the_finished_runs(tmp_path):
     assert "interrupted: 1 of 2 runs finished" in err
     table = (tmp_path / "o" / "avoid_gain_sweep.csv").read_text().splitlines()
     assert len(table) == 2 and table[1].startswith("1")
+
+
+def test_signals_keeps_only_what_is_asked(base):
+    whole = sim.run_batch([base])[0]
+    slim = sim.run_batch([base], signals=["x_m", "y_m"])[0]
+    assert slim.names == ["t_s", "x_m", "y_m"]
+    assert slim.summary == whole.summary and slim.events == whole.events
+    for n in slim.names:
+        assert slim[n].tobytes() == whole[n].tobytes()
+    with pytest.raises(ScenarioError, match=r"signals: \"x\" is not a signal of"):
+        sim.run_batch([base], signals=["x"])
+    with pytest.raises(TypeError, match="list of signal names"):
+        sim.run_batch([base], signals="x_m")  # type: ignore[arg-type]

@@ -175,9 +175,105 @@ def test_non_loopback_host_is_refused_unless_allowed(capsys):
     v = ViewerServer(scenario=scenario(), host="0.0.0.0", allow_remote=True)
     try:
         assert "warning" in capsys.readouterr().err
-        assert v.url == f"http://0.0.0.0:{v.port}/"
+        assert v.token is not None and len(v.token) >= 24
+        assert v.url == f"http://0.0.0.0:{v.port}/?token={v.token}"
     finally:
         v.stop()
+
+
+def test_a_remote_viewer_answers_only_with_its_token():
+    import http.cookiejar
+
+    v = ViewerServer(scenario=scenario(), host="0.0.0.0", allow_remote=True).start()
+    try:
+        base = f"http://127.0.0.1:{v.port}/"
+        for path in ("", "api/info", "events", "api/info?token=wrong"):
+            code, body = http_error(urllib.request.Request(base + path))
+            assert code == 403 and "needs its token" in body["error"], path
+        # the printed URL works, and the page's cookie carries the token from then on
+        jar = http.cookiejar.CookieJar()
+        opener = urllib.request.build_opener(urllib.request.HTTPCookieProcessor(jar))
+        with opener.open(base + f"?token={v.token}", timeout=WAIT_S) as r:
+            assert r.status == 200 and b"<html" in r.read().lower()
+        with opener.open(base + "api/info", timeout=WAIT_S) as r:
+            assert json.loads(r.read())["mode"] == "live"
+    finally:
+        v.stop()
+
+
+def test_connections_beyond_the_cap_get_503_without_a_thread():
+    import socket
+    import threading
+
+    from braitenberg.viewer import server as srv
+
+    with ViewerServer(scenario=scenario()) as v:
+        idle = []
+        base = threading.active_count()
+        try:
+            for _ in range(srv.MAX_CONNECTIONS):
+                idle.append(socket.create_connection(("127.0.0.1", v.port), timeout=WAIT_S))
+            replies = []
+            for _ in range(20):
+                extra = socket.create_connection(("127.0.0.1", v.port), timeout=WAIT_S)
+                replies.append(extra.recv(4096))
+                extra.close()
+            assert all(r.startswith(b"HTTP/1.1 503") and b"too many connections" in r
+                       for r in replies)
+            # one thread per served connection, none for the refused ones
+            assert threading.active_count() <= base + srv.MAX_CONNECTIONS
+        finally:
+            for c in idle:
+                c.close()
+        # once they are gone, the viewer serves again
+        deadline = __import__("time").monotonic() + WAIT_S
+        while True:
+            try:
+                assert get_json(v.url, "api/info")["mode"] == "live"
+                break
+            except urllib.error.HTTPError:
+                assert __import__("time").monotonic() < deadline
+                __import__("time").sleep(0.1)
+
+
+def test_a_stream_that_is_not_read_is_dropped(monkeypatch):
+    import socket
+    import time
+
+    from braitenberg.viewer import server as srv
+
+    monkeypatch.setattr(srv, "STREAM_WRITE_TIMEOUT_S", 0.5)
+    # a run that keeps going (frames keep coming) at real time
+    with ViewerServer(scenario=scenario(duration_s=3600.0, after_goal="same")) as v:
+        command(v.url, type="start")
+        s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)  # before connect: it sticks
+        s.settimeout(WAIT_S)
+        s.connect(("127.0.0.1", v.port))
+        s.sendall(f"GET /events HTTP/1.1\r\nHost: 127.0.0.1:{v.port}\r\n\r\n".encode())
+        deadline = time.monotonic() + 60
+        while v.streams == 0:
+            assert time.monotonic() < deadline
+            time.sleep(0.05)
+        # never read: the kernel buffers fill, the server's write times out, the slot frees
+        while v.streams != 0:
+            assert time.monotonic() < deadline, "the unread stream kept its slot"
+            time.sleep(0.1)
+        s.close()
+
+
+def test_a_reset_connection_logs_no_traceback(capfd):
+    import socket
+    import struct
+
+    with ViewerServer(scenario=scenario()) as v:
+        for _ in range(5):
+            c = socket.create_connection(("127.0.0.1", v.port), timeout=WAIT_S)
+            c.sendall(b"GET /api/info HTTP/1.1\r\n")  # half a request, then a reset
+            c.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+            c.close()
+        assert get_json(v.url, "api/info")["mode"] == "live"
+    assert "Traceback" not in capfd.readouterr().err
 
 
 def test_foreign_host_header_and_origin_are_refused(viewer):

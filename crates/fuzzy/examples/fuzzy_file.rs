@@ -10,7 +10,9 @@
 //! `eval` with `name=value` pairs prints one `output=value` line per output. With `--csv`, the
 //! file's header names the inputs (any order, every input once) and each row is one evaluation;
 //! the result is the same CSV with one column per output appended (empty when the evaluation
-//! fails, with the error on stderr). `convert` picks both formats by the file extensions.
+//! fails, with the error on stderr). `--resolution N` samples curved sets at N points instead of
+//! the file's resolution (FCL has none: the engine's default). `convert` picks both formats by
+//! the file extensions.
 
 /// The CLI (the file formats need the library's `std` feature).
 #[cfg(feature = "std")]
@@ -22,8 +24,8 @@ mod cli {
     use braitenberg_fuzzy::formats;
 
     const USAGE: &str = "usage:
-      fuzzy_file eval FILE name=value ...
-      fuzzy_file eval FILE --csv INPUTS.csv
+      fuzzy_file eval FILE [--resolution N] name=value ...
+      fuzzy_file eval FILE [--resolution N] --csv INPUTS.csv
       fuzzy_file convert IN OUT [--dialect standard|fuzzylite|jfuzzylogic]
     FILE, IN and OUT end in .fis (MATLAB), .fll (fuzzylite) or .fcl (IEC 61131-7; --dialect
     picks the FCL dialect of OUT).";
@@ -42,13 +44,21 @@ mod cli {
     fn run(args: &[String]) -> Result<(), String> {
         match args.first().map(String::as_str) {
             Some("eval") if args.len() >= 2 => {
-                let def = formats::load(&args[1]).map_err(|e| e.to_string())?;
+                let mut def = formats::load(&args[1]).map_err(|e| e.to_string())?;
+                let mut rest = &args[2..];
+                if rest.first().map(String::as_str) == Some("--resolution") {
+                    let n = rest.get(1).ok_or_else(|| String::from(USAGE))?;
+                    def.resolution = n
+                        .parse()
+                        .map_err(|_| format!("--resolution `{n}`: expected a whole number"))?;
+                    rest = &rest[2..];
+                }
                 let sys = FuzzySystem::new(def).map_err(|e| e.to_string())?;
-                if args.get(2).map(String::as_str) == Some("--csv") {
-                    let path = args.get(3).ok_or_else(|| String::from(USAGE))?;
+                if rest.first().map(String::as_str) == Some("--csv") {
+                    let path = rest.get(1).ok_or_else(|| String::from(USAGE))?;
                     eval_csv(&sys, path)
                 } else {
-                    eval_pairs(&sys, &args[2..])
+                    eval_pairs(&sys, rest)
                 }
             }
             Some("convert") if args.len() == 3 || (args.len() == 5 && args[3] == "--dialect") => {

@@ -82,6 +82,50 @@ fn outputs(def: &Def) -> Vec<u64> {
     out
 }
 
+fn as_matlab_writes(def: &Def) -> Def {
+    use braitenberg_fuzzy::MembershipFunction as Mf;
+    use braitenberg_fuzzy::Term;
+    let fix = |terms: &[Term<'static, f64>]| -> Vec<Term<'static, f64>> {
+        let mut terms = terms.to_vec();
+        for t in &mut terms {
+            t.membership = match t.membership {
+                Mf::Rectangle { start, end } => Mf::Trapezoid {
+                    a: start,
+                    b: start,
+                    c: end,
+                    d: end,
+                },
+                Mf::Ramp { start, end } if start < end => Mf::Trapezoid {
+                    a: start,
+                    b: end,
+                    c: f64::INFINITY,
+                    d: f64::INFINITY,
+                },
+                Mf::Ramp { start, end } => Mf::Trapezoid {
+                    a: f64::NEG_INFINITY,
+                    b: f64::NEG_INFINITY,
+                    c: end,
+                    d: start,
+                },
+                ref m => m.clone(),
+            };
+        }
+        terms
+    };
+    let mut def = def.clone();
+    let mut inputs = def.inputs.to_vec();
+    for v in &mut inputs {
+        v.terms = fix(&v.terms).into();
+    }
+    let mut outputs = def.outputs.to_vec();
+    for v in &mut outputs {
+        v.terms = fix(&v.terms).into();
+    }
+    def.inputs = inputs.into();
+    def.outputs = outputs.into();
+    def
+}
+
 fn same(a: &Def, b: &Def) -> bool {
     format!("{a:?}") == format!("{b:?}")
 }
@@ -124,9 +168,24 @@ fn corpus_round_trips_through_every_format_and_dialect() {
                 outputs(&back2),
                 "{what}: outputs differ on the second trip"
             );
+            // Standard FCL writes named shapes (fuzzylite's export) as point lists: the same
+            // function, another structure; the definition is kept where the shapes are IEC's.
+            let iec = def
+                .inputs
+                .iter()
+                .map(|v| &v.terms)
+                .chain(def.outputs.iter().map(|v| &v.terms))
+                .all(|ts| {
+                    ts.iter().all(|t| {
+                        matches!(
+                            t.membership,
+                            Mf::PiecewiseLinear { .. } | Mf::Singleton { .. }
+                        )
+                    })
+                });
             let native = format == Format::Fll
                 || dialect == Dialect::Fuzzylite
-                || (format == own && dialect == Dialect::Standard);
+                || (format == own && dialect == Dialect::Standard && (own != Format::Fcl || iec));
             if after == before {
                 exact += 1;
             } else {
@@ -142,8 +201,18 @@ fn corpus_round_trips_through_every_format_and_dialect() {
                     );
                 }
             }
-            if format == own && dialect == Dialect::Standard {
-                assert!(same(&def, &back), "{what}: read(write(x)) differs from x");
+            if format == own && dialect == Dialect::Standard && (own != Format::Fcl || iec) {
+                // MATLAB has no rectangle or ramp (fuzzylite's `.fis` has them): they are
+                // written as `trapmf` with the same degrees and read back as trapezoids.
+                let expected = if own == Format::Fis {
+                    as_matlab_writes(&def)
+                } else {
+                    def.clone()
+                };
+                assert!(
+                    same(&expected, &back),
+                    "{what}: read(write(x)) differs from x"
+                );
             }
         }
     }
@@ -322,4 +391,124 @@ fn fuzzylite_dialect_is_what_fuzzylites_importer_reads() {
         .write_dialect(&def, Dialect::Fuzzylite)
         .unwrap_err();
     assert!(e.to_string().contains("dialect `fuzzylite`"), "{e}");
+}
+
+/// fuzzylite 6's own evaluations of the files it exported (`data/conformance/fuzzylite6/`,
+/// made by `regenerate.py` there with Debian's fuzzylite 6.0 tool): `NAME.fis.fld` holds the
+/// grid and fuzzylite's outputs for `NAME.fis` with its integral defuzzifiers at
+/// `FUZZYLITE6_RESOLUTION` samples. Each export is read by this crate (curved sets sampled at the
+/// same resolution) and must agree within the stated bound of each output's range.
+const FUZZYLITE6_RESOLUTION: usize = 100_000;
+
+/// The bound for an export (of each output's range), and why. Sampling: fuzzylite's centroid
+/// of a piecewise-linear set on 100 000 samples is within about 1e-10 of the exact one (this
+/// crate integrates it exactly), curved sets are sampled the same way on both sides, Sugeno
+/// outputs differ by rounding only. fuzzylite 6 also skips every rule whose activation is at
+/// most 1e-6 (`Rule::trigger`: `Op::isGt(degree, 0.0)` with its tolerance 1e-6; pyfuzzylite 8
+/// and this crate do not): where Gaussian or bell terms give such tiny degrees the outputs
+/// differ by those rules' share (`python/tests/test_fuzzylite_tool.py` checks that pyfuzzylite
+/// with `activation: Threshold > 0.000001` reproduces fuzzylite 6 there).
+fn fuzzylite6_bound(name: &str) -> (f64, &'static str) {
+    match name {
+        "mamdani_tipper" => (
+            1e-6,
+            "rules below fuzzylite 6's 1e-6 activation (Gaussian terms)",
+        ),
+        "heldout/sugeno_invkine1" => (
+            2e-3,
+            "rules below fuzzylite 6's 1e-6 activation (bell terms, outputs far beyond the range)",
+        ),
+        "heldout/sugeno_tanksg" => (
+            1e-5,
+            "rules below fuzzylite 6's 1e-6 activation (Gaussian terms)",
+        ),
+        _ => (1e-8, "sampling (centroid on 100 000 samples) and rounding"),
+    }
+}
+
+/// Exports this crate refuses by name, and the name. fuzzylite's `.fis` export writes a hedge
+/// into the fraction of a rule index (`-2.300` is `not extremely` of the second term), which
+/// MATLAB's format does not have and the reader does not map yet (found by the held-out set).
+const FUZZYLITE6_REFUSED: [(&str, &str); 1] = [(
+    "heldout/investment_portfolio.fis",
+    "index -2.300 (fuzzylite's hedge `extremely`)",
+)];
+
+fn fld_number(s: &str) -> f64 {
+    match s {
+        "nan" | "-nan" | "NaN" => f64::NAN,
+        _ => s
+            .parse()
+            .unwrap_or_else(|_| panic!("not a number in an FLD table: {s}")),
+    }
+}
+
+#[test]
+fn fuzzylite6_exports_agree_with_fuzzylites_evaluation() {
+    let dir = data("conformance/fuzzylite6");
+    let mut files = Vec::new();
+    files_under(&dir, &mut files);
+    files.sort();
+    assert!(
+        files.len() >= 40,
+        "only {} fuzzylite 6 exports",
+        files.len()
+    );
+    for path in files {
+        let rel = path
+            .strip_prefix(&dir)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        let stem = rel.rsplit_once('.').unwrap().0.to_string();
+        if let Some(named) = FUZZYLITE6_REFUSED.iter().find(|r| r.0 == rel).map(|r| r.1) {
+            let e = formats::load(&path).unwrap_err();
+            assert_eq!(e.kind, ErrorKind::Unsupported, "{rel}: {e}");
+            assert!(e.to_string().contains(named), "{rel}: {e}");
+            continue;
+        }
+        let mut def = formats::load(&path).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        def.resolution = FUZZYLITE6_RESOLUTION;
+        let fld = std::fs::read_to_string(format!("{}.fld", path.display())).unwrap();
+        let mut lines = fld.lines().filter(|l| !l.trim().is_empty());
+        let header: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
+        let n_in = def.inputs.len();
+        let names: Vec<&str> = def
+            .inputs
+            .iter()
+            .map(|v| &*v.name)
+            .chain(def.outputs.iter().map(|o| &*o.name))
+            .collect();
+        assert_eq!(header, names, "{rel}: the table's columns");
+        let (bound, why) = fuzzylite6_bound(&stem);
+        let sys = FuzzySystem::new(def.clone()).unwrap();
+        let mut worst = 0.0_f64;
+        for line in lines {
+            let row: Vec<f64> = line.split_whitespace().map(fld_number).collect();
+            let ours: Vec<f64> = match sys.evaluate_to_vec(&row[..n_in]) {
+                Ok(v) => v,
+                Err(_) => vec![f64::NAN; def.outputs.len()],
+            };
+            for (k, o) in def.outputs.iter().enumerate() {
+                let (theirs, mine) = (row[n_in + k], ours[k]);
+                assert_eq!(
+                    theirs.is_nan(),
+                    mine.is_nan(),
+                    "{rel} `{}` at {:?}: fuzzylite {theirs}, ours {mine}",
+                    o.name,
+                    &row[..n_in]
+                );
+                if !theirs.is_nan() {
+                    worst = worst.max((theirs - mine).abs() / (o.universe.max - o.universe.min));
+                }
+            }
+        }
+        eprintln!(
+            "{rel}: max deviation {worst:.1e} of the output range (bound {bound:.0e}: {why})"
+        );
+        assert!(
+            worst <= bound,
+            "{rel}: {worst:.3e} over the stated {bound:.0e} ({why})"
+        );
+    }
 }

@@ -20,7 +20,7 @@ use core::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rayon::prelude::*;
 
 use crate::error::SimError;
-use crate::recording::{Recording, RunSummary};
+use crate::recording::{EndReason, Event, Recording, RunSummary};
 use crate::scenario::Scenario;
 use crate::simulation::StepOutcome;
 
@@ -57,7 +57,12 @@ pub fn run_scenario(scenario: &Scenario) -> Result<RunOutput, SimError> {
 /// use braitenberg_sim::batch::{self, BatchWatch};
 /// use braitenberg_sim::scenario::Scenario;
 /// use braitenberg_sim::WorldFormat;
-/// let s = Scenario::from_str("duration_s = 1.0\n[world]\narena = { width_m = 5.0, height_m = 5.0 }\n[robot]\nstart = { x_m = 1.0, y_m = 1.0, heading_deg = 0.0 }\n", WorldFormat::Toml)?;
+/// let s = Scenario::from_str(
+///     "duration_s = 1.0\n[world]\narena = { width_m = 5.0, height_m = 5.0 }\n[robot]\n\
+///      start = { x_m = 1.0, y_m = 1.0, heading_deg = 0.0 }\n\
+///      [[behaviors]]\ntype = \"wander\"\n[coordinator]\ntype = \"adder\"\n",
+///     WorldFormat::Toml,
+/// )?;
 /// let watch = BatchWatch::new();
 /// let runs = batch::run_all_watched(None, &[s.clone(), s], &watch)?;
 /// assert_eq!(watch.done(), 2);
@@ -150,15 +155,111 @@ pub fn run_all_watched(
     scenarios: &[Scenario],
     watch: &BatchWatch,
 ) -> Result<Vec<Result<Option<RunOutput>, SimError>>, SimError> {
+    run_all_watched_with(threads, scenarios, watch, Ok)
+}
+
+/// [`run_all_watched`] that hands each finished run to `keep` on its worker thread, so a large
+/// batch holds only what `keep` returns (a summary, a few signals) instead of every full
+/// recording at once.
+///
+/// # Errors
+/// [`SimError::InvalidField`] (`threads`) as [`run_all_on`]; a run's own error, or `keep`'s,
+/// in its slot.
+pub fn run_all_watched_with<T: Send>(
+    threads: Option<usize>,
+    scenarios: &[Scenario],
+    watch: &BatchWatch,
+    keep: impl Fn(RunOutput) -> Result<T, SimError> + Sync + Send,
+) -> Result<Vec<Result<Option<T>, SimError>>, SimError> {
     let work = || {
         scenarios
             .par_iter()
-            .map(|s| run_scenario_watched(s, watch))
+            .map(|s| match run_scenario_watched(s, watch) {
+                Ok(Some(run)) => keep(run).map(Some),
+                Ok(None) => Ok(None),
+                Err(e) => Err(e),
+            })
             .collect()
     };
     match threads {
         None => Ok(work()),
         Some(t) => on_pool(t, work),
+    }
+}
+
+/// What a batch keeps of a finished run: the summary, the events, and all its signals or the
+/// ones asked for (the time `t_s` always). Made on the worker thread, so a large batch never holds
+/// every full recording at once.
+#[derive(Debug, Clone)]
+pub struct Kept {
+    /// The run's summary (of the whole recording).
+    pub summary: RunSummary,
+    /// The signal names kept, in recording order.
+    pub names: Vec<String>,
+    /// Their columns, one value per tick.
+    pub columns: Vec<Vec<f64>>,
+    /// Every event.
+    pub events: Vec<Event>,
+    /// The behaviours' names.
+    pub behaviors: Vec<String>,
+    /// The emotions' names.
+    pub emotions: Vec<String>,
+    /// Why the run ended.
+    pub end: EndReason,
+}
+
+impl Kept {
+    /// Everything of `rec`, with its `summary`.
+    pub fn whole(summary: RunSummary, rec: Recording) -> Self {
+        let names = rec.names().to_vec();
+        let events = rec.events().to_vec();
+        let behaviors = rec.behavior_names().to_vec();
+        let emotions = rec.emotion_names().to_vec();
+        let end = rec.end();
+        Self {
+            summary,
+            names,
+            columns: rec.into_columns(),
+            events,
+            behaviors,
+            emotions,
+            end,
+        }
+    }
+
+    /// `signals`: `None` keeps every signal; `Some(names)` keeps `t_s` and those (each
+    /// must exist); `Some([])` keeps `t_s` only.
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] (`signals`) naming a signal the run does not have.
+    pub fn of(run: RunOutput, signals: Option<&[String]>) -> Result<Self, SimError> {
+        let mut k = Self::whole(run.summary, run.recording);
+        if let Some(wanted) = signals {
+            for w in wanted {
+                if !k.names.iter().any(|n| n == w) {
+                    return Err(SimError::field(
+                        "signals",
+                        format!(
+                            "{w:?} is not a signal of {:?}; its signals are {}",
+                            run.name,
+                            k.names.join(", ")
+                        ),
+                    ));
+                }
+            }
+            // the time column (`t_s`, always the first) stays
+            let (names, columns): (Vec<String>, Vec<Vec<f64>>) = k
+                .names
+                .into_iter()
+                .zip(k.columns)
+                .enumerate()
+                .filter(|(i, (n, _))| *i == 0 || wanted.iter().any(|w| w == n))
+                .map(|(_, nc)| nc)
+                .unzip();
+            k.names = names;
+            k.columns = columns;
+        }
+        Ok(k)
     }
 }
 

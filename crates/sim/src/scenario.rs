@@ -872,10 +872,7 @@ impl Scenario {
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
         let path = path.as_ref();
         let format = WorldFormat::from_path(path)?;
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text(path)?;
         Self::from_str(&text, format)
     }
 

@@ -173,6 +173,25 @@ impl Obstacle {
         }
     }
 
+    /// The same obstacle with its [`Obstacle::reference_point_m`] at `at_m`: a point's or
+    /// circle's centre set exactly (so moving it away and back restores it bit for bit), a
+    /// polygon's vertices kept at their offsets from their average.
+    #[must_use]
+    pub fn placed_at(&self, at_m: [f64; 2]) -> Self {
+        let mut o = self.clone();
+        match &mut o {
+            Obstacle::Point { at_m: p, .. } => *p = at_m,
+            Obstacle::Circle { center_m, .. } => *center_m = at_m,
+            Obstacle::Polygon { points_m } => {
+                let r = self.reference_point_m();
+                for p in points_m.iter_mut() {
+                    *p = [at_m[0] + (p[0] - r[0]), at_m[1] + (p[1] - r[1])];
+                }
+            }
+        }
+        o
+    }
+
     /// Moves the obstacle by `delta_m`.
     pub fn translate(&mut self, delta_m: [f64; 2]) {
         let shift = |p: &mut [f64; 2]| {
@@ -787,10 +806,7 @@ impl World {
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
         let path = path.as_ref();
         let format = WorldFormat::from_path(path)?;
-        let text = std::fs::read_to_string(path).map_err(|source| SimError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::files::read_text(path)?;
         Self::from_str(&text, format)
     }
 
@@ -853,7 +869,7 @@ impl World {
     /// ```
     pub fn move_obstacle_to(&mut self, index: usize, at_m: [f64; 2]) -> Result<(), SimError> {
         check_point("at_m", at_m)?;
-        let mut obstacle = self
+        let obstacle = self
             .spec
             .obstacles
             .get(index)
@@ -862,9 +878,7 @@ impl World {
                 index,
                 count: self.spec.obstacles.len(),
             })?
-            .clone();
-        let r = obstacle.reference_point_m();
-        obstacle.translate([at_m[0] - r[0], at_m[1] - r[1]]);
+            .placed_at(at_m);
         self.set_obstacle(index, obstacle)
     }
 

@@ -12,9 +12,12 @@ Python conveniences, plots and the command line.
 - :mod:`braitenberg.robot`: the 4WS4WD robot of chapter 4 (:class:`~braitenberg.robot.Chassis`,
   kinematics, dynamics) and the drives (:class:`~braitenberg.robot.FourWheelSteer`,
   :class:`~braitenberg.robot.DifferentialDrive`, :class:`~braitenberg.robot.CarLike`).
+- :mod:`braitenberg.sim`: scenarios, runs, recordings, sweeps.
+- :mod:`braitenberg.data`: the scenarios and thesis fuzzy systems that ship, by name
+  (``data.scenarios()``, ``data.scenario("avoid_gain")``, ``data.fuzzy_system(...)``).
 """
 
-from braitenberg import fuzzy, robot, sim
+from braitenberg import data, fuzzy, robot, sim
 from braitenberg._native import (
     BraitenbergError,
     DefinitionError,
@@ -41,6 +44,7 @@ __all__ = [
     "ScenarioError",
     "SimulationError",
     "__version__",
+    "data",
     "fuzzy",
     "robot",
     "sim",

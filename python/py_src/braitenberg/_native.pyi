@@ -752,8 +752,10 @@ def run_batch_raw(
     threads: int | None = None,
     keep_recordings: bool = True,
     progress: Callable[[int, int], object] | None = None,
+    signals: Sequence[str] | None = None,
 ) -> list[dict[str, Any]]:
-    """Runs every scenario on Rust threads; raw recording dicts in input order. ``progress``
+    """Runs every scenario on Rust threads; raw recording dicts in input order (``signals``:
+    only ``t_s`` and those columns). ``progress``
     is called ``(done, total)``; Ctrl-C raises ``KeyboardInterrupt`` with ``partial`` (the
     list of results, ``None`` where a run did not finish)."""
 

@@ -212,8 +212,10 @@ def _fuzzy_eval(args: argparse.Namespace) -> int:
     if args.input:
         raise CliError("give either --input NAME=VALUE or --csv FILE, not both")
     src = sys.stdin if args.csv == "-" else None
+    # utf-8-sig: Excel's "CSV UTF-8" starts with a byte-order mark
     text = src.read() if src is not None else _existing_file(args.csv, "CSV file").read_text(
-        encoding="utf-8")
+        encoding="utf-8-sig")
+    text = text.removeprefix("\ufeff")
     reader = csv.reader(io.StringIO(text))
     try:
         header = [h.strip() for h in next(reader)]
@@ -224,6 +226,11 @@ def _fuzzy_eval(args: argparse.Namespace) -> int:
     if missing:
         raise CliError(f"CSV file {args.csv!r}: no column for input(s) {', '.join(missing)}; "
                        f"the header has {', '.join(header) or '(nothing)'}")
+    for n in names:
+        where = [i + 1 for i, h in enumerate(header) if h == n]
+        if len(where) > 1:
+            raise CliError(f"CSV file {args.csv!r}: input {n!r} has {len(where)} columns "
+                           f"({', '.join(map(str, where))}); keep one")
     cols = [header.index(n) for n in names]
     rows: list[list[str]] = []
     values: list[list[float]] = []
@@ -435,10 +442,20 @@ def _sweep(args: argparse.Namespace) -> int:
     keys = list(grid)
     params = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
     scenarios = [base.with_overrides(p) for p in params]
+    if args.out and not args.overwrite:
+        stem = _safe(base.name)
+        taken = [n for n in (f"{stem}_sweep.csv", f"{stem}_sweep.png")
+                 if (Path(args.out) / n).exists()]
+        if taken:
+            raise CliError(f"{args.out}: {', '.join(taken)} exist already: choose another "
+                           "--out folder or pass --overwrite")
     started = time.perf_counter()
     interrupted: sim.Interrupted | None = None
     try:
-        recs = sim.run_batch(scenarios, threads=args.threads, progress=args.progress)
+        # the table needs the summaries, the overlay the paths: keep only those signals, so a
+        # sweep of long runs stays within memory
+        recs = sim.run_batch(scenarios, threads=args.threads, progress=args.progress,
+                             signals=["x_m", "y_m", "heading_rad"])
     except sim.Interrupted as e:
         # keep what finished: the table and files of those runs, then exit 130 (SIGINT)
         interrupted = e
@@ -487,6 +504,13 @@ def _sweep(args: argparse.Namespace) -> int:
 
 def _thesis(args: argparse.Namespace) -> int:
     from braitenberg import thesis
+
+    out = Path(args.out)
+    if not args.overwrite:
+        taken = [n for n in thesis.OUTPUTS if (out / n).exists()]
+        if taken:
+            raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
+                           "folder or pass --overwrite")
 
     report = thesis.run_thesis(Path(args.out), quiet=args.quiet, scenarios=args.scenarios,
                                 threads=args.threads)
@@ -684,6 +708,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--threads", type=_threads, metavar="N",
                    help="worker threads, 1..1024 (default: all cores)")
     s.add_argument("--out", metavar="DIR", help="write the table (CSV) and an overlay plot")
+    s.add_argument("--overwrite", action="store_true",
+                   help="replace a table and plot of the same name already in --out")
     s.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="report progress on stderr (default: a bar when stderr is a terminal; "
                         "--progress also prints a line at every tenth when it is not)")
@@ -711,6 +737,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     t = sub.add_parser("thesis", help="run every thesis experiment and write the report")
     t.add_argument("--out", required=True, metavar="DIR", help="folder for the report")
+    t.add_argument("--overwrite", action="store_true",
+                   help="replace a report already in --out")
     t.add_argument("--quiet", action="store_true", help="no progress bar")
     t.add_argument("--scenarios", metavar="DIR",
                    help="folder of the thesis scenario files (default: ./scenarios, the "

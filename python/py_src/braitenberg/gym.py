@@ -188,8 +188,8 @@ class NavigateEnv(gymnasium.Env):
                 import matplotlib  # noqa: F401
             except ImportError as e:
                 raise ImportError(
-                    "render_mode='rgb_array' needs matplotlib: pip install matplotlib "
-                    "(or braitenberg[plot])"
+                    "render_mode='rgb_array' needs matplotlib: pip install 'braitenberg[plot]' "
+                    "(or pip install matplotlib)"
                 ) from e
         if not isinstance(frame_skip, (int, np.integer)) or isinstance(frame_skip, bool) or frame_skip < 1:
             raise ValueError(f"frame_skip: must be an integer >= 1 (got {frame_skip!r})")

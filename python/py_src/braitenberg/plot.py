@@ -88,7 +88,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 _INSTALL_HINT = (
     "braitenberg.plot needs matplotlib, which is not installed; "
-    "install it with `pip install braitenberg[plot]` (or `pip install matplotlib`)"
+    "install it with `pip install 'braitenberg[plot]'` (or `pip install matplotlib`)"
 )
 _SAVE_FORMATS = (".png", ".svg", ".pdf")
 # Wheel positions of the thesis robot (table 5-1), used when a recording has wheel angles

@@ -1,7 +1,8 @@
 """The 4-wheel-steered, 4-wheel-driven robot of thesis chapter 4, and two more drives.
 
 The model is the Rust crate ``braitenberg-robot``; this module re-exports its bindings.
-Conventions (``crates/robot/CONVENTIONS.md``): body frame x forward, y left; angles
+Conventions (derived equation by equation in ``crates/robot/CONVENTIONS.md`` of the source
+repository): body frame x forward, y left; angles
 counter-clockwise in radians; SI units in every name (``_m``, ``_rad``, ``_mps``, ``_radps``,
 ``_nm``, ``_kg``, ``_kgm2``, ``_s``, ``_w``); wheels in table 5-1 order, index 0 front left,
 1 rear left, 2 rear right, 3 front right; ``beta_i`` is a wheel's rolling direction in the

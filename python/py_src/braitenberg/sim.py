@@ -81,8 +81,9 @@ class Scenario:
     """A validated-on-demand simulation scenario (immutable; changes return a new one).
 
     Build one with :meth:`load`, :meth:`from_str` or :meth:`from_dict`; the structure is that
-    of the scenario files (see ``scenarios/README.md``). Equal scenarios compare equal;
-    scenarios pickle as their TOML text.
+    of the scenario files (``braitenberg.data.scenario_text(name)`` shows the built-in ones; the
+    format is documented in ``crates/sim/src/scenario.rs`` of the source repository). Equal
+    scenarios compare equal; scenarios pickle as their TOML text.
     """
 
     __slots__ = ("_native",)
@@ -235,8 +236,9 @@ class Scenario:
 class Recording:
     """A run's signals (float64 numpy arrays, one value per tick), events and summary.
 
-    ``rec["x_m"]`` is one signal; :attr:`names` lists them (the names of
-    ``crates/sim/src/recording.rs``: ``t_s``, ``x_m``, ``y_m``, ``heading_rad``, twist,
+    ``rec["x_m"]`` is one signal; :attr:`names` lists them (the names defined in
+    ``crates/sim/src/recording.rs`` of the source repository: ``t_s``, ``x_m``, ``y_m``,
+    ``heading_rad``, twist,
     ``steer_angle_{1..4}_rad``, ``wheel_speed_{1..4}_radps``, ``wheel_torque_{1..4}_nm``,
     ``power_w``, ``cmd.*``, clearances, ``goal_distance_m``, ``goal_index``,
     ``sonar.{name}_m``, ``wall_sonar.{name}_m``, ``raw.{behaviour}.*``,
@@ -475,6 +477,10 @@ class Recording:
         if ext == ".npz":
             import zipfile
 
+            if not zipfile.is_zipfile(p):
+                raise ValueError(f"{p}: not a readable braitenberg recording (BadZipFile: "
+                                 "not an .npz archive); it is damaged or was not written by "
+                                 "Recording.save")
             try:
                 # Our own handle: numpy leaves its file open when the archive is damaged.
                 with open(p, "rb") as fh, np.load(fh, allow_pickle=False) as z:
@@ -519,7 +525,8 @@ def _optional(module: str, what: str) -> Any:
         return importlib.import_module(module)
     except ImportError as e:
         package = module.split(".")[0]
-        raise ImportError(f"{what} needs {package} (pip install {package}): {e}") from e
+        raise ImportError(f"{what} needs {package}: pip install 'braitenberg[data]' "
+                          f"(or pip install {package}): {e}") from e
 
 
 def _json_eq(a: Any, b: Any) -> bool:
@@ -566,31 +573,42 @@ class Interrupted(KeyboardInterrupt):
 
 
 def _batch_raw(natives: list[Any], threads: int | None, keep: bool,
-               progress: _progress.ProgressArg, desc: str) -> list[Any]:
+               progress: _progress.ProgressArg, desc: str,
+               signals: Sequence[str] | None = None) -> list[Any]:
     """``_native.run_batch_raw`` with a progress reporter; on Ctrl-C, raises
     ``KeyboardInterrupt`` carrying ``partial`` (``None`` where unfinished)."""
+    if signals is not None:
+        if isinstance(signals, str):
+            raise TypeError(f"signals must be a list of signal names, not the string "
+                            f"{signals!r}: write [{signals!r}]")
+        signals = [str(x) for x in signals]
     report = _progress.reporter(progress, len(natives), desc)
     try:
-        return list(_native.run_batch_raw(natives, threads, keep, report))
+        return list(_native.run_batch_raw(natives, threads, keep, report, signals))
     finally:
         report.close()
 
 
 def run_batch(scenarios: Iterable[Scenario], threads: int | None = None,
-              progress: _progress.ProgressArg = None) -> list[Recording]:
+              progress: _progress.ProgressArg = None,
+              signals: Sequence[str] | None = None) -> list[Recording]:
     """Runs every scenario in parallel on Rust threads (rayon); recordings in input order.
 
     ``threads`` (>= 1) sets the pool size (default: one per core). Every run is a pure
     function of its scenario, so the results do not depend on ``threads``. ``progress``:
     see :mod:`braitenberg.progress` (default: a bar when stderr is a terminal).
+    ``signals`` (e.g. ``["x_m", "y_m"]``) keeps only ``t_s`` and those signals of each run
+    (summaries and events whole): a large batch then holds a fraction of the memory.
 
     Raises:
-        ScenarioError, SimulationError: the first run that failed (attribute ``index``).
+        ScenarioError, SimulationError: the first run that failed (attribute ``index``), or a
+            name in ``signals`` the runs do not record (``field`` ``signals``).
         Interrupted: Ctrl-C; ``recordings`` holds the runs that finished.
     """
     scns = list(scenarios)
     try:
-        raws = _batch_raw([_native_of(s) for s in scns], threads, True, progress, "runs")
+        raws = _batch_raw([_native_of(s) for s in scns], threads, True, progress, "runs",
+                          signals)
     except KeyboardInterrupt as e:
         partial = getattr(e, "partial", None)
         if partial is None:

@@ -303,6 +303,9 @@ def _runs() -> list[Run]:
     return runs
 
 
+#: The files and folders a report writes into its ``--out`` folder.
+OUTPUTS = ("report.md", "report.html", "results.json", "figures", "runs")
+
 #: Keys of the experiments, in report order.
 EXPERIMENTS = (
     "fuzzy_systems", "fuzzy_sets", "vehicles", "avoid_gain", "head_on_coordination",

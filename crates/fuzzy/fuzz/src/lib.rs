@@ -102,6 +102,50 @@ fn well_formed(e: &FormatError, text: &str) {
 }
 
 /// Two definitions are the same (`NaN` equal to itself; `-0.0` and `0.0` distinct).
+fn as_matlab_writes(def: &Def) -> Def {
+    use braitenberg_fuzzy::MembershipFunction as Mf;
+    use braitenberg_fuzzy::Term;
+    let fix = |terms: &[Term<'static, f64>]| -> Vec<Term<'static, f64>> {
+        let mut terms = terms.to_vec();
+        for t in &mut terms {
+            t.membership = match t.membership {
+                Mf::Rectangle { start, end } => Mf::Trapezoid {
+                    a: start,
+                    b: start,
+                    c: end,
+                    d: end,
+                },
+                Mf::Ramp { start, end } if start < end => Mf::Trapezoid {
+                    a: start,
+                    b: end,
+                    c: f64::INFINITY,
+                    d: f64::INFINITY,
+                },
+                Mf::Ramp { start, end } => Mf::Trapezoid {
+                    a: f64::NEG_INFINITY,
+                    b: f64::NEG_INFINITY,
+                    c: end,
+                    d: start,
+                },
+                ref m => m.clone(),
+            };
+        }
+        terms
+    };
+    let mut def = def.clone();
+    let mut inputs = def.inputs.to_vec();
+    for v in &mut inputs {
+        v.terms = fix(&v.terms).into();
+    }
+    let mut outputs = def.outputs.to_vec();
+    for v in &mut outputs {
+        v.terms = fix(&v.terms).into();
+    }
+    def.inputs = inputs.into();
+    def.outputs = outputs.into();
+    def
+}
+
 fn same_definition(a: &Def, b: &Def) -> bool {
     format!("{a:?}") == format!("{b:?}")
 }
@@ -140,8 +184,16 @@ fn round_trips(format: Format, def: &Def) {
             (_, d) => d == Dialect::Standard,
         };
         if target == format && keeps {
+            // MATLAB has no rectangle or ramp (fuzzylite's `.fis` has them): `.fis` writes them
+            // as `trapmf` (`[s s e e]`, `[s e inf inf]`), the same degrees, which read back
+            // as trapezoids (documented in `fis`).
+            let expected = if target == Format::Fis {
+                as_matlab_writes(def)
+            } else {
+                def.clone()
+            };
             assert!(
-                same_definition(def, &back),
+                same_definition(&expected, &back),
                 "{own}: read(write(x)) differs from x\n{text}\nbefore: {def:?}\nafter:  {back:?}"
             );
         }

@@ -70,9 +70,11 @@
 //! value other than 0, Sugeno outputs, hedges, and shapes they have no exact form for
 //! (standard: anything but point lists and singletons; jFuzzyLogic adds its `trian`, `trape`,
 //! `gauss`, `gauss2`, `gbell`, `sigm`). The fuzzylite dialect refuses singletons of inputs (a
-//! number is a constant function there), `MeanOfMaximum`, point lists with a vertical edge and
-//! `NOT` over a parenthesised expression; the resolution of curved sets is not written
-//! (fuzzylite's FCL has none).
+//! number is a constant function there), `MeanOfMaximum`, point lists with a vertical edge,
+//! `NOT` over a parenthesised expression, and a singleton output (`COGS` with `ACCU`) whose
+//! term two rules conclude (fuzzylite 6 weighs every rule's activation on its own, fuzzylite 7
+//! and the engine merge them: the file would mean different things in the two); the resolution
+//! of curved sets is not written (fuzzylite's FCL has none).
 
 // File parsing is not a hot path; the error carries owned text for its message.
 #![allow(clippy::result_large_err)]
@@ -1930,7 +1932,10 @@ pub fn write_dialect<R: Real>(
     for v in def.inputs.iter() {
         fuzzify_text(&mut s, v, dialect)?;
     }
-    for v in def.outputs.iter() {
+    for (o, v) in def.outputs.iter().enumerate() {
+        if dialect == Dialect::Fuzzylite {
+            fuzzylite6_singletons(def, o)?;
+        }
         defuzzify_text(&mut s, v, def.operators.aggregation, dialect)?;
     }
     let _ = writeln!(s, "\nRULEBLOCK rules");
@@ -1942,6 +1947,44 @@ pub fn write_dialect<R: Real>(
     }
     let _ = writeln!(s, "END_RULEBLOCK\n\nEND_FUNCTION_BLOCK");
     Ok(s)
+}
+
+/// fuzzylite reads singletons with `METHOD : COGS` and an `ACCU` as its `WeightedAverage` with
+/// that aggregation. fuzzylite 7 merges the activations of one term with the aggregation, as
+/// the engine and IEC 61131-7 do; fuzzylite 6 (checked with its command-line tool, 6.0)
+/// ignores the aggregation and weighs every rule's activation on its own. The two agree, and
+/// so the file means the same in both, when no term of the output is concluded twice.
+fn fuzzylite6_singletons<R: Real>(def: &Definition<'_, R>, o: usize) -> Result<(), FormatError> {
+    let v = &def.outputs[o];
+    let singletons = !v.terms.is_empty()
+        && v.terms
+            .iter()
+            .all(|t| matches!(t.membership, Mf::Singleton { .. }));
+    if !singletons || v.defuzzifier != Defuzzifier::Centroid {
+        return Ok(());
+    }
+    let mut seen: Vec<u8> = Vec::new();
+    for rule in def.rules.iter() {
+        for c in rule
+            .consequents
+            .iter()
+            .filter(|c| usize::from(c.output) == o)
+        {
+            if seen.contains(&c.term) {
+                return Err(wunsup(
+                    format!(
+                        "term `{}` of `{}` concluded by two rules (singletons with COGS and ACCU)",
+                        v.terms[usize::from(c.term)].name,
+                        v.name
+                    ),
+                    "fuzzylite 6 weighs every rule's activation of a singleton on its own \
+                     (fuzzylite 7 and the engine merge them with the aggregation)",
+                ));
+            }
+            seen.push(c.term);
+        }
+    }
+    Ok(())
 }
 
 /// An FCL name: letters, digits and `_`, not a keyword.

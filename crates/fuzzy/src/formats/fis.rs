@@ -60,7 +60,9 @@
 //!
 //! MATLAB's own semantics where the format has no field: inputs outside their range are used
 //! as they are ([`OutOfRange::Allow`]), an output whose rules do not fire is the middle of its
-//! range ([`NoRuleFired::Default`]), Sugeno outputs are not clamped. A definition that differs
+//! range ([`NoRuleFired::Default`]; in a file fuzzylite wrote, with a fuzzylite `Version`,
+//! fuzzylite's `default: nan`: [`NoRuleFired::Error`], as fuzzylite reads it back), Sugeno
+//! outputs are not clamped. A definition that differs
 //! stores the difference in comment lines MATLAB ignores (`%` in the first column):
 //!
 //! | comment line | section | engine |
@@ -86,7 +88,8 @@
 //!   `rampmf`, `rectmf`, `discretemf`. With a fuzzylite `Version`, every term means
 //!   fuzzylite's class (`trimf` is `Triangle`, ...), refused where fuzzylite and the engine
 //!   differ (S/Z/Pi shapes with a step, a repeated x). `binarymf`, `concavemf`, `cosinemf`,
-//!   `spikemf`, `function` and fractional (hedge) rule indices: error.
+//!   `spikemf`, `function` and fractional (hedge) rule indices: error; whole indices written
+//!   with decimals (`2.000 1.000 , 3.000 (1.000) : 1`, as fuzzylite writes them) are read.
 
 // File parsing is not a hot path; the error carries owned text for its message.
 #![allow(clippy::result_large_err)]
@@ -638,7 +641,13 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
             }
         };
         let mid = (universe.min + universe.max) * T::HALF;
-        let mut no_rule_fired = NoRuleFired::Default(mid);
+        // fuzzylite reads the `.fis` it wrote with `default: nan` (no value when no rule
+        // fires), MATLAB with the middle of the range.
+        let mut no_rule_fired = if by_fuzzylite {
+            NoRuleFired::Error
+        } else {
+            NoRuleFired::Default(mid)
+        };
         if let Some(e) = s.ext("NoRuleFired") {
             no_rule_fired = no_rule(e)?;
         }
@@ -1144,12 +1153,26 @@ fn rule<T: Real>(
         }
         ws.iter()
             .map(|&(o, w)| {
-                w.parse::<i64>().map_err(|_| {
+                if let Ok(k) = w.parse::<i64>() {
+                    return Ok(k);
+                }
+                // fuzzylite writes every index with its decimals (`2.000 1.000 , 3.000`): a
+                // whole number so written is that index.
+                let value = parse_num(w).filter(|v| -1e9 < *v && *v < 1e9);
+                // Exactly whole (the comparison is meant exact).
+                #[allow(clippy::float_cmp)]
+                if let Some(v) = value.filter(|v| (*v as i64) as f64 == *v) {
+                    return Ok(v as i64);
+                }
+                Err({
                     if w.contains('.') {
                         unsup(
                             ln,
                             col(line, from + o),
-                            &format!("{construct}: index {w}"),
+                            &format!(
+                                "{construct}: index {w}{}",
+                                value.map_or("", fuzzylite_hedge)
+                            ),
                             "fractional (hedge) indices are not MATLAB's rule format",
                         )
                     } else {
@@ -1282,6 +1305,27 @@ fn rule<T: Real>(
 }
 
 // ---- writing ----------------------------------------------------------------------------
+
+/// The hedge fuzzylite's FIS exporter encodes in the fraction of a rule index (`1.05` is
+/// `somewhat` of the first term), for the error that refuses it.
+fn fuzzylite_hedge(index: f64) -> &'static str {
+    let magnitude = if index < 0.0 { -index } else { index };
+    let fraction = magnitude - (magnitude as i64) as f64;
+    let near = |x: f64| -1e-9 < fraction - x && fraction - x < 1e-9;
+    if near(0.01) {
+        " (fuzzylite's hedge `seldom`)"
+    } else if near(0.05) {
+        " (fuzzylite's hedge `somewhat`)"
+    } else if near(0.2) {
+        " (fuzzylite's hedge `very`)"
+    } else if near(0.3) {
+        " (fuzzylite's hedge `extremely`)"
+    } else if near(0.99) {
+        " (fuzzylite's hedge `any`)"
+    } else {
+        ""
+    }
+}
 
 fn wunsup(construct: String, reason: &str) -> FormatError {
     FormatError::unsupported(F, 0, 0, construct, reason)

@@ -284,6 +284,47 @@ fn format_of(path: &Path) -> Result<Format, FormatError> {
     })
 }
 
+/// Reads at most `limit` bytes of the regular file at `path`.
+///
+/// A device, FIFO, socket or directory is refused before it is opened (reading `/dev/zero`
+/// would never end, opening a FIFO waits for a writer), and the read stops one byte past
+/// `limit` whatever size the file reports (some report 0).
+///
+/// # Errors
+/// The I/O error, or [`std::io::ErrorKind::InvalidInput`] ("not a regular file ...") or
+/// [`std::io::ErrorKind::FileTooLarge`] ("... over the limit of `limit` bytes").
+pub fn read_bounded(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let meta = std::fs::metadata(path)?;
+    // a directory fails below with the system's own error (EISDIR); a device or FIFO
+    // must not be opened at all
+    if !meta.is_file() && !meta.is_dir() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            alloc::format!(
+                "not a regular file (a device, FIFO or socket); give the path of a file"
+            ),
+        ));
+    }
+    let too_large = |n: u64| {
+        std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            alloc::format!("{n} bytes or more, over the limit of {limit} bytes"),
+        )
+    };
+    if meta.len() > limit as u64 {
+        return Err(too_large(meta.len()));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(limit as u64 + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() > limit {
+        return Err(too_large(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
 /// Reads a file, picking the format by its extension (`.fis`, `.fll`, `.fcl`).
 ///
 /// # Errors
@@ -291,13 +332,13 @@ fn format_of(path: &Path) -> Result<Format, FormatError> {
 pub fn load(path: impl AsRef<Path>) -> Result<Definition<'static, f64>, FormatError> {
     let path = path.as_ref();
     let format = format_of(path)?;
-    let meta = std::fs::metadata(path)
-        .map_err(|e| FormatError::io(path.display().to_string(), e.to_string()))?;
-    if meta.len() > MAX_INPUT_BYTES as u64 {
-        return Err(too_large(format_name(format), meta.len() as usize));
-    }
-    let bytes = std::fs::read(path)
-        .map_err(|e| FormatError::io(path.display().to_string(), e.to_string()))?;
+    let bytes = read_bounded(path, MAX_INPUT_BYTES).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::FileTooLarge {
+            too_large(format_name(format), MAX_INPUT_BYTES + 1)
+        } else {
+            FormatError::io(path.display().to_string(), e.to_string())
+        }
+    })?;
     let text = text_of(format_name(format), &bytes)?;
     format.read(text)
 }

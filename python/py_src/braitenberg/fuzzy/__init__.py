@@ -12,7 +12,8 @@ Files: ``FuzzySystem.load("x.fis")`` / ``system.save("x.fll")`` read and write M
 ``FuzzySystem.from_string(text, "fcl")`` / ``system.to_string("fis")`` the same text in
 memory. A file that does not parse raises :class:`ParseError` with ``line``, ``column`` and
 ``path``; a construct a format cannot express exactly is an error, never an approximation.
-The thesis systems ship as files under ``crates/fuzzy/data/thesis/``.
+The thesis systems are :mod:`braitenberg.fuzzy.thesis`; ``braitenberg.data`` gives each
+by name and as the text of its file (``crates/fuzzy/data/thesis/`` in the source repository).
 
 Example::
 

@@ -17,8 +17,13 @@ Routes (all answers carry ``Cache-Control: no-store``; errors are JSON
 =========================  ==================================================================
 
 Only loopback addresses are served unless ``allow_remote=True``; then the ``Host`` header
-check is off too. Requests with a foreign ``Host`` (DNS rebinding) or ``Origin`` are refused;
-commands must be ``application/json`` (so a plain cross-site form cannot post one).
+check is off too, and every request must carry the viewer's per-session token (in the printed
+URL, ``?token=...``, then in a cookie the page sets). Requests with a foreign ``Host`` (DNS
+rebinding) or ``Origin`` are refused; commands must be ``application/json`` (so a plain
+cross-site form cannot post one). At most :data:`MAX_CONNECTIONS` connections are served at
+once (the rest get HTTP 503), the listen backlog is :data:`LISTEN_BACKLOG`, an event stream
+whose client stops reading is dropped after :data:`STREAM_WRITE_TIMEOUT_S`, and a reset
+connection is one log line (with ``verbose``), not a traceback.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ from __future__ import annotations
 import http.server
 import ipaddress
 import os
+import secrets
 import socket
 import sys
 import threading
@@ -54,6 +60,19 @@ STATIC_FILES = {
 KEEPALIVE_S = 10.0
 #: Most event streams served at once (each holds a thread); more get HTTP 503.
 MAX_STREAMS = 16
+#: Most connections served at once (one thread each); more get HTTP 503 and are closed.
+MAX_CONNECTIONS = 64
+#: Pending connections the listening socket queues (bursts of tabs and API calls).
+LISTEN_BACKLOG = 128
+#: Seconds an event stream may stay blocked writing to a client that does not read before it
+#: is dropped (its slot and thread freed).
+STREAM_WRITE_TIMEOUT_S = 5.0
+#: Send buffer of an event stream's socket [bytes]: small, so that a client that stops
+#: reading blocks the stream's writes within seconds (the kernel's default holds minutes of
+#: frames).
+STREAM_SEND_BUFFER_BYTES = 64 * 1024
+#: Name of the cookie that carries a remote viewer's token after the first page load.
+TOKEN_COOKIE = "braitenberg_viewer_token"
 
 #: The scenario shown when none is given: thesis figure 3-13 (``scenarios/goal_around_obstacle.toml``,
 #: compiled into the extension), fuzzy avoid obstacle and fuzzy move to goal round a point
@@ -91,7 +110,48 @@ def _load_static(name: str) -> bytes:
 class _HTTPServer(http.server.ThreadingHTTPServer):
     daemon_threads = True
     allow_reuse_address = True
+    request_queue_size = LISTEN_BACKLOG
     viewer: ViewerServer
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        self.slots = threading.BoundedSemaphore(MAX_CONNECTIONS)
+        super().__init__(*args, **kwargs)
+
+    def process_request(self, request: Any, client_address: Any) -> None:
+        """One thread per connection, at most :data:`MAX_CONNECTIONS`: the rest get a short
+        HTTP 503 and are closed at once (no thread)."""
+        if not self.slots.acquire(blocking=False):
+            try:
+                body = (b'{"ok": false, "error": "the viewer is serving too many connections '
+                        b'(at most %d); try again"}' % MAX_CONNECTIONS)
+                request.sendall(b"HTTP/1.1 503 Service Unavailable\r\nContent-Type: "
+                                b"application/json\r\nConnection: close\r\nContent-Length: "
+                                + str(len(body)).encode() + b"\r\n\r\n" + body)
+            except OSError:
+                pass
+            self.shutdown_request(request)
+            return
+        try:
+            super().process_request(request, client_address)
+        except BaseException:
+            self.slots.release()
+            raise
+
+    def process_request_thread(self, request: Any, client_address: Any) -> None:
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self.slots.release()
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        """A client that resets or times out is one line (with ``verbose``), not a traceback."""
+        e = sys.exc_info()[1]
+        if isinstance(e, (ConnectionError, TimeoutError, socket.timeout)):
+            if self.viewer.verbose:
+                print(f"viewer: connection from {client_address[0]} ended: "
+                      f"{type(e).__name__}", file=sys.stderr, flush=True)
+            return
+        super().handle_error(request, client_address)
 
 
 class _HTTPServer6(_HTTPServer):
@@ -111,10 +171,15 @@ class _Handler(http.server.BaseHTTPRequestHandler):
 
     # ------------------------------------------------------------------ helpers
 
-    def _send(self, status: int, body: bytes, content_type: str) -> None:
+    def _send(self, status: int, body: bytes, content_type: str,
+              cookie: str | None = None) -> None:
         self.send_response(status)
         self.send_header("Content-Type", content_type)
         self.send_header("Content-Length", str(len(body)))
+        if cookie is not None:
+            # the page's own requests (API, event stream) carry the token from here on
+            self.send_header("Set-Cookie",
+                             f"{TOKEN_COOKIE}={cookie}; Path=/; HttpOnly; SameSite=Strict")
         for k, v in _SECURITY_HEADERS.items():
             self.send_header(k, v)
         self.end_headers()
@@ -129,6 +194,8 @@ class _Handler(http.server.BaseHTTPRequestHandler):
 
     def _host_ok(self) -> bool:
         viewer = self.server.viewer
+        if viewer.token is not None:
+            return self._token_ok(viewer.token)
         if viewer.allow_remote:
             return True
         host = self.headers.get("Host", "")
@@ -146,6 +213,29 @@ class _Handler(http.server.BaseHTTPRequestHandler):
                 return False
         return True
 
+    def _token_ok(self, token: str) -> bool:
+        """A remote viewer answers only requests that carry its token: in the URL
+        (``?token=...``, what the printed address holds) or in the cookie the page sets."""
+        import hmac
+        from http.cookies import SimpleCookie
+        from urllib.parse import parse_qs
+
+        given = parse_qs(urlsplit(self.path).query).get("token", [""])[0]
+        if not given:
+            cookie: SimpleCookie = SimpleCookie()
+            try:
+                cookie.load(self.headers.get("Cookie", ""))
+            except Exception:  # noqa: BLE001 -- a malformed cookie is no token
+                cookie = SimpleCookie()
+            morsel = cookie.get(TOKEN_COOKIE)
+            given = morsel.value if morsel is not None else ""
+        if given and hmac.compare_digest(given.encode(), token.encode()):
+            return True
+        self.close_connection = True
+        self._error(403, "this viewer needs its token: open the address it printed when it "
+                         "started (it ends with ?token=...)")
+        return False
+
     # ------------------------------------------------------------------ verbs
 
     def do_GET(self) -> None:  # noqa: N802 -- http.server's naming
@@ -157,7 +247,8 @@ class _Handler(http.server.BaseHTTPRequestHandler):
             viewer = self.server.viewer
             session = viewer.session
             if path in ("/", "/index.html"):
-                self._send(200, _load_static("index.html"), STATIC_FILES["index.html"])
+                self._send(200, _load_static("index.html"), STATIC_FILES["index.html"],
+                           cookie=viewer.token)
             elif path.startswith("/static/") and path[len("/static/") :] in STATIC_FILES:
                 name = path[len("/static/") :]
                 self._send(200, _load_static(name), STATIC_FILES[name])
@@ -270,6 +361,14 @@ class _Handler(http.server.BaseHTTPRequestHandler):
 
     def _stream(self, session: LiveSession) -> None:
         self.close_connection = True
+        # a tab that stops reading fills the socket buffer; then a write blocks and, after
+        # this long, fails, freeing the stream's slot and thread
+        self.connection.settimeout(STREAM_WRITE_TIMEOUT_S)
+        try:
+            self.connection.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF,
+                                       STREAM_SEND_BUFFER_BYTES)
+        except OSError:
+            pass
         self.send_response(200)
         self.send_header("Content-Type", "text/event-stream")
         for k, v in _SECURITY_HEADERS.items():
@@ -350,6 +449,10 @@ class ViewerServer:
             )
         self.allow_remote = allow_remote
         self.verbose = verbose
+        #: A remote viewer's per-session secret (None on loopback): every request must carry
+        #: it, as notebook servers do.
+        self.token: str | None = (secrets.token_urlsafe(24)
+                                  if allow_remote and not is_loopback(host) else None)
         self.stopping = False
         self.streams = 0
         self.streams_lock = threading.Lock()
@@ -366,13 +469,16 @@ class ViewerServer:
         self.port = int(self._httpd.server_address[1])
         shown = f"[{host}]" if family_v6 else host
         self.url = f"http://{shown}:{self.port}/"
+        if self.token is not None:
+            self.url += f"?token={self.token}"
         self.allowed_hosts = {f"{shown}:{self.port}", f"localhost:{self.port}"}
         if is_loopback(host):
             self.allowed_hosts |= {f"127.0.0.1:{self.port}", f"[::1]:{self.port}"}
         if allow_remote and not is_loopback(host):
             print(
                 f"warning: the braitenberg viewer listens on {host}:{self.port}; anyone who "
-                "can reach this address can see and drive the simulation",
+                "can reach this address and has the token in its URL can see and drive the "
+                "simulation",
                 file=sys.stderr,
                 flush=True,
             )
