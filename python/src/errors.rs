@@ -335,6 +335,11 @@ impl Raise {
                     ("max", Attr::Float(max)),
                 ],
             ),
+            E::OutputNotFinite { output } => (
+                Class::Input,
+                "output_not_finite",
+                vec![("output", s(output))],
+            ),
             E::NoRuleFired { output } => (
                 Class::NoRuleFired,
                 "no_rule_fired",

@@ -10,11 +10,15 @@ use braitenberg_fuzzy::{
     OutputVariable, Rule, SNorm, Scratch, Seq, TNorm, Text, format_rule, parse_rule, thesis,
 };
 use numpy::{
-    AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayMethods, PyUntypedArrayMethods,
+    AllowTypeChange, PyArray1, PyArray2, PyArrayDescr, PyArrayDescrMethods, PyArrayLike1,
+    PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods, dtype,
 };
 use pyo3::exceptions::PyOSError;
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple};
+use pyo3::types::{
+    PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple, PyType,
+};
 use pythonize::{depythonize, pythonize};
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
@@ -193,7 +197,18 @@ impl PyFuzzySystem {
             for ((slot, item), var) in self.inputs.iter_mut().zip(l).zip(self.system.inputs()) {
                 *slot = number(py, &item, &var.name)?;
             }
-        } else if let Ok(a) = values.cast::<PyArray1<f64>>() {
+        } else if values.cast::<PyUntypedArray>().is_ok() {
+            let shape = format!("({n},)");
+            let a = float64_array(values, "inputs", &shape)?;
+            let a = a.cast::<PyArray1<f64>>().map_err(|_| {
+                argument_err(
+                    py,
+                    format!(
+                        "inputs: expected shape {shape}, got an array of shape {}",
+                        shape_text(a.shape())
+                    ),
+                )
+            })?;
             let copied = array1_to_vec(py, a)?;
             if copied.len() != n {
                 return Err(wrong(copied.len()));
@@ -244,16 +259,149 @@ fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .map_or_else(|_| String::from("?"), |n| n.to_string())
 }
 
+/// Integers of at most this magnitude (2**53) are exactly float64 values.
+const EXACT_INTEGER: u64 = 1 << 53;
+
+/// An integer (Python or numpy) as the float64 equal to it, if there is one within 2**53.
+fn exact_integer(value: &Bound<'_, PyAny>) -> Option<f64> {
+    // i64 first, u64 for numpy's uint64 (which does not extract as i128).
+    let (magnitude, x) = match value.extract::<i64>() {
+        Ok(i) => (i.unsigned_abs(), i as f64),
+        Err(_) => value.extract::<u64>().map(|u| (u, u as f64)).ok()?,
+    };
+    (magnitude <= EXACT_INTEGER).then_some(x)
+}
+
+/// One input value: a float, an integer float64 holds exactly (within 2**53), a numpy
+/// float16/32/64 or integer scalar, or an object with `__float__`; never a bool.
 fn number(py: Python<'_>, value: &Bound<'_, PyAny>, input: &str) -> PyResult<f64> {
-    value.extract::<f64>().map_err(|_| {
+    if let Ok(f) = value.cast::<PyFloat>() {
+        return Ok(f.value());
+    }
+    let refused =
+        |got: String| argument_err(py, format!("input `{input}`: expected a number, got {got}"));
+    let inexact = || {
+        refused(format!(
+            "the integer {value}, which float64 cannot hold exactly (beyond 2**53)"
+        ))
+    };
+    if value.cast::<PyBool>().is_ok() {
+        return Err(refused(format!("the bool {value}")));
+    }
+    if value.cast::<PyInt>().is_ok() {
+        return exact_integer(value).ok_or_else(inexact);
+    }
+    // numpy scalars (and 0-d arrays) by their dtype, as `evaluate_array` takes arrays.
+    let dtype = value.getattr(intern!(py, "dtype")).ok();
+    if let Some(dtype) = dtype.as_ref().and_then(|d| d.cast::<PyArrayDescr>().ok()) {
+        return match dtype.kind() {
+            b'i' | b'u' => exact_integer(value).ok_or_else(inexact),
+            b'f' if dtype.itemsize() <= 8 => value
+                .extract::<f64>()
+                .map_err(|_| refused(type_name(value))),
+            _ => Err(refused(format!(
+                "{} of dtype {}",
+                type_name(value),
+                dtype.str()?
+            ))),
+        };
+    }
+    value
+        .extract::<f64>()
+        .map_err(|_| refused(type_name(value)))
+}
+
+/// `(2,)`, `(3, 2)`, `()`: a shape as numpy prints it.
+fn shape_text(shape: &[usize]) -> String {
+    if let [n] = shape {
+        format!("({n},)")
+    } else {
+        let dims: Vec<String> = shape.iter().map(ToString::to_string).collect();
+        format!("({})", dims.join(", "))
+    }
+}
+
+/// `obj` as a float64 ndarray, for the argument `arg` of shape `shape` (both for errors).
+///
+/// A float64 array is taken as it is; any other real array, and any array-like (lists,
+/// tuples, nested lists), is converted when every value is exactly a float64: float16,
+/// float32, and integers within 2**53. Bools, complex numbers, extended precision (which
+/// would round), strings and objects are refused. The shape is the caller's to check.
+fn float64_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    arg: &str,
+    shape: &str,
+) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let py = obj.py();
+    let expected = |got: String| {
         argument_err(
             py,
-            format!(
-                "input `{input}`: expected a number, got {}",
-                type_name(value)
-            ),
+            format!("{arg}: expected real numbers of shape {shape}, got {got}"),
         )
-    })
+    };
+    if obj.cast::<PyString>().is_ok() || obj.cast::<PyBytes>().is_ok() {
+        return Err(expected(format!("a {}", type_name(obj))));
+    }
+    let given = obj.cast::<PyUntypedArray>().is_ok();
+    let array = if given {
+        obj.clone()
+    } else {
+        py.import(intern!(py, "numpy"))?
+            .call_method1(intern!(py, "asarray"), (obj,))
+            .map_err(|e| {
+                expected(format!(
+                    "a {} that is not an array of numbers ({})",
+                    type_name(obj),
+                    e.value(py)
+                ))
+            })?
+    };
+    let array = array
+        .cast_into::<PyUntypedArray>()
+        .map_err(|_| expected(format!("a {}", type_name(obj))))?;
+    let descr = array.dtype();
+    let what = || -> PyResult<String> {
+        let (d, s) = (descr.str()?, shape_text(array.shape()));
+        Ok(if given {
+            format!("an array of dtype {d} and shape {s}")
+        } else {
+            format!("a {} (as an array: dtype {d}, shape {s})", type_name(obj))
+        })
+    };
+    match descr.kind() {
+        b'f' if descr.itemsize() <= 8 => {}
+        b'i' | b'u' => {
+            if !array.is_empty() {
+                for end in [intern!(py, "min"), intern!(py, "max")] {
+                    if exact_integer(&array.call_method0(end)?).is_none() {
+                        return Err(expected(format!(
+                            "{} with integers beyond 2**53, which float64 cannot hold exactly",
+                            what()?
+                        )));
+                    }
+                }
+            }
+        }
+        b'b' => {
+            return Err(expected(format!(
+                "{}; booleans are not inputs (convert with x.astype(float) if 0.0/1.0 is meant)",
+                what()?
+            )));
+        }
+        b'f' => {
+            return Err(expected(format!(
+                "{}, which float64 would round; convert with numpy.asarray(x, dtype=numpy.float64) \
+                 if that is meant",
+                what()?
+            )));
+        }
+        _ => return Err(expected(what()?)),
+    }
+    if descr.is_equiv_to(&dtype::<f64>(py)) {
+        return Ok(array);
+    }
+    let converted = array.call_method1(intern!(py, "astype"), (dtype::<f64>(py),))?;
+    Ok(converted.cast_into::<PyUntypedArray>()?)
 }
 
 /// Reads one variable (a dict in the crate's serde form, or an object with
@@ -617,6 +765,23 @@ impl PyFuzzySystem {
         crate::dumps_json(py, d.as_any(), indent)
     }
 
+    /// A thesis system that ships with the package, by name (``"obstacle_avoidance"``,
+    /// ``"two_sensor_example.fis"``, ...): the same as ``braitenberg.data.fuzzy_system(name)``,
+    /// which this calls; :func:`braitenberg.data.fuzzy_systems` lists the names.
+    ///
+    /// Raises:
+    ///     braitenberg.data.UnknownNameError: no such system (a ``KeyError`` and
+    ///         ``ValueError``; the message lists the systems that ship).
+    #[classmethod]
+    fn builtin<'py>(
+        cls: &Bound<'py, PyType>,
+        name: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = cls.py();
+        py.import(intern!(py, "braitenberg.data"))?
+            .call_method1(intern!(py, "fuzzy_system"), (name,))
+    }
+
     /// Reads a system from a file, in the format its extension names: ``.fis`` (MATLAB Fuzzy
     /// Logic Toolbox), ``.fll`` (fuzzylite) or ``.fcl`` (IEC 61131-7), case-insensitive.
     ///
@@ -727,10 +892,14 @@ impl PyFuzzySystem {
     /// Evaluates the system and returns ``{output name: value}``.
     ///
     /// Inputs by name (``evaluate(left=8.0, right=20.0)`` or ``evaluate({"left": 8.0, ...})``)
-    /// or by position (``evaluate([8.0, 20.0])``). ``system(...)`` is the same.
+    /// or by position: one number per input (``evaluate(8.0, 20.0)``) or one sequence
+    /// (``evaluate([8.0, 20.0])``, a tuple, or a 1-D array of any real dtype).
+    /// ``system(...)`` is the same. A value is a float, an integer float64 holds exactly
+    /// (within 2**53) or a numpy float/integer scalar; bools are refused.
     ///
     /// Raises:
-    ///     InputError: a missing, unknown, NaN or (policy ``"reject"``) out-of-range input.
+    ///     InputError: a missing, unknown, non-numeric, NaN or (policy ``"reject"``)
+    ///         out-of-range input, or the wrong number of inputs.
     ///     NoRuleFiredError: no rule fired for an output whose policy is ``"error"``.
     #[pyo3(signature = (*args, **kwargs))]
     fn evaluate<'py>(
@@ -745,14 +914,31 @@ impl PyFuzzySystem {
                 let arg = args.get_item(0)?;
                 if arg.cast::<PyMapping>().is_ok() {
                     self.fill_by_name(py, &arg)?;
-                } else {
+                } else if arg.cast::<PyString>().is_ok() || arg.try_iter().is_ok() {
                     self.fill_by_position(py, &arg)?;
+                } else {
+                    // One value: the input of a one-input system.
+                    self.fill_by_position(py, args.as_any())?;
                 }
             }
-            _ => {
+            (n, None) if n >= 2 => self.fill_by_position(py, args.as_any())?,
+            (n, kw) => {
+                let names: Vec<String> = self
+                    .system
+                    .inputs()
+                    .iter()
+                    .map(|v| format!("{}=...", v.name))
+                    .collect();
                 return Err(argument_err(
                     py,
-                    "pass the inputs as keyword arguments, one mapping, or one sequence",
+                    format!(
+                        "pass the inputs one way: by keyword ({}), as one mapping or one \
+                         sequence, or as {} positional numbers in input order; got {n} \
+                         positional and {} keyword argument(s)",
+                        names.join(", "),
+                        self.inputs.len(),
+                        kw.map_or(0, PyDictMethods::len)
+                    ),
                 ));
             }
         }
@@ -771,8 +957,9 @@ impl PyFuzzySystem {
         self.evaluate(py, args, kwargs)
     }
 
-    /// The fast path for one evaluation: input values in order (a tuple, list or 1-D float64
-    /// array) to a tuple of output values in order.
+    /// The fast path for one evaluation: input values in order (a tuple, list or 1-D array of
+    /// any real dtype, converted exactly as :meth:`evaluate_array` does) to a tuple of output
+    /// values in order.
     ///
     /// Raises:
     ///     InputError, NoRuleFiredError: as :meth:`evaluate`.
@@ -788,8 +975,13 @@ impl PyFuzzySystem {
 
     /// Evaluates many rows at once, without holding the GIL.
     ///
-    /// ``array`` is a float64 ndarray of shape ``(n_inputs,)`` or ``(n_rows, n_inputs)``;
-    /// the result has shape ``(n_outputs,)`` or ``(n_rows, n_outputs)``. Rows are evaluated
+    /// ``array`` has shape ``(n_inputs,)`` or ``(n_rows, n_inputs)``; the result, float64,
+    /// has shape ``(n_outputs,)`` or ``(n_rows, n_outputs)``. ``array`` is an ndarray of any
+    /// real dtype or an array-like (a list, tuple or nested list), converted to float64 only
+    /// where that is exact: float16, float32 (a Gymnasium observation gives the outputs of the
+    /// same values in float64) and integers within 2**53. Bool, complex, extended precision
+    /// (``numpy.longdouble``), string and object arrays are refused, never narrowed or
+    /// reinterpreted; a float64 array is read without a copy of its own. Rows are evaluated
     /// in order with this system's working memory (so "hold" outputs carry from row to row),
     /// and afterwards describe the last row.
     ///
@@ -799,8 +991,9 @@ impl PyFuzzySystem {
     /// whatever the count.
     ///
     /// Raises:
-    ///     InputError: wrong dtype or shape, or a refused input (attribute ``row``, the first
-    ///         failing row).
+    ///     InputError: a dtype or shape it does not take (the message names ``array``, the
+    ///         shape expected and what was given), or a refused input (attribute ``row``, the
+    ///         first failing row).
     ///     NoRuleFiredError: as :meth:`evaluate` (attribute ``row``).
     ///     ValueError: ``threads`` below 1.
     #[pyo3(signature = (array, *, threads = None))]
@@ -826,17 +1019,19 @@ impl PyFuzzySystem {
             // `FuzzySystem::new` refuses such systems; checked here so `chunks_exact` cannot panic.
             return Err(argument_err(py, "the system has no inputs or no outputs"));
         }
+        let expected_shape = format!("({ni},) or (n_rows, {ni})");
+        let array = float64_array(array, "array", &expected_shape)?;
         let (values, rows, two_d) = if let Ok(a) = array.cast::<PyArray2<f64>>() {
             let ro = a
                 .try_readonly()
                 .map_err(|e| argument_err(py, e.to_string()))?;
             let &[rows, cols] = ro.shape() else {
-                return Err(argument_err(py, "expected a 2-D array"));
+                return Err(argument_err(py, "array: expected a 2-D array"));
             };
             if cols != ni {
                 return Err(argument_err(
                     py,
-                    format!("expected shape (n_rows, {ni}), got ({rows}, {cols})"),
+                    format!("array: expected shape (n_rows, {ni}), got ({rows}, {cols})"),
                 ));
             }
             // `as_slice` is memory order, which is row order only for C-contiguous arrays.
@@ -850,24 +1045,16 @@ impl PyFuzzySystem {
             if values.len() != ni {
                 return Err(argument_err(
                     py,
-                    format!("expected shape ({ni},), got ({},)", values.len()),
+                    format!("array: expected shape ({ni},), got ({},)", values.len()),
                 ));
             }
             (values, 1, false)
         } else {
-            let what = match array.getattr("dtype") {
-                Ok(dtype) => format!(
-                    "an array of dtype {} and {} dimension(s)",
-                    dtype.str()?,
-                    array.getattr("ndim")?.str()?
-                ),
-                Err(_) => type_name(array),
-            };
             return Err(argument_err(
                 py,
                 format!(
-                    "expected a float64 ndarray of shape ({ni},) or (n_rows, {ni}), got {what}; \
-                     convert with numpy.asarray(x, dtype=numpy.float64)"
+                    "array: expected shape {expected_shape}, got shape {}",
+                    shape_text(array.shape())
                 ),
             ));
         };

@@ -746,10 +746,17 @@ impl PySimulation {
     fn step(
         &mut self,
         py: Python<'_>,
-        n: u64,
+        n: i64,
         command: Option<&Bound<'_, PyAny>>,
         until_contact: bool,
     ) -> PyResult<&'static str> {
+        let n = u64::try_from(n).map_err(|_| {
+            sim_argument_err(
+                py,
+                Some("n"),
+                format!("the number of ticks must be >= 0 (got {n})"),
+            )
+        })?;
         let command = command
             .filter(|c| !c.is_none())
             .map(|c| command_arg(py, c))

@@ -123,6 +123,62 @@ def test_unknown_fuzzy_system_or_format() -> None:
         data.fuzzy_system_text("wall_following", "json")
 
 
+def test_builtin_classmethods_are_the_data_functions() -> None:
+    for name in data.scenarios():
+        scenario = sim.Scenario.builtin(name)
+        assert type(scenario) is sim.Scenario and scenario == data.scenario(name)
+    assert sim.Scenario.builtin("navigate.toml") == data.scenario("navigate")
+    for name in data.fuzzy_systems():
+        system = FuzzySystem.builtin(name)
+        assert type(system) is FuzzySystem and system == data.fuzzy_system(name)
+        assert system == getattr(thesis, name)()
+    assert FuzzySystem.builtin("two_sensor_example.fis") == thesis.two_sensor_example()
+    # A new system every call (its own working memory).
+    assert FuzzySystem.builtin("wall_following") is not FuzzySystem.builtin("wall_following")
+
+
+@pytest.mark.parametrize("name", ["avoid_gian", "scenarios/avoid_gain.toml", 3])
+def test_unknown_builtin_scenario_is_the_data_error(name: object) -> None:
+    with pytest.raises(data.UnknownNameError) as want:
+        data.scenario(name)  # type: ignore[arg-type]
+    with pytest.raises(data.UnknownNameError) as got:
+        sim.Scenario.builtin(name)  # type: ignore[arg-type]
+    assert str(got.value) == str(want.value)
+
+
+@pytest.mark.parametrize("name", ["obstacle_avoid", "two_sensor_example.json", None])
+def test_unknown_builtin_fuzzy_system_is_the_data_error(name: object) -> None:
+    with pytest.raises(data.UnknownNameError) as want:
+        data.fuzzy_system(name)  # type: ignore[arg-type]
+    with pytest.raises(data.UnknownNameError) as got:
+        FuzzySystem.builtin(name)  # type: ignore[arg-type]
+    assert str(got.value) == str(want.value)
+    assert "obstacle_avoidance" in str(got.value)
+
+
+def _readme_python_blocks(section: str) -> list[str]:
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    body = text.split(f"\n## {section}\n", 1)[1].split("\n## ", 1)[0]
+    return re.findall(r"```python\n(.*?)```", body, re.S)
+
+
+@pytest.mark.skipif(not (REPO / "README.md").is_file(), reason="needs the repository checkout")
+def test_readme_navigate_block_runs_outside_a_checkout(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (block,) = _readme_python_blocks("Navigate a cluttered world")
+    for path in ("crates/", "scenarios/", "open("):
+        assert path not in block.replace("# scenarios/navigate.toml", ""), (
+            f"README's navigation block reads a checkout's file ({path})"
+        )
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {"__name__": "readme"}
+    exec(compile(block, "README.md", "exec"), namespace)
+    rec = namespace["rec"]
+    assert isinstance(rec, sim.Recording) and rec.end
+    assert "traps" in namespace["result"].tables  # type: ignore[attr-defined]
+
+
 def test_export_writes_files_that_load(tmp_path: Path) -> None:
     written = data.export(tmp_path)
     assert len(written) == len(data.scenarios()) + 3 * len(data.fuzzy_systems())

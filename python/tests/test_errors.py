@@ -211,8 +211,10 @@ def test_input_errors():
         s.evaluate(left=1.0, right="far")
     with pytest.raises(InputError, match="got a string"):
         s.evaluate_values("ab")
-    with pytest.raises(InputError, match="one mapping, or one sequence"):
-        s.evaluate([1.0], [2.0])
+    with pytest.raises(InputError, match="input `left`: expected a number, got list"):
+        s.evaluate([1.0], [2.0])  # positional: one number per input
+    with pytest.raises(InputError, match="one mapping or one sequence, or as 2 positional"):
+        s.evaluate([1.0], right=2.0)
     with pytest.raises(InputError) as info:
         s.aggregated_set("speed", [0.0])
     assert info.value.kind == "unknown_name" and "`speed`" in str(info.value)
@@ -318,3 +320,28 @@ def test_move_obstacle_round_trip_is_exact():
         s.move_obstacle(0, x, y)
     moved = s.world_geometry()["obstacles"][0]
     assert moved == {**start, "center": [0.1, 0.2]}
+
+
+def test_outputs_that_overflow_are_refused_not_passed_on():
+    """Found by test_properties.py: a Sugeno plane under out_of_range = allow gave inf for a
+    huge input; the engine now refuses it, naming the output."""
+    from braitenberg import InputError
+
+    path = Path(__file__).resolve().parents[2] / "crates/fuzzy/data/conformance"
+    s = FuzzySystem.load(path / "fuzzylite_export_sugeno.fcl")
+    assert math.isfinite(s.evaluate_values((1.0, 0.0))[0])
+    with pytest.raises(InputError, match=r"output `.*` came out NaN or infinite") as e:
+        s.evaluate_values((8.98846567431158e307, 0.0))
+    assert e.value.kind == "output_not_finite"
+
+
+def test_robot_refuses_splits_that_overflow_and_absurd_angles():
+    """Found by test_properties.py: a coefficient of 3.7e-306 made a torque of inf; angles of
+    1e308 rad made sigma_derivative NaN."""
+    from braitenberg import RobotValueError, robot
+
+    with pytest.raises(RobotValueError, match="effort_nm / sum"):
+        robot.distribute_torque([0.0, 0.0, 0.0, 3.7e-306], 670.0)
+    c = robot.Chassis.thesis()
+    with pytest.raises(RobotValueError, match=r"beta_1_rad = 1e308 is out of range; its magnitude must be at most 1e6"):
+        c.sigma_derivative(1e308, -8e307)

@@ -311,16 +311,136 @@ def test_evaluate_array_shapes_and_dtypes():
     np.testing.assert_array_equal(s.evaluate_array(strided[::2]), y[1])
 
 
-def test_evaluate_array_refuses_other_dtypes_and_shapes():
+def test_evaluate_array_refuses_other_shapes_naming_the_argument():
     s = thesis.move_to_goal()
-    with pytest.raises(braitenberg.InputError, match="float64"):
-        s.evaluate_array(np.zeros((2, 2), dtype=np.float32))
-    with pytest.raises(braitenberg.InputError, match="float64"):
-        s.evaluate_array([[1.0, 2.0]])
-    with pytest.raises(braitenberg.InputError, match=r"\(n_rows, 2\)"):
+    with pytest.raises(braitenberg.InputError, match=r"^array: expected shape \(n_rows, 2\), got \(2, 3\)"):
         s.evaluate_array(np.zeros((2, 3)))
-    with pytest.raises(braitenberg.InputError, match="float64"):
-        s.evaluate_array(np.zeros((2, 2, 2)))
+    with pytest.raises(braitenberg.InputError, match=r"^array: expected shape \(2,\), got \(3,\)"):
+        s.evaluate_array([1.0, 2.0, 3.0])
+    with pytest.raises(braitenberg.InputError,
+                       match=r"^array: expected shape \(2,\) or \(n_rows, 2\), got shape \(2, 2, 2\)"):
+        s.evaluate_array(np.zeros((2, 2, 2), dtype=np.float32))
+    with pytest.raises(braitenberg.InputError, match=r"got shape \(\)$"):
+        s.evaluate_array(3.0)
+
+
+def test_evaluate_array_takes_any_real_dtype_and_array_likes():
+    s = thesis.obstacle_avoidance()
+    x = np.random.default_rng(7).uniform(0, 10, (64, 6))
+    want = s.evaluate_array(x)
+    # Array-likes: nested lists and tuples, a list of rows of numpy scalars.
+    for like in (x.tolist(), tuple(map(tuple, x)), [list(row) for row in x], list(x)):
+        np.testing.assert_array_equal(s.evaluate_array(like), want)
+    np.testing.assert_array_equal(s.evaluate_array(x[3].tolist()), want[3])
+    np.testing.assert_array_equal(s.evaluate_array(x.astype(">f8")), want)  # big-endian
+    # float16 / float32: the outputs of the same values in float64, to the bit.
+    for dtype in (np.float16, np.float32):
+        narrow = x.astype(dtype)
+        same = narrow.astype(np.float64)
+        got = s.evaluate_array(narrow)
+        assert got.dtype == np.float64 and got.flags.c_contiguous and got.shape == (64, 1)
+        np.testing.assert_array_equal(got, s.evaluate_array(same))
+        np.testing.assert_array_equal(s.evaluate_array(narrow[5]), s.evaluate_array(same[5]))
+        np.testing.assert_array_equal(s.evaluate_array(np.asfortranarray(narrow)), got)
+        np.testing.assert_array_equal(s.evaluate_array(narrow[::-2, :]), s.evaluate_array(same[::-2, :]))
+    # Integers are exact floats.
+    whole = np.random.default_rng(8).integers(0, 11, (20, 6))
+    want_whole = s.evaluate_array(whole.astype(np.float64))
+    for dtype in (np.int8, np.int16, np.int32, np.int64, np.uint8, np.uint16, np.uint32, np.uint64):
+        np.testing.assert_array_equal(s.evaluate_array(whole.astype(dtype)), want_whole)
+    np.testing.assert_array_equal(s.evaluate_array(whole.tolist()), want_whole)
+    assert s.evaluate_array(np.zeros((0, 6), dtype=np.int32)).shape == (0, 1)
+    big = np.full(6, 2**53, dtype=np.int64)  # exactly a float64; clamped to the universe
+    np.testing.assert_array_equal(s.evaluate_array(big), s.evaluate_array(np.full(6, 2.0**53)))
+
+
+def test_a_float32_gymnasium_observation_gives_the_float64_outputs():
+    # A Gymnasium Box observation is float32: sonar ranges as the environment returns them.
+    s = thesis.obstacle_avoidance()
+    ranges = np.array([9.7, 8.25, 0.93, 4.1, 10.0, 6.6])
+    obs = ranges.astype(np.float32)
+    exact = obs.astype(np.float64)  # the values obs holds
+    (steer,) = s.evaluate_array(obs)
+    assert steer == s.evaluate_array(exact)[0]
+    assert s.evaluate_values(obs) == s.evaluate_values(exact) == (steer,)
+    assert s.evaluate(obs) == s.evaluate(*obs) == {"steer": steer}
+    # ... and within float32 rounding of the float64 inputs' outputs.
+    assert steer == pytest.approx(s.evaluate_values(ranges)[0], abs=1e-5)
+    batch = np.stack([obs, obs[::-1]])
+    np.testing.assert_array_equal(s.evaluate_array(batch), s.evaluate_array(batch.astype(np.float64)))
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        (np.ones((2, 6), dtype=bool), r"^array: expected real numbers of shape \(6,\) or \(n_rows, 6\), "
+                                      r"got an array of dtype bool and shape \(2, 6\); booleans"),
+        ([True] * 6, r"got a list \(as an array: dtype bool, shape \(6,\)\); booleans"),
+        (np.zeros(6, dtype=np.complex128), r"got an array of dtype complex128 and shape \(6,\)$"),
+        (np.zeros(6, dtype=np.longdouble), r"dtype float128 .*which float64 would round"),
+        (np.full(6, 2**53 + 1, dtype=np.int64), r"integers beyond 2\*\*53"),
+        (np.full(6, 2**63, dtype=np.uint64), r"integers beyond 2\*\*53"),
+        (["1"] * 6, r"got a list \(as an array: dtype <U1, shape \(6,\)\)$"),
+        ([None] * 6, r"dtype object"),
+        ([[1.0] * 6, [1.0] * 5], r"got a list that is not an array of numbers"),
+        ("123456", r"got a str$"),
+        (b"123456", r"got a bytes$"),
+    ],
+)
+def test_evaluate_array_refuses_what_is_not_exactly_real(value, message):
+    s = thesis.obstacle_avoidance()
+    with pytest.raises(braitenberg.InputError, match=message):
+        s.evaluate_array(value)
+
+
+def test_evaluate_takes_one_number_per_input_by_position():
+    s = thesis.obstacle_avoidance()
+    names = list(s.inputs)
+    values = (10, 10, 1, 10, 10, 10)
+    want = s.evaluate(list(values))
+    assert s.evaluate(*values) == want
+    assert s(*values) == want
+    assert s.evaluate(**dict(zip(names, values))) == want
+    assert s.evaluate(*np.array(values, dtype=np.float32)) == want
+    assert s.evaluate(*np.array(values, dtype=np.int16)) == want
+    assert s.evaluate(np.array(values, dtype=np.uint8)) == want
+    assert s.evaluate_values(np.array(values, dtype=np.int64)) == tuple(want.values())
+    # A one-input system takes one number.
+    t = tipper()
+    assert t.evaluate(5.0) == t.evaluate(5) == t.evaluate(np.float32(5.0)) == t.evaluate(service=5.0)
+    assert t(np.array(5.0)) == t.evaluate([5.0]) == {"tip": 15.0}
+
+
+def test_evaluate_errors_name_the_input_and_what_was_given():
+    s = thesis.obstacle_avoidance()
+    with pytest.raises(braitenberg.InputError, match=r"^inputs: expected 6 values, got 2$"):
+        s.evaluate(10, 10)
+    with pytest.raises(braitenberg.InputError, match=r"^inputs: expected 6 values, got 1$"):
+        s.evaluate(10)
+    with pytest.raises(braitenberg.InputError,
+                       match=r"^pass the inputs one way: by keyword \(left=\.\.\., mid_left=\.\.\., .*6 positional "
+                             r"numbers in input order; got 1 positional and 1 keyword argument"):
+        s.evaluate(10, mid_left=3.0)
+    with pytest.raises(braitenberg.InputError, match="got 0 positional and 0 keyword"):
+        s.evaluate()
+    first = list(s.inputs)[0]
+    with pytest.raises(braitenberg.InputError, match=rf"^input `{first}`: expected a number, got the bool True$"):
+        s.evaluate(True, 10, 1, 10, 10, 10)
+    with pytest.raises(braitenberg.InputError, match=r"^input `front_left`: expected a number, got the bool False$"):
+        s.evaluate({**{n: 1.0 for n in s.inputs}, "front_left": False})
+    with pytest.raises(braitenberg.InputError, match=r"got numpy.bool_ of dtype bool|got bool_ of dtype bool"):
+        s.evaluate_values([np.bool_(True)] + [1.0] * 5)
+    with pytest.raises(braitenberg.InputError, match=r"the integer 9007199254740993, which float64 cannot"):
+        s.evaluate(2**53 + 1, 10, 1, 10, 10, 10)
+    with pytest.raises(braitenberg.InputError, match=r"expected a number, got str$"):
+        s.evaluate("10", 10, 1, 10, 10, 10)
+    with pytest.raises(braitenberg.InputError, match=r"got longdouble of dtype float128|got float128 of dtype"):
+        s.evaluate_values([np.longdouble(1.0)] * 6)
+    with pytest.raises(braitenberg.InputError, match=r"^inputs: expected real numbers of shape \(6,\), "
+                                                     r"got an array of dtype bool"):
+        s.evaluate(np.ones(6, dtype=bool))
+    with pytest.raises(braitenberg.InputError, match=r"^inputs: expected shape \(6,\), got an array of shape \(1, 6\)"):
+        s.evaluate_values(np.ones((1, 6), dtype=np.float32))
 
 
 def test_evaluate_array_releases_the_gil_and_threads_agree():

@@ -212,7 +212,11 @@ def test_fcl_dialect_errors() -> None:
     with pytest.raises(braitenberg.InputError, match="unknown FCL dialect"):
         src.to_string("fcl", dialect="matlab")
     with pytest.raises(braitenberg.DefinitionError, match="dialect `fuzzylite`"):
-        src.to_string("fis", dialect="fuzzylite")
+        src.to_string("fll", dialect="fuzzylite")
+    with pytest.raises(braitenberg.DefinitionError, match="dialect `jfuzzylogic`"):
+        src.to_string("fis", dialect="jfuzzylogic")
+    # fuzzylite's own .fis (hedges as index fractions, Version=6.0)
+    assert "Version=6.0" in src.to_string("fis", dialect="fuzzylite")
     # Gaussians have no IEC point list; fuzzylite's dialect names them.
     with pytest.raises(braitenberg.DefinitionError, match="point lists and singletons"):
         src.to_string("fcl")

@@ -276,8 +276,8 @@ def test_render_frame():
 
 
 def test_bad_input_is_refused_with_clear_errors():
-    with pytest.raises(ValueError, match="render_mode"):
-        bgym.NavigateEnv(render_mode="human")
+    with pytest.raises(ValueError, match="render_mode: 'ansi' is not supported; use None, 'rgb_array' or 'human'"):
+        bgym.NavigateEnv(render_mode="ansi")
     with pytest.raises(ValueError, match="frame_skip"):
         bgym.NavigateEnv(frame_skip=0)
     with pytest.raises(ValueError, match="arena_m"):
@@ -302,6 +302,71 @@ def test_bad_input_is_refused_with_clear_errors():
     # Out-of-range actions are clipped to the robot's limits.
     assert env.command([3.0, -7.0]) == (1.0, -math.pi / 2)
     np.testing.assert_allclose(env.action_for(0.25, 0.5), [0.25, 0.5 / (math.pi / 2)], rtol=1e-6)
+
+
+def test_human_render_mode_shows_every_frame_at_render_fps(monkeypatch):
+    plt = pytest.importorskip("matplotlib.pyplot")
+    pauses: list[float] = []
+    monkeypatch.setattr(bgym, "_backend_has_windows", lambda: True)  # as on a desktop
+    monkeypatch.setattr(plt, "pause", pauses.append)
+    monkeypatch.setattr(plt, "show", lambda *a, **k: None)
+    human = gymnasium.make(bgym.ENV_ID, render_mode="human", obstacles=3, render_size_px=120)
+    frames = bgym.NavigateEnv(render_mode="rgb_array", obstacles=3, render_size_px=120)
+    assert "human" in human.metadata["render_modes"]
+    human.reset(seed=4)
+    frames.reset(seed=4)
+    assert pauses == [pytest.approx(0.1)]  # one frame per 0.1 s step (10 ticks of 0.01 s)
+    window = human.unwrapped._window[0]
+    image = window.axes[0].images[0]
+    np.testing.assert_array_equal(image.get_array(), frames.render())
+    for _ in range(3):
+        human.step(np.array([1.0, 0.2], dtype=np.float32))
+        frames.step(np.array([1.0, 0.2], dtype=np.float32))
+    assert len(pauses) == 4
+    np.testing.assert_array_equal(image.get_array(), frames.render())
+    assert human.render() is None and len(pauses) == 5
+    human.close()
+    assert not plt.fignum_exists(window.number)
+    human.close()
+    frames.close()
+
+
+def test_human_render_mode_without_windows_draws_quietly(monkeypatch):
+    plt = pytest.importorskip("matplotlib.pyplot")
+    import matplotlib
+
+    monkeypatch.setattr(matplotlib, "get_backend", lambda: "agg")  # headless
+    assert not bgym._backend_has_windows()
+    monkeypatch.setattr(plt, "pause", lambda interval: pytest.fail("paused without a window"))
+    env = bgym.NavigateEnv(render_mode="human", obstacles=2, render_size_px=64)
+    env.reset(seed=0)  # no warning: warnings are errors here
+    env.step([0.5, 0.0])
+    assert env.render() is None
+    frame = env._window[0].axes[0].images[0].get_array()
+    assert frame.shape == (64, 64, 3) and frame.std() > 10
+    env.close()
+    monkeypatch.setattr(matplotlib, "get_backend", lambda: "TkAgg")
+    assert bgym._backend_has_windows()
+
+
+def test_make_needs_no_import_of_braitenberg_gym():
+    """In a fresh interpreter, ``gymnasium.make`` with the module-qualified id imports the
+    module itself. (Gymnasium 1.0 removed the entry-point plugins that registered a package's
+    ids on ``import gymnasium``, so the bare id needs the module imported.)"""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, gymnasium\n"
+        "assert 'braitenberg.gym' not in sys.modules\n"
+        "env = gymnasium.make('braitenberg.gym:braitenberg/Navigate-v0', obstacles=2)\n"
+        "obs, info = env.reset(seed=1)\n"
+        "print(type(env.unwrapped).__name__, obs.dtype, obs.shape)\n"
+        "print(gymnasium.make('braitenberg/Navigate-v0').spec.id)\n"  # registered by now
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:2] == ["NavigateEnv float32 (8,)", bgym.ENV_ID]
 
 
 def test_missing_gymnasium_is_a_clear_import_error():

@@ -461,8 +461,9 @@ def test_run_for_refuses_bad_durations():
             s.run_for(bad)
         assert e.value.field == "seconds"
     assert s.ticks == 0
-    with pytest.raises(OverflowError):
+    with pytest.raises(ScenarioError, match=r"the number of ticks must be >= 0 \(got -1\)") as e:
         s.step(-1)
+    assert e.value.field == "n" and s.ticks == 0
 
 
 def test_set_posture_is_applied_and_reset_returns_to_it():

@@ -27,8 +27,8 @@ mod cli {
       fuzzy_file eval FILE [--resolution N] name=value ...
       fuzzy_file eval FILE [--resolution N] --csv INPUTS.csv
       fuzzy_file convert IN OUT [--dialect standard|fuzzylite|jfuzzylogic]
-    FILE, IN and OUT end in .fis (MATLAB), .fll (fuzzylite) or .fcl (IEC 61131-7; --dialect
-    picks the FCL dialect of OUT).";
+    FILE, IN and OUT end in .fis (MATLAB), .fll (fuzzylite) or .fcl (IEC 61131-7); --dialect
+    picks the dialect of an FCL or .fis OUT (.fis: standard or fuzzylite).";
 
     pub(crate) fn main() -> ExitCode {
         let args: Vec<String> = std::env::args().skip(1).collect();

@@ -151,6 +151,13 @@ pub enum FuzzyError {
         /// Upper bound of the universe.
         max: f64,
     },
+    /// An output came out NaN or infinite from finite inputs: an input far outside its
+    /// universe under [`OutOfRange::Allow`](crate::OutOfRange::Allow), or a Sugeno consequent
+    /// that overflows. Refused rather than passed on.
+    OutputNotFinite {
+        /// The output variable.
+        output: Name,
+    },
     /// No rule fired for an output whose policy is
     /// [`NoRuleFired::Error`](crate::NoRuleFired::Error).
     NoRuleFired {
@@ -249,6 +256,10 @@ impl fmt::Display for FuzzyError {
             } => write!(
                 f,
                 "input `{variable}` = {value} is outside its universe [{min}, {max}]; pass a value inside it or set the variable's out-of-range policy to Clamp"
+            ),
+            Self::OutputNotFinite { output } => write!(
+                f,
+                "output `{output}` came out NaN or infinite (an input far outside its universe with the out-of-range policy Allow, or a Sugeno consequent that overflows); keep the inputs in range or set their out-of-range policy to Clamp or Reject"
             ),
             Self::NoRuleFired { output } => write!(
                 f,

@@ -423,6 +423,11 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                     output: Name::new(&var.name),
                 });
             }
+            if state.fired && !state.pending.is_finite() {
+                return Err(FuzzyError::OutputNotFinite {
+                    output: Name::new(&var.name),
+                });
+            }
         }
         for (var, state) in self.def.outputs.iter().zip(b.outputs.iter_mut()) {
             let out = if state.fired {

@@ -11,8 +11,9 @@ use braitenberg_fuzzy::{Definition, FuzzySystem, MembershipFunction as Mf, NoRul
 
 type Def = Definition<'static, f64>;
 
-const TARGETS: [(Format, Dialect); 5] = [
+const TARGETS: [(Format, Dialect); 6] = [
     (Format::Fis, Dialect::Standard),
+    (Format::Fis, Dialect::Fuzzylite),
     (Format::Fll, Dialect::Standard),
     (Format::Fcl, Dialect::Standard),
     (Format::Fcl, Dialect::Fuzzylite),
@@ -387,10 +388,14 @@ fn fuzzylite_dialect_is_what_fuzzylites_importer_reads() {
         "{jfl}"
     );
     assert_eq!(Dialect::from_name("FuzzyLite"), Some(Dialect::Fuzzylite));
-    let e = Format::Fis
+    let e = Format::Fll
         .write_dialect(&def, Dialect::Fuzzylite)
         .unwrap_err();
     assert!(e.to_string().contains("dialect `fuzzylite`"), "{e}");
+    let e = Format::Fis
+        .write_dialect(&def, Dialect::JFuzzyLogic)
+        .unwrap_err();
+    assert!(e.to_string().contains("dialect `jfuzzylogic`"), "{e}");
 }
 
 /// fuzzylite 6's own evaluations of the files it exported (`data/conformance/fuzzylite6/`,
@@ -426,13 +431,10 @@ fn fuzzylite6_bound(name: &str) -> (f64, &'static str) {
     }
 }
 
-/// Exports this crate refuses by name, and the name. fuzzylite's `.fis` export writes a hedge
-/// into the fraction of a rule index (`-2.300` is `not extremely` of the second term), which
-/// MATLAB's format does not have and the reader does not map yet (found by the held-out set).
-const FUZZYLITE6_REFUSED: [(&str, &str); 1] = [(
-    "heldout/investment_portfolio.fis",
-    "index -2.300 (fuzzylite's hedge `extremely`)",
-)];
+/// Exports this crate refuses by name, and the name: none since the `.fis` reader maps
+/// fuzzylite's hedge fractions (`-2.300` in `heldout/investment_portfolio.fis` is `not
+/// extremely` of the second term; the held-out set found it, refused by name until then).
+const FUZZYLITE6_REFUSED: [(&str, &str); 0] = [];
 
 fn fld_number(s: &str) -> f64 {
     match s {
@@ -511,4 +513,94 @@ fn fuzzylite6_exports_agree_with_fuzzylites_evaluation() {
             "{rel}: {worst:.3e} over the stated {bound:.0e} ({why})"
         );
     }
+}
+
+/// fuzzylite's `.fis` hedges (its `FisImporter`/`FisExporter`: the fraction of a rule index,
+/// `.01` seldom, `.05` somewhat, `.2` very, `.3` extremely, `.4` very very, `.99` any; a
+/// negative index adds `not`, outermost) read and write in the fuzzylite dialect; MATLAB's
+/// dialect and MATLAB files refuse them by name.
+#[test]
+fn fuzzylite_fis_hedges_read_and_write_as_index_fractions() {
+    use braitenberg_fuzzy::formats::fll;
+    let text = "Engine: h\n\
+        InputVariable: a\n  range: 0 1\n  term: low Triangle -0.5 0 1\n  term: high Triangle 0 1 1.5\n\
+        InputVariable: b\n  range: 0 1\n  term: low Ramp 1 0\n  term: high Ramp 0 1\n\
+        OutputVariable: y\n  range: 0 1\n  aggregation: Maximum\n  defuzzifier: Centroid 100\n  default: nan\n\
+        \x20 term: t1 Triangle 0 0.2 0.4\n  term: t2 Triangle 0.2 0.4 0.6\n  term: t3 Triangle 0.4 0.6 0.8\n\
+        RuleBlock: r\n  conjunction: AlgebraicProduct\n  disjunction: Maximum\n  implication: Minimum\n\
+        \x20 rule: if a is seldom low and b is not somewhat high then y is t1\n\
+        \x20 rule: if a is very high or b is not very low then y is t2\n\
+        \x20 rule: if a is extremely low and b is not extremely high then y is t3\n\
+        \x20 rule: if a is very very high and b is any then y is t1 with 0.5\n\
+        \x20 rule: if a is not any then y is t2\n";
+    let def = fll::read(text).unwrap();
+    let e = fis::write(&def).unwrap_err();
+    assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+    assert!(e.to_string().contains("hedge `seldom` on `a`"), "{e}");
+    let out = fis::write_dialect(&def, Dialect::Fuzzylite).unwrap();
+    let rules: Vec<&str> = out
+        .lines()
+        .skip_while(|l| *l != "[Rules]")
+        .skip(1)
+        .collect();
+    assert_eq!(
+        rules,
+        [
+            "1.01 -2.05, 1 (1) : 1",
+            "2.2 -1.2, 2 (1) : 2",
+            "1.3 -2.3, 3 (1) : 1",
+            "2.4 0.99, 1 (0.5) : 1",
+            "-0.99 0, 2 (1) : 1",
+        ],
+        "{out}"
+    );
+    assert!(out.contains("Version=6.0"), "{out}");
+    let back = fis::read(&out).unwrap();
+    assert_eq!(outputs(&def), outputs(&back));
+    // fuzzylite writes three decimals; `any` with a term is a rule fuzzylite cannot load;
+    // consequent hedges (activation degree in fuzzylite) and unknown fractions are refused.
+    let three = out.replace("1.3 -2.3, 3", "1.300 -2.300, 3.000");
+    assert_eq!(outputs(&fis::read(&three).unwrap()), outputs(&back));
+    for (bad, named) in [
+        (
+            "2.4 1.99, 1 (0.5)",
+            "index 1.99 (fuzzylite's hedge `any` with a term)",
+        ),
+        ("1.3 -2.3, 3.3 (1)", "hedge `extremely` in a consequent"),
+        ("1.3 -2.3, -3 (1)", "hedge `not` in a consequent"),
+        (
+            "1.3 -2.3, -3.05 (1)",
+            "hedge `not somewhat` in a consequent",
+        ),
+        ("1.3 -2.7, 3 (1)", "index -2.7"),
+    ] {
+        let old = if bad.starts_with("2.4") {
+            "2.4 0.99, 1 (0.5)"
+        } else {
+            "1.3 -2.3, 3 (1)"
+        };
+        let e = fis::read(&out.replace(old, bad)).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Unsupported, "{e}");
+        assert!(e.to_string().contains(named), "{bad}: {e}");
+    }
+    // A MATLAB file (Version 2.0) does not have them.
+    let e = fis::read(&out.replace("Version=6.0", "Version=2.0")).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("index 1.01 (fuzzylite's hedge `seldom`)"),
+        "{e}"
+    );
+    // The engine's cube (`Extremely`) is no fuzzylite hedge.
+    let mut cube = fll::read(&text.replace("extremely low", "very low")).unwrap();
+    let mut rules = cube.rules.to_vec();
+    let mut nodes = rules[2].antecedent.to_vec();
+    for n in &mut nodes {
+        if *n == braitenberg_fuzzy::Node::Hedge(braitenberg_fuzzy::Hedge::Very) {
+            *n = braitenberg_fuzzy::Node::Hedge(braitenberg_fuzzy::Hedge::Extremely);
+        }
+    }
+    rules[2].antecedent = nodes.into();
+    cube.rules = rules.into();
+    let e = fis::write_dialect(&cube, Dialect::Fuzzylite).unwrap_err();
+    assert!(e.to_string().contains("it has no cube"), "{e}");
 }

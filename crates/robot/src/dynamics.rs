@@ -176,7 +176,17 @@ pub fn try_distribute_torque(
             }
         }
     }
-    Ok(distribute_torque(a, effort, distribution, max_torque_nm))
+    let split = distribute_torque(a, effort, distribution, max_torque_nm);
+    if split.torques_nm.iter().all(|t| t.is_finite()) {
+        Ok(split)
+    } else {
+        Err(crate::RobotError::InvalidParameter {
+            field: "a",
+            value: a.iter().map(|x| x.abs()).sum(),
+            requirement: "large enough (sum of |a_i|) that effort_nm / sum |a_i| stays finite; \
+                          coefficients this small mean wheels on the ICR: pass 0 for them",
+        })
+    }
 }
 
 /// Equations 4.19-4.20 exactly as printed (with `eta_dot` for `eta`): `H_i = L sign(a_i) /

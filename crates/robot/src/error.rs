@@ -66,7 +66,7 @@ pub enum RobotError {
         value: f64,
     },
     /// An input is finite but absurdly large (beyond [`MAX_INPUT_MAGNITUDE`]).
-    #[error("{what} = {value} is out of range; its magnitude must be at most {limit}")]
+    #[error("{what} = {value:e} is out of range; its magnitude must be at most {limit:e}")]
     OutOfRange {
         /// Which input.
         what: &'static str,
@@ -166,25 +166,26 @@ pub fn check_finite(what: &'static str, value: f64) -> Result<(), RobotError> {
     finite_any(what, value)
 }
 
-/// [`check_finite`] for four wheel angles (named `beta_rad[0]` .. `beta_rad[3]`).
+/// Checks four wheel angles (named `beta_rad[0]` .. `beta_rad[3]`): finite and within
+/// [`MAX_INPUT_MAGNITUDE`] (an angle of 1e308 rad is no angle: its sine has no bits left).
 ///
 /// # Errors
-/// [`RobotError::NonFinite`] naming the first non-finite angle.
+/// [`RobotError::NonFinite`] or [`RobotError::OutOfRange`] naming the first bad angle.
 pub fn check_wheel_angles(beta_rad: &[f64; 4]) -> Result<(), RobotError> {
     const NAMES: [&str; 4] = ["beta_rad[0]", "beta_rad[1]", "beta_rad[2]", "beta_rad[3]"];
     for (name, &b) in NAMES.iter().zip(beta_rad) {
-        finite_any(name, b)?;
+        finite(name, b)?;
     }
     Ok(())
 }
 
-/// [`check_finite`] for a steer pair (named `beta_1_rad`, `beta_2_rad`).
+/// Checks a steer pair (named `beta_1_rad`, `beta_2_rad`) as [`check_wheel_angles`] does.
 ///
 /// # Errors
-/// [`RobotError::NonFinite`] naming the first non-finite angle.
+/// [`RobotError::NonFinite`] or [`RobotError::OutOfRange`] naming the first bad angle.
 pub fn check_steer_pair(beta_1_rad: f64, beta_2_rad: f64) -> Result<(), RobotError> {
-    finite_any("beta_1_rad", beta_1_rad)?;
-    finite_any("beta_2_rad", beta_2_rad)
+    finite("beta_1_rad", beta_1_rad)?;
+    finite("beta_2_rad", beta_2_rad)
 }
 
 /// `Ok(())` if `value` is finite (any magnitude: positions far from the origin are fine).

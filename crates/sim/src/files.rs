@@ -51,7 +51,7 @@ fn read_bounded(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
     if !meta.is_file() && !meta.is_dir() {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
-            format!("not a regular file (a device, FIFO or socket); give the path of a file"),
+            "not a regular file (a device, FIFO or socket); give the path of a file",
         ));
     }
     let too_large = |n: u64| {

@@ -2,7 +2,7 @@
 
 import os
 from collections.abc import Callable, Mapping, Sequence
-from typing import Any, Literal, final
+from typing import Any, Literal, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -108,6 +108,9 @@ class SimulationError(BraitenbergError):
     kind: str
 
 _Rules = Sequence[str | Mapping[str, Any]]
+# An input value: a float, an integer (exact within 2**53) or a numpy real scalar; not a bool.
+_Number = float | int | np.floating[Any] | np.integer[Any]
+_Values = Sequence[_Number] | npt.NDArray[Any]
 
 @final
 class FuzzySystem:
@@ -135,6 +138,9 @@ class FuzzySystem:
     def from_json(cls, text: str) -> FuzzySystem:
         """Builds a system from JSON text (as :meth:`to_json` writes it)."""
     @classmethod
+    def builtin(cls, name: str) -> FuzzySystem:
+        """A thesis system that ships, by name: ``braitenberg.data.fuzzy_system(name)``."""
+    @classmethod
     def load(cls, path: str | os.PathLike[str]) -> FuzzySystem:
         """Reads a ``.fis``, ``.fll`` or ``.fcl`` file (format by extension)."""
     def save(
@@ -156,20 +162,39 @@ class FuzzySystem:
         self, indent: int | str | None = None, rule_format: Literal["text", "postfix"] = "text"
     ) -> str:
         """The description as JSON text."""
-    def evaluate(self, *args: Any, **kwargs: float) -> dict[str, float]:
-        """Evaluates the system and returns ``{output name: value}``."""
-    def __call__(self, *args: Any, **kwargs: float) -> dict[str, float]:
+    @overload
+    def evaluate(self, **inputs: _Number) -> dict[str, float]: ...
+    @overload
+    def evaluate(self, inputs: Mapping[str, _Number], /) -> dict[str, float]: ...
+    @overload
+    def evaluate(self, values: _Values, /) -> dict[str, float]: ...
+    @overload
+    def evaluate(self, *values: _Number) -> dict[str, float]:
+        """Evaluates the system and returns ``{output name: value}``.
+
+        Inputs by keyword, as one mapping, as one sequence (list, tuple, 1-D array of any real
+        dtype) or as one number per input in order (``evaluate(8.0, 20.0)``); bools are refused.
+        """
+    @overload
+    def __call__(self, **inputs: _Number) -> dict[str, float]: ...
+    @overload
+    def __call__(self, inputs: Mapping[str, _Number], /) -> dict[str, float]: ...
+    @overload
+    def __call__(self, values: _Values, /) -> dict[str, float]: ...
+    @overload
+    def __call__(self, *values: _Number) -> dict[str, float]:
         """Same as :meth:`evaluate`."""
-    def evaluate_values(
-        self, values: Sequence[float] | npt.NDArray[np.float64]
-    ) -> tuple[float, ...]:
+    def evaluate_values(self, values: _Values) -> tuple[float, ...]:
         """The fast path for one evaluation: input values in order to output values in order."""
     def evaluate_array(
-        self, array: npt.NDArray[np.float64], *, threads: int | None = None
+        self, array: npt.ArrayLike, *, threads: int | None = None
     ) -> npt.NDArray[np.float64]:
-        """Evaluates ``(n_inputs,)`` or ``(n_rows, n_inputs)`` float64 arrays, without the GIL.
+        """Evaluates ``(n_inputs,)`` or ``(n_rows, n_inputs)`` arrays, without the GIL.
 
-        ``threads``: at most this many threads for a 2-D batch (``None``: every core)."""
+        ``array``: any real dtype or array-like (lists, tuples, nested lists), converted to
+        float64 where that is exact (float16/32, integers within 2**53); bool, complex and
+        ``longdouble`` arrays are refused. ``threads``: at most this many threads for a 2-D
+        batch (``None``: every core)."""
     def firing_strengths(self) -> npt.NDArray[np.float64]:
         """The firing strength of every rule in the last evaluation."""
     def aggregated_set(self, output: str, xs: npt.ArrayLike) -> npt.NDArray[np.float64]:

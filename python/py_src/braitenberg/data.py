@@ -19,7 +19,8 @@ world geometry are described in ``scenarios/README.md`` there); the fuzzy system
 tables 3-1 to 3-3 and the two-sensor example of Şirin (2005), the same as
 :mod:`braitenberg.fuzzy.thesis` builds and the source repository's
 ``crates/fuzzy/data/thesis/`` files hold. An unknown name raises :class:`UnknownNameError`,
-which says which names exist.
+which says which names exist. ``sim.Scenario.builtin(name)`` and ``FuzzySystem.builtin(name)``
+are the same as :func:`scenario` and :func:`fuzzy_system`.
 """
 
 from __future__ import annotations

@@ -32,7 +32,11 @@ the drive.
   they are. ``reset(options={"start": (x, y, heading), "goal": (x, y)})`` places either by
   hand. The same seed and actions give bit-identical episodes.
 - **Rendering**: ``render_mode="rgb_array"`` draws the world, the sonar rays, the goal and
-  the trail with matplotlib's Agg canvas (matplotlib is needed only then).
+  the trail with matplotlib's Agg canvas and :meth:`NavigateEnv.render` returns the frame;
+  ``render_mode="human"`` shows the same frame in a matplotlib window, updated by every
+  ``reset`` and ``step`` at ``metadata["render_fps"]`` (one frame per step of simulated time;
+  a backend without windows, such as Agg on a headless machine, only draws into the pyplot
+  figure). matplotlib is needed only for rendering.
 
 Physics and sensing are the simulator's: every tick of ``dt_s`` is one
 :meth:`braitenberg.sim.Simulation.step` with the action's command in place of the behaviours
@@ -43,8 +47,11 @@ reached when the core's goal check says so. The observation's ranges are
 :meth:`braitenberg.sim.Simulation.obstacle_ranges` at the posture reached, the reading the next
 tick uses. This module only converts actions to commands and computes the reward.
 
-Example (``gymnasium.make("braitenberg.gym:braitenberg/Navigate-v0")`` imports this module
-itself)::
+Gymnasium 1.0 removed the entry-point plugins through which a package could register its
+environments when Gymnasium is imported, so the id exists once this module is imported;
+``gymnasium.make("braitenberg.gym:braitenberg/Navigate-v0")`` imports it itself.
+
+Example::
 
     import gymnasium
     import braitenberg.gym  # registers the id
@@ -147,11 +154,12 @@ class NavigateEnv(gymnasium.Env):
         normalize_observation: observation in ``[0, 1]``/``[-1, 1]`` (default) or in metres
             and radians.
         progress_reward_per_m, goal_bonus, collision_penalty, step_penalty: the reward terms.
-        render_mode: ``None`` or ``"rgb_array"``.
-        render_size_px: side of the square ``rgb_array`` frame.
+        render_mode: ``None``, ``"rgb_array"`` (:meth:`render` returns the frame) or
+            ``"human"`` (a matplotlib window, updated by ``reset`` and ``step``).
+        render_size_px: side of the square frame [px].
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
     def __init__(
         self,
@@ -180,15 +188,15 @@ class NavigateEnv(gymnasium.Env):
     ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
-                f"render_mode: {render_mode!r} is not supported; use None or 'rgb_array'"
+                f"render_mode: {render_mode!r} is not supported; use None, 'rgb_array' or 'human'"
             )
         self.render_mode = render_mode
-        if render_mode == "rgb_array":
+        if render_mode is not None:
             try:
                 import matplotlib  # noqa: F401
             except ImportError as e:
                 raise ImportError(
-                    "render_mode='rgb_array' needs matplotlib: pip install 'braitenberg[plot]' "
+                    f"render_mode={render_mode!r} needs matplotlib: pip install 'braitenberg[plot]' "
                     "(or pip install matplotlib)"
                 ) from e
         if not isinstance(frame_skip, (int, np.integer)) or isinstance(frame_skip, bool) or frame_skip < 1:
@@ -298,6 +306,7 @@ class NavigateEnv(gymnasium.Env):
         self._trail: list[tuple[float, float]] = []
         self._geometry: dict[str, Any] | None = None
         self._figure: Any | None = None
+        self._window: Any | None = None  # render_mode="human": (pyplot figure, image, shows)
 
     # ----------------------------------------------------------------------------- worlds
 
@@ -479,6 +488,8 @@ class NavigateEnv(gymnasium.Env):
         self._trail = [(x, y)]
         self._geometry = scenario.world_geometry()
         obs = self._sense()
+        if self.render_mode == "human":
+            self._show(self._frame())
         return obs, self._info(collision=False, reached=self._distance_m <= self._goal_radius, command=(0.0, 0.0))
 
     def step(self, action: Any) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
@@ -516,6 +527,8 @@ class NavigateEnv(gymnasium.Env):
         terminated = collision or reached
         truncated = not terminated and self._ticks * self.dt_s >= self.max_episode_s - 1e-9
         self._done = terminated or truncated
+        if self.render_mode == "human":
+            self._show(self._frame())
         return (
             obs,
             float(reward),
@@ -561,12 +574,48 @@ class NavigateEnv(gymnasium.Env):
     # ----------------------------------------------------------------------- rendering
 
     def render(self) -> np.ndarray | None:
-        """The current frame as an ``(H, W, 3)`` ``uint8`` array (``render_mode="rgb_array"``),
-        else ``None``."""
+        """The current frame as an ``(H, W, 3)`` ``uint8`` array (``render_mode="rgb_array"``);
+        with ``render_mode="human"`` shows it in the window and returns ``None`` (``reset``
+        and ``step`` do that already); ``None`` without a render mode."""
         if self.render_mode is None:
             return None
         if self._sim_ is None or self._geometry is None:
             raise RuntimeError("NavigateEnv.render: call reset() first")
+        frame = self._frame()
+        if self.render_mode == "human":
+            self._show(frame)
+            return None
+        return frame
+
+    def _show(self, frame: np.ndarray) -> None:
+        """``render_mode="human"``: the frame in a pyplot figure, shown and paced at
+        ``render_fps`` on a backend with windows."""
+        import matplotlib.pyplot as plt
+
+        if self._window is None or not plt.fignum_exists(self._window[0].number):
+            size = self.render_size_px / 100
+            fig = plt.figure(ENV_ID, figsize=(size, size), dpi=100)
+            fig.clear()
+            ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+            ax.set_axis_off()
+            image = ax.imshow(frame)
+            # Agg and the file backends open no window: the frames are drawn into the
+            # figure all the same (for plt.savefig), without pausing. Gymnasium's checker
+            # makes a "human" environment too, so this is quiet.
+            self._window = (fig, image, _backend_has_windows())
+        else:
+            self._window[1].set_data(frame)
+        fig, image, shows = self._window
+        if shows:
+            fig.canvas.draw_idle()
+            plt.figure(fig.number)  # plt.pause runs the event loop of the current figure
+            plt.pause(1.0 / float(self.metadata["render_fps"]))
+        else:
+            fig.canvas.draw()
+
+    def _frame(self) -> np.ndarray:
+        """The current frame, drawn on the Agg canvas."""
+        assert self._sim_ is not None and self._geometry is not None
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         from matplotlib.figure import Figure
         from matplotlib.patches import Circle, Polygon
@@ -613,8 +662,25 @@ class NavigateEnv(gymnasium.Env):
         return np.asarray(canvas.buffer_rgba())[:, :, :3].copy()
 
     def close(self) -> None:
-        """Releases the figure (calling it twice is fine)."""
+        """Releases the figure and closes the window (calling it twice is fine)."""
         self._figure = None
+        if self._window is not None:
+            import matplotlib.pyplot as plt
+
+            plt.close(self._window[0])
+            self._window = None
+
+
+def _backend_has_windows() -> bool:
+    """Whether matplotlib's backend shows figures (not Agg, PDF, SVG, ... on a headless run)."""
+    import matplotlib
+
+    backend = matplotlib.get_backend().lower()
+    try:
+        from matplotlib.backends import BackendFilter, backend_registry
+    except ImportError:  # matplotlib < 3.9: its list of the built-in backends without windows
+        return backend not in {"agg", "cairo", "pdf", "pgf", "ps", "svg", "template"}
+    return backend not in backend_registry.list_builtin(BackendFilter.NON_INTERACTIVE)
 
 
 def _scenario_limits(scenario: Any) -> dict[str, float]:

@@ -80,9 +80,10 @@ def _plain(v: Any) -> Any:
 class Scenario:
     """A validated-on-demand simulation scenario (immutable; changes return a new one).
 
-    Build one with :meth:`load`, :meth:`from_str` or :meth:`from_dict`; the structure is that
-    of the scenario files (``braitenberg.data.scenario_text(name)`` shows the built-in ones; the
-    format is documented in ``crates/sim/src/scenario.rs`` of the source repository). Equal
+    Build one with :meth:`builtin` (a scenario that ships), :meth:`load`, :meth:`from_str` or
+    :meth:`from_dict`; the structure is that of the scenario files
+    (``braitenberg.data.scenario_text(name)`` shows the built-in ones; the format is
+    documented in ``crates/sim/src/scenario.rs`` of the source repository). Equal
     scenarios compare equal; scenarios pickle as their TOML text.
     """
 
@@ -107,6 +108,20 @@ class Scenario:
                 infinite number (``"invalid_field"``, ``field`` its path).
         """
         return cls(_native.Scenario.load(os.fspath(path)))
+
+    @classmethod
+    def builtin(cls, name: str) -> Scenario:
+        """A scenario that ships with the package, by name (``"navigate"``, ``"avoid_gain"``,
+        ...; a ``.toml`` suffix is allowed): :func:`braitenberg.data.scenario`, which this
+        calls; :func:`braitenberg.data.scenarios` lists the names.
+
+        Raises:
+            braitenberg.data.UnknownNameError: no such scenario (a ``KeyError`` and
+                ``ValueError``; the message lists the scenarios that ship).
+        """
+        from braitenberg import data  # data imports this module
+
+        return cls(data.scenario(name)._native)
 
     @classmethod
     def from_str(cls, text: str, format: str = "toml") -> Scenario:

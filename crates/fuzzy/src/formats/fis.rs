@@ -57,6 +57,7 @@
 //! | `som`/`lom` | `SmallestOfMaximum`/`LargestOfMaximum` on outputs with range in `[0, inf)`, swapped on `(-inf, 0]` | MATLAB picks by absolute value; a range across 0: error |
 //! | `wtaver`/`wtsum` | `WeightedAverage`/`WeightedSum` | Sugeno |
 //! | rule `i1 .. in, o1 .. om (w) : c` | an AND (`c = 1`) or OR (`c = 2`) chain of the non-zero clauses in input order; negative index = NOT; 0 = absent | a rule that is not such a chain: write error naming the rule |
+//! | fuzzylite's hedge fractions of an input index (`-2.3`), in a file with fuzzylite's `Version` | `.01` `Seldom`, `.05` `Somewhat`, `.2` `Very`, `.3` `Intensify` (fuzzylite's `extremely`), `.4` `Very Very`, `.99` `Any` (`0.99`: `x is any`, read as the first term under `Any`); negative: `Not` over them | fuzzylite's `FisImporter` table (tolerance 1e-6); another fraction, `k.99` with a term (fuzzylite cannot load `any t`), any hedge or NOT of a consequent (fuzzylite applies it to the activation degree), and any fraction in a MATLAB file: error naming it; written only in the fuzzylite dialect |
 //!
 //! MATLAB's own semantics where the format has no field: inputs outside their range are used
 //! as they are ([`OutOfRange::Allow`]), an output whose rules do not fire is the middle of its
@@ -73,7 +74,7 @@
 //! | `%braitenberg-fuzzy: ClampToUniverse=1` | `[OutputN]` | `OutputVariable::clamp_to_universe` |
 //!
 //! Other comment lines (`%`, and `#` and `//` as fuzzylite writes them, also inside `[Rules]`)
-//! are ignored; `Version` is accepted and always written as `2.0`. The connective of a
+//! are ignored; `Version` is accepted and written as `2.0` (`6.0` in fuzzylite's dialect). The connective of a
 //! one-clause rule is not kept (it is written as `1`).
 //!
 //! # Generations and writers
@@ -88,8 +89,23 @@
 //!   `rampmf`, `rectmf`, `discretemf`. With a fuzzylite `Version`, every term means
 //!   fuzzylite's class (`trimf` is `Triangle`, ...), refused where fuzzylite and the engine
 //!   differ (S/Z/Pi shapes with a step, a repeated x). `binarymf`, `concavemf`, `cosinemf`,
-//!   `spikemf`, `function` and fractional (hedge) rule indices: error; whole indices written
-//!   with decimals (`2.000 1.000 , 3.000 (1.000) : 1`, as fuzzylite writes them) are read.
+//!   `spikemf`, `function`: error; whole indices written with decimals (`2.000 1.000 , 3.000
+//!   (1.000) : 1`, as fuzzylite writes them) are read, and its hedge fractions (above).
+//!
+//! # Writing: two dialects
+//! [`write`] ([`Dialect::Standard`]) writes what MATLAB reads: `Version=2.0`, whole rule
+//! indices, NOT as the only hedge (a negative index). MATLAB's rule indices are membership
+//! function numbers (`readfis` keeps them as numbers, `fisrule` takes integers, its
+//! evaluation uses them as indices); it has no hedges, so a hedged rule is an error naming
+//! the hedge, never a fraction MATLAB would misread. [`write_dialect`] with
+//! [`Dialect::Fuzzylite`] writes what fuzzylite's `FisImporter` reads with the same meaning:
+//! `Version=6.0` (read back as fuzzylite's file), every norm of the engine by fuzzylite's
+//! name, `rectmf`/`rampmf`, the hedge fractions above on inputs (`x is any` as `0.99`).
+//! It refuses what fuzzylite would read otherwise: consequent hedges (NOT included), the
+//! engine's cube `Extremely`, other hedge chains, `Clamp`/`Reject` inputs, an output with a
+//! value when no rule fires or clamped (fuzzylite reads a `.fis` output with `default: nan`),
+//! and terms whose fuzzylite class is another function. fuzzylite ignores the `%` comment
+//! lines (`Resolution` is kept for this reader; fuzzylite samples a `.fis` at 100).
 
 // File parsing is not a hot path; the error carries owned text for its message.
 #![allow(clippy::result_large_err)]
@@ -100,7 +116,7 @@ use alloc::{format, vec};
 
 use super::shapes::{self, ShapeError};
 use super::{
-    Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, parse_num, tree, validate,
+    Dialect, Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, parse_num, tree, validate,
     with_char_columns, without_bom, words,
 };
 use crate::Hedge;
@@ -680,7 +696,7 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     }
     let mut rules = Vec::new();
     for (r, &(ln, line)) in rule_lines.iter().enumerate() {
-        rules.push(rule::<T>(r, ln, line, &inputs, &outputs)?);
+        rules.push(rule::<T>(r, ln, line, &inputs, &outputs, by_fuzzylite)?);
     }
     let def = Definition {
         name: Text::Owned(String::from(name)),
@@ -1117,6 +1133,7 @@ fn rule<T: Real>(
     line: &str,
     inputs: &[InputVariable<'static, T>],
     outputs: &[OutputVariable<'static, T>],
+    fuzzylite: bool,
 ) -> Result<Rule<'static, T>, FormatError> {
     let construct = format!("rule {}", r + 1);
     let form = "`in1 .. inN, out1 .. outM (weight) : connective`";
@@ -1138,7 +1155,7 @@ fn rule<T: Real>(
             "",
         ));
     };
-    let ints = |from: usize, to: usize, n: usize, what: &str| -> Result<Vec<i64>, FormatError> {
+    let ints = |from: usize, to: usize, n: usize, what: &str| -> Result<Vec<Index>, FormatError> {
         let seg = &line[from..to];
         let ws = words(seg);
         if ws.len() != n {
@@ -1153,8 +1170,9 @@ fn rule<T: Real>(
         }
         ws.iter()
             .map(|&(o, w)| {
+                let at = col(line, from + o);
                 if let Ok(k) = w.parse::<i64>() {
-                    return Ok(k);
+                    return Ok(Index::whole(k, at));
                 }
                 // fuzzylite writes every index with its decimals (`2.000 1.000 , 3.000`): a
                 // whole number so written is that index.
@@ -1162,29 +1180,42 @@ fn rule<T: Real>(
                 // Exactly whole (the comparison is meant exact).
                 #[allow(clippy::float_cmp)]
                 if let Some(v) = value.filter(|v| (*v as i64) as f64 == *v) {
-                    return Ok(v as i64);
+                    return Ok(Index::whole(v as i64, at));
                 }
-                Err({
-                    if w.contains('.') {
-                        unsup(
-                            ln,
-                            col(line, from + o),
-                            &format!(
-                                "{construct}: index {w}{}",
-                                value.map_or("", fuzzylite_hedge)
-                            ),
-                            "fractional (hedge) indices are not MATLAB's rule format",
-                        )
-                    } else {
-                        syn(
-                            ln,
-                            col(line, from + o),
-                            &construct,
-                            "a whole-number index",
-                            w,
-                        )
+                let Some(v) = value.filter(|_| w.contains('.')) else {
+                    return Err(syn(ln, at, &construct, "a whole-number index", w));
+                };
+                let hedge = fuzzylite_hedge(v);
+                match hedge {
+                    Some((name, hedges)) if fuzzylite => {
+                        let whole = if v < 0.0 { -v } else { v } as i64;
+                        Ok(Index {
+                            k: if v < 0.0 { -whole } else { whole },
+                            negative: v < 0.0,
+                            hedges,
+                            name,
+                            at,
+                        })
                     }
-                })
+                    Some((name, _)) => Err(unsup(
+                        ln,
+                        at,
+                        &format!("{construct}: index {w} (fuzzylite's hedge `{name}`)"),
+                        "a fractional index is a fuzzylite hedge, read only in a file with \
+                         fuzzylite's `Version` (4 and later); MATLAB's indices are whole numbers",
+                    )),
+                    None => Err(unsup(
+                        ln,
+                        at,
+                        &format!("{construct}: index {w}"),
+                        if fuzzylite {
+                            "fuzzylite's .fis hedges are the fractions .01 (seldom), .05 \
+                             (somewhat), .2 (very), .3 (extremely), .4 (very very) and .99 (any)"
+                        } else {
+                            "fractional indices are not MATLAB's rule format"
+                        },
+                    )),
+                }
             })
             .collect()
     };
@@ -1227,26 +1258,50 @@ fn rule<T: Real>(
         ));
     }
     let mut nodes = Vec::new();
-    for (i, &k) in ante.iter().enumerate() {
-        if k == 0 {
+    for (i, x) in ante.iter().enumerate() {
+        let k = x.k;
+        if k == 0 && x.hedges.is_empty() {
             continue;
         }
         let nt = i64::from(inputs[i].terms.len() as u8);
-        if k.abs() > nt {
+        // fuzzylite's `x is any` is the index 0.99 (no term): read as the first term under
+        // `Any`, as the FLL reader does.
+        let any_alone = k == 0 && x.hedges == [Hedge::Any];
+        if k != 0 && x.hedges == [Hedge::Any] {
+            // fuzzylite's importer makes `x is any t` of it, which its rule parser does not
+            // load (the rule is dropped); its exporter writes `x is any` as 0.99.
+            return Err(unsup(
+                ln,
+                x.at,
+                &format!("{construct}: index {k}.99 (fuzzylite's hedge `any` with a term)"),
+                "fuzzylite cannot load `any` followed by a term and drops the rule; `x is any` is 0.99",
+            ));
+        }
+        if k.abs() > nt || (k == 0 && !any_alone) {
             return Err(syn(
                 ln,
-                1,
+                x.at,
                 &construct,
                 &format!("a term index of input {} between -{nt} and {nt}", i + 1),
-                &format!("{k}"),
+                &format!(
+                    "{k}{}",
+                    if k == 0 {
+                        format!(" ({})", x.name)
+                    } else {
+                        String::new()
+                    }
+                ),
             ));
         }
         let first = nodes.is_empty();
         nodes.push(Node::Is {
             input: i as u8,
-            term: (k.abs() - 1) as u8,
+            term: (k.abs() - 1).max(0) as u8,
         });
-        if k < 0 {
+        // fuzzylite reads `-2.3` as `not extremely` of term 2: the hedge applies first, NOT
+        // last (outermost).
+        nodes.extend(x.hedges.iter().map(|&h| Node::Hedge(h)));
+        if x.negative || k < 0 {
             nodes.push(Node::Not);
         }
         if !first {
@@ -1263,9 +1318,32 @@ fn rule<T: Real>(
         ));
     }
     let mut consequents = Vec::new();
-    for (o, &k) in cons.iter().enumerate() {
-        if k == 0 {
+    for (o, x) in cons.iter().enumerate() {
+        let k = x.k;
+        if k == 0 && x.hedges.is_empty() {
             continue;
+        }
+        if fuzzylite && (x.negative || k < 0 || !x.hedges.is_empty()) {
+            let name = if x.hedges.is_empty() {
+                "not"
+            } else if x.negative {
+                match x.name {
+                    "seldom" => "not seldom",
+                    "somewhat" => "not somewhat",
+                    "very" => "not very",
+                    "extremely" => "not extremely",
+                    "very very" => "not very very",
+                    _ => "not any",
+                }
+            } else {
+                x.name
+            };
+            return Err(unsup(
+                ln,
+                x.at,
+                &format!("{construct}: hedge `{name}` in a consequent"),
+                "fuzzylite applies consequent hedges to the activation degree, the engine to the term's membership",
+            ));
         }
         let nt = i64::from(outputs[o].terms.len() as u8);
         if k.abs() > nt {
@@ -1306,25 +1384,52 @@ fn rule<T: Real>(
 
 // ---- writing ----------------------------------------------------------------------------
 
-/// The hedge fuzzylite's FIS exporter encodes in the fraction of a rule index (`1.05` is
-/// `somewhat` of the first term), for the error that refuses it.
-fn fuzzylite_hedge(index: f64) -> &'static str {
+/// One rule index: the signed term index (0: absent) and, in a file fuzzylite wrote, the
+/// hedges of its fraction (innermost first) and whether it was negative (NOT, outermost).
+struct Index {
+    k: i64,
+    negative: bool,
+    hedges: Vec<Hedge>,
+    /// fuzzylite's name of the hedges, for errors.
+    name: &'static str,
+    at: usize,
+}
+
+impl Index {
+    fn whole(k: i64, at: usize) -> Self {
+        Self {
+            k,
+            negative: k < 0,
+            hedges: Vec::new(),
+            name: "",
+            at,
+        }
+    }
+}
+
+/// fuzzylite's `.fis` hedges: the fraction of a rule index (its `FisExporter` adds them up,
+/// its `FisImporter` reads these, within fuzzylite's tolerance 1e-6; a negative index adds
+/// `not`, outermost), fuzzylite's name and the engine's hedges, innermost first. Every one
+/// has its exact engine hedge; fuzzylite's `extremely` is contrast intensification.
+const FUZZYLITE_HEDGES: [(&str, &str, &[Hedge]); 6] = [
+    ("01", "seldom", &[Hedge::Seldom]),
+    ("05", "somewhat", &[Hedge::Somewhat]),
+    ("2", "very", &[Hedge::Very]),
+    ("3", "extremely", &[Hedge::Intensify]),
+    ("4", "very very", &[Hedge::Very, Hedge::Very]),
+    ("99", "any", &[Hedge::Any]),
+];
+
+/// The hedges fuzzylite's `.fis` encodes in the fraction of a rule index (`1.05` is
+/// `somewhat` of the first term): fuzzylite's name and the engine's hedges, innermost first;
+/// `None` for a fraction that is no hedge of fuzzylite's.
+fn fuzzylite_hedge(index: f64) -> Option<(&'static str, Vec<Hedge>)> {
     let magnitude = if index < 0.0 { -index } else { index };
     let fraction = magnitude - (magnitude as i64) as f64;
-    let near = |x: f64| -1e-9 < fraction - x && fraction - x < 1e-9;
-    if near(0.01) {
-        " (fuzzylite's hedge `seldom`)"
-    } else if near(0.05) {
-        " (fuzzylite's hedge `somewhat`)"
-    } else if near(0.2) {
-        " (fuzzylite's hedge `very`)"
-    } else if near(0.3) {
-        " (fuzzylite's hedge `extremely`)"
-    } else if near(0.99) {
-        " (fuzzylite's hedge `any`)"
-    } else {
-        ""
-    }
+    FUZZYLITE_HEDGES.iter().find_map(|&(digits, name, hedges)| {
+        let x = parse_num(&format!("0.{digits}")).unwrap_or(f64::NAN);
+        (-1e-6 < fraction - x && fraction - x < 1e-6).then(|| (name, hedges.to_vec()))
+    })
 }
 
 fn wunsup(construct: String, reason: &str) -> FormatError {
@@ -1410,27 +1515,39 @@ fn quote_ok(s: &str, what: String) -> Result<(), FormatError> {
     }
 }
 
+/// One clause of MATLAB's index form: input, term, NOT (outermost) and the hedges under it,
+/// outermost first.
+type Clause = (u8, u8, bool, Vec<Hedge>);
+
 /// Collects the clauses of a rule that MATLAB's index form can hold: an AND or OR chain of
-/// (possibly negated) propositions, each input at most once.
-fn clauses(
-    e: &Expr,
-    op: &mut Option<bool>,
-    out: &mut Vec<(u8, u8, bool)>,
-    left_deep: &mut bool,
-) -> bool {
+/// (possibly negated and hedged) propositions; the hedges are checked by the caller.
+fn clauses(e: &Expr, op: &mut Option<bool>, out: &mut Vec<Clause>, left_deep: &mut bool) -> bool {
     match e {
-        Expr::Is { input, term } => {
-            out.push((*input, *term, false));
-            true
-        }
-        Expr::Not(inner) => match **inner {
-            Expr::Is { input, term } => {
-                out.push((input, term, true));
-                true
+        Expr::Is { .. } | Expr::Not(_) | Expr::Hedge(..) => {
+            let mut hedges = Vec::new();
+            let mut at = e;
+            loop {
+                match at {
+                    Expr::Is { input, term } => {
+                        let neg = hedges.first() == Some(&Hedge::Not);
+                        if neg {
+                            hedges.remove(0);
+                        }
+                        out.push((*input, *term, neg, hedges));
+                        return true;
+                    }
+                    Expr::Not(inner) => {
+                        hedges.push(Hedge::Not);
+                        at = inner;
+                    }
+                    Expr::Hedge(h, inner) => {
+                        hedges.push(*h);
+                        at = inner;
+                    }
+                    Expr::And(..) | Expr::Or(..) => return false,
+                }
             }
-            _ => false,
-        },
-        Expr::Hedge(..) => false,
+        }
         Expr::And(a, b) | Expr::Or(a, b) => {
             let is_and = matches!(e, Expr::And(..));
             if *op.get_or_insert(is_and) != is_and {
@@ -1444,13 +1561,103 @@ fn clauses(
     }
 }
 
-/// Writes a definition as a `.fis` file.
+/// The fraction fuzzylite's `.fis` encodes the hedges under a clause's NOT with (outermost
+/// first), or the error naming them.
+fn fuzzylite_fraction(
+    hedges: &[Hedge],
+    r: usize,
+    var: &str,
+    fuzzylite: bool,
+) -> Result<&'static str, FormatError> {
+    if hedges.is_empty() {
+        return Ok("");
+    }
+    let words: Vec<&str> = hedges.iter().map(|h| h.keyword()).collect();
+    let construct = format!("rule {}: hedge `{}` on `{var}`", r + 1, words.join(" "));
+    if !fuzzylite {
+        return Err(wunsup(
+            construct,
+            "MATLAB's rule indices are whole numbers (NOT is a negative index) and have no \
+             hedges; fuzzylite's .fis dialect writes them as index fractions",
+        ));
+    }
+    let inner_first: Vec<Hedge> = hedges.iter().rev().copied().collect();
+    FUZZYLITE_HEDGES
+        .iter()
+        .find(|h| h.2 == inner_first.as_slice())
+        .map(|h| h.0)
+        .ok_or_else(|| {
+            wunsup(
+                construct,
+                if hedges.contains(&Hedge::Extremely) {
+                    "fuzzylite's `extremely` (.3) is contrast intensification (the engine's \
+                     Intensify); it has no cube"
+                } else {
+                    "fuzzylite's .fis hedges are NOT (outermost) over one of seldom (.01), \
+                     somewhat (.05), very (.2), intensify (fuzzylite's extremely, .3), very \
+                     very (.4) and any (.99)"
+                },
+            )
+        })
+}
+
+fn tnorm_name(t: TNorm, fuzzylite: bool) -> Result<&'static str, TNorm> {
+    Ok(match t {
+        TNorm::Minimum => "min",
+        TNorm::AlgebraicProduct => "prod",
+        TNorm::BoundedDifference if fuzzylite => "bounded_difference",
+        TNorm::DrasticProduct if fuzzylite => "drastic_product",
+        TNorm::EinsteinProduct if fuzzylite => "einstein_product",
+        TNorm::HamacherProduct if fuzzylite => "hamacher_product",
+        TNorm::NilpotentMinimum if fuzzylite => "nilpotent_minimum",
+        t => return Err(t),
+    })
+}
+
+fn snorm_name(s: SNorm, fuzzylite: bool) -> Result<&'static str, SNorm> {
+    Ok(match s {
+        SNorm::Maximum => "max",
+        SNorm::AlgebraicSum => "probor",
+        SNorm::BoundedSum if fuzzylite => "bounded_sum",
+        SNorm::DrasticSum if fuzzylite => "drastic_sum",
+        SNorm::EinsteinSum if fuzzylite => "einstein_sum",
+        SNorm::HamacherSum if fuzzylite => "hamacher_sum",
+        SNorm::NilpotentMaximum if fuzzylite => "nilpotent_maximum",
+        s => return Err(s),
+    })
+}
+
+/// Writes a definition as a `.fis` file for MATLAB ([`Dialect::Standard`]).
 ///
 /// # Errors
 /// [`ErrorKind::Unsupported`](super::ErrorKind::Unsupported) naming the first construct the
 /// format cannot hold exactly (see the module docs), or a definition error.
 pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
+    write_dialect(def, Dialect::Standard)
+}
+
+/// Writes a definition as a `.fis` file in `dialect`: [`Dialect::Standard`] for MATLAB,
+/// [`Dialect::Fuzzylite`] for fuzzylite's `FisImporter` (see the module docs).
+///
+/// # Errors
+/// [`ErrorKind::Unsupported`](super::ErrorKind::Unsupported) naming the first construct the
+/// dialect cannot hold exactly (and for [`Dialect::JFuzzyLogic`], which has no `.fis`), or a
+/// definition error.
+pub fn write_dialect<T: Real>(
+    def: &Definition<'_, T>,
+    dialect: Dialect,
+) -> Result<String, FormatError> {
     use core::fmt::Write;
+    let fuzzylite = match dialect {
+        Dialect::Standard => false,
+        Dialect::Fuzzylite => true,
+        d => {
+            return Err(wunsup(
+                format!("dialect `{}`", d.name()),
+                ".fis files have the dialects standard (MATLAB) and fuzzylite",
+            ));
+        }
+    };
     crate::system::FuzzySystem::new(def.clone())
         .map_err(|e| FormatError::definition(F, 0, "system", e))?;
     let ops = def.operators;
@@ -1468,46 +1675,32 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
             "MATLAB systems are all Mamdani or all Sugeno",
         ));
     }
-    let and = match ops.conjunction {
-        TNorm::Minimum => "min",
-        TNorm::AlgebraicProduct => "prod",
-        t => {
-            return Err(wunsup(
-                format!("conjunction {t:?}"),
-                "MATLAB's AndMethod is min or prod",
-            ));
-        }
-    };
-    let or = match ops.disjunction {
-        SNorm::Maximum => "max",
-        SNorm::AlgebraicSum => "probor",
-        s => {
-            return Err(wunsup(
-                format!("disjunction {s:?}"),
-                "MATLAB's OrMethod is max or probor",
-            ));
-        }
-    };
-    let imp = match ops.implication {
-        TNorm::Minimum => "min",
-        TNorm::AlgebraicProduct => "prod",
-        t => {
-            return Err(wunsup(
-                format!("implication {t:?}"),
-                "MATLAB's ImpMethod is min or prod",
-            ));
-        }
-    };
+    let and = tnorm_name(ops.conjunction, fuzzylite).map_err(|t| {
+        wunsup(
+            format!("conjunction {t:?}"),
+            "MATLAB's AndMethod is min or prod",
+        )
+    })?;
+    let or = snorm_name(ops.disjunction, fuzzylite).map_err(|s| {
+        wunsup(
+            format!("disjunction {s:?}"),
+            "MATLAB's OrMethod is max or probor",
+        )
+    })?;
+    let imp = tnorm_name(ops.implication, fuzzylite).map_err(|t| {
+        wunsup(
+            format!("implication {t:?}"),
+            "MATLAB's ImpMethod is min or prod",
+        )
+    })?;
     let agg = match ops.aggregation {
-        SNorm::Maximum => "max",
-        SNorm::AlgebraicSum => "probor",
-        SNorm::BoundedSum if sugeno => "sum",
-        s => {
-            return Err(wunsup(
+        SNorm::BoundedSum if sugeno && !fuzzylite => "sum",
+        a => snorm_name(a, fuzzylite).map_err(|s| {
+            wunsup(
                 format!("aggregation {s:?}"),
                 "MATLAB's AggMethod is max or probor (its sum is unbounded)",
-            ));
-        }
+            )
+        })?,
     };
     let mut defuzz: Option<&str> = None;
     for o in def.outputs.iter() {
@@ -1546,7 +1739,9 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
     let _ = writeln!(s, "[System]");
     let _ = writeln!(s, "Name='{}'", &*def.name);
     let _ = writeln!(s, "Type='{}'", if sugeno { "sugeno" } else { "mamdani" });
-    let _ = writeln!(s, "Version=2.0");
+    // fuzzylite's `FisImporter` ignores `Version`; this reader takes 4 and later as
+    // fuzzylite's (its term classes, no value when no rule fires).
+    let _ = writeln!(s, "Version={}", if fuzzylite { "6.0" } else { "2.0" });
     let _ = writeln!(s, "NumInputs={}", def.inputs.len());
     let _ = writeln!(s, "NumOutputs={}", def.outputs.len());
     let _ = writeln!(s, "NumRules={}", def.rules.len());
@@ -1559,8 +1754,14 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
         let _ = writeln!(s, "%{EXT} Resolution={}", def.resolution);
     }
     for (i, v) in def.inputs.iter().enumerate() {
+        if fuzzylite && v.out_of_range != OutOfRange::Allow {
+            return Err(wunsup(
+                format!("input `{}`: {:?}", v.name, v.out_of_range),
+                "fuzzylite uses an input outside its range as it is",
+            ));
+        }
         let _ = writeln!(s, "\n[Input{}]", i + 1);
-        var_text(&mut s, &v.name, v.universe, &v.terms)?;
+        var_text(&mut s, &v.name, v.universe, &v.terms, fuzzylite)?;
         match v.out_of_range {
             OutOfRange::Allow => {}
             OutOfRange::Clamp => {
@@ -1572,8 +1773,23 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
         }
     }
     for (i, v) in def.outputs.iter().enumerate() {
+        if fuzzylite && (v.no_rule_fired != NoRuleFired::Error || v.clamp_to_universe) {
+            return Err(wunsup(
+                format!(
+                    "output `{}`: {}",
+                    v.name,
+                    if v.clamp_to_universe {
+                        "clamp_to_universe"
+                    } else {
+                        "a value when no rule fires"
+                    }
+                ),
+                "fuzzylite reads a .fis output without a value when no rule fires (nan) and \
+                 unclamped (NoRuleFired::Error, no clamping); its .fll and .fcl hold the others",
+            ));
+        }
         let _ = writeln!(s, "\n[Output{}]", i + 1);
-        var_text(&mut s, &v.name, v.universe, &v.terms)?;
+        var_text(&mut s, &v.name, v.universe, &v.terms, fuzzylite)?;
         let mid = (v.universe.min + v.universe.max) * T::HALF;
         match v.no_rule_fired {
             NoRuleFired::Default(d) if d == mid => {}
@@ -1583,6 +1799,8 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
             NoRuleFired::HoldPrevious(d) => {
                 let _ = writeln!(s, "%{EXT} NoRuleFired='hold',{}", n(d));
             }
+            // fuzzylite's dialect: the reading of a file with fuzzylite's `Version`.
+            NoRuleFired::Error if fuzzylite => {}
             NoRuleFired::Error => {
                 let _ = writeln!(s, "%{EXT} NoRuleFired='error'");
             }
@@ -1607,16 +1825,27 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
             return Err(bad());
         }
         let is_and = op.unwrap_or(true);
-        let mut ante = vec![0i64; def.inputs.len()];
-        for &(i, t, neg) in &cl {
-            let slot = &mut ante[i as usize];
-            if *slot != 0 {
+        let mut ante = vec![String::new(); def.inputs.len()];
+        for (i, t, neg, hedges) in &cl {
+            let slot = &mut ante[*i as usize];
+            if !slot.is_empty() {
                 return Err(wunsup(
                     format!("rule {}", r + 1),
                     "an input appears twice; MATLAB's index form has one clause per input",
                 ));
             }
-            *slot = (t as i64 + 1) * if neg { -1 } else { 1 };
+            let var = &def.inputs[*i as usize].name;
+            let frac = fuzzylite_fraction(hedges, r, var, fuzzylite)?;
+            let sign = if *neg { "-" } else { "" };
+            let dot = if frac.is_empty() { "" } else { "." };
+            // fuzzylite's `x is any` has no term (0.99; it cannot load `any t`).
+            let k = if frac == "99" { 0 } else { *t as i64 + 1 };
+            *slot = format!("{sign}{k}{dot}{frac}");
+        }
+        for slot in &mut ante {
+            if slot.is_empty() {
+                slot.push('0');
+            }
         }
         let in_order = left_deep && cl.windows(2).all(|w| w[0].0 < w[1].0);
         let exact_any_order = if is_and {
@@ -1636,7 +1865,13 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
         for c in rule.consequents.iter() {
             let neg = match c.hedges.as_slice() {
                 [] => false,
-                [Hedge::Not] => true,
+                [Hedge::Not] if !fuzzylite => true,
+                _ if fuzzylite => {
+                    return Err(wunsup(
+                        format!("rule {}: consequent hedges", r + 1),
+                        "fuzzylite applies consequent hedges to the activation degree, the engine to the term's membership",
+                    ));
+                }
                 _ => {
                     return Err(wunsup(
                         format!("rule {}", r + 1),
@@ -1653,13 +1888,12 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
             }
             *slot = (c.term as i64 + 1) * if neg { -1 } else { 1 };
         }
-        let a: Vec<String> = ante.iter().map(|k| format!("{k}")).collect();
         let o: Vec<String> = outs.iter().map(|k| format!("{k}")).collect();
         let conn = if cl.len() > 1 && !is_and { 2 } else { 1 };
         let _ = writeln!(
             s,
             "{}, {} ({}) : {conn}",
-            a.join(" "),
+            ante.join(" "),
             o.join(" "),
             n(rule.weight)
         );
@@ -1672,6 +1906,7 @@ fn var_text<T: Real>(
     name: &str,
     u: Universe<T>,
     terms: &[Term<'_, T>],
+    fuzzylite: bool,
 ) -> Result<(), FormatError> {
     use core::fmt::Write;
     quote_ok(name, format!("variable `{name}`"))?;
@@ -1680,8 +1915,60 @@ fn var_text<T: Real>(
     let _ = writeln!(s, "NumMFs={}", terms.len());
     for (k, t) in terms.iter().enumerate() {
         quote_ok(&t.name, format!("term `{}`", t.name))?;
-        let (text, _) = mf_text(&t.membership, name, &t.name)?;
+        let text = if fuzzylite {
+            fuzzylite_mf_text(&t.membership, name, &t.name)?
+        } else {
+            mf_text(&t.membership, name, &t.name)?.0
+        };
         let _ = writeln!(s, "MF{}='{}':{text}", k + 1, &*t.name);
     }
     Ok(())
+}
+
+/// A term in fuzzylite's `.fis` dialect: fuzzylite's `rectmf`/`rampmf` for rectangles and
+/// ramps, MATLAB's types otherwise (infinities as `inf`, which fuzzylite parses), each
+/// checked to read back (as fuzzylite's class) as the same function.
+fn fuzzylite_mf_text<T: Real>(m: &Mf<'_, T>, var: &str, term: &str) -> Result<String, FormatError> {
+    let (ty, p): (&str, Vec<T>) = match m {
+        Mf::Rectangle { start, end } => ("rectmf", vec![*start, *end]),
+        Mf::Ramp { start, end } => ("rampmf", vec![*start, *end]),
+        _ => {
+            let (text, ty) = mf_text(m, var, term)?;
+            let p = match m {
+                Mf::Constant { .. } | Mf::Linear { .. } => return Ok(text),
+                _ => params_of(&text),
+            };
+            // fuzzylite's number parser takes `inf`/`-inf`, not MATLAB's `Inf`.
+            return check_fuzzylite(ty, &p, m, var, term).map(|()| text.replace("Inf", "inf"));
+        }
+    };
+    let f: Vec<f64> = p.iter().map(|x| x.to_f64()).collect();
+    check_fuzzylite(ty, &f, m, var, term)?;
+    Ok(format!("'{ty}',{}", params(&p)).replace("Inf", "inf"))
+}
+
+/// The numbers of a written `'type',[a b c]`.
+fn params_of(text: &str) -> Vec<f64> {
+    let inner = text
+        .split_once('[')
+        .map_or("", |(_, r)| r.trim_end_matches(']'));
+    inner.split_whitespace().filter_map(parse_num).collect()
+}
+
+/// `Ok` if fuzzylite's class of `ty` with parameters `p` is the function `m`.
+fn check_fuzzylite<T: Real>(
+    ty: &str,
+    p: &[f64],
+    m: &Mf<'_, T>,
+    var: &str,
+    term: &str,
+) -> Result<(), FormatError> {
+    let back = fuzzylite_term(ty, p).map(|r| r.map(shapes::cast::<T>));
+    match back {
+        Some(Ok(b)) if format!("{b:?}") == format!("{m:?}") => Ok(()),
+        _ => Err(wunsup(
+            format!("term `{term}` of `{var}` ('{ty}')"),
+            "fuzzylite's class of this type is another function (or has no such parameters)",
+        )),
+    }
 }

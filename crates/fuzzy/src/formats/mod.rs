@@ -249,19 +249,20 @@ impl Format {
         self.write_dialect(def, Dialect::Standard)
     }
 
-    /// Writes a definition as text in this format and `dialect` (FCL: see [`Dialect`]; `.fis`
-    /// and `.fll` have one dialect each, [`Dialect::Standard`]).
+    /// Writes a definition as text in this format and `dialect` (FCL: see [`Dialect`]; `.fis`:
+    /// [`Dialect::Standard`] for MATLAB or [`Dialect::Fuzzylite`], see [`fis`]; `.fll` has
+    /// one dialect, [`Dialect::Standard`]).
     ///
     /// # Errors
-    /// See the format's module; another dialect than [`Dialect::Standard`] for `.fis` or
-    /// `.fll` is an [`ErrorKind::Unsupported`] error.
+    /// See the format's module; another dialect than [`Dialect::Standard`] for `.fll`, or
+    /// [`Dialect::JFuzzyLogic`] for `.fis`, is an [`ErrorKind::Unsupported`] error.
     pub fn write_dialect<T: Real>(
         self,
         def: &Definition<'_, T>,
         dialect: Dialect,
     ) -> Result<String, FormatError> {
         match (self, dialect) {
-            (Self::Fis, Dialect::Standard) => fis::write(def),
+            (Self::Fis, d @ (Dialect::Standard | Dialect::Fuzzylite)) => fis::write_dialect(def, d),
             (Self::Fll, Dialect::Standard) => fll::write(def),
             (Self::Fcl, d) => fcl::write_dialect(def, d),
             (f, d) => Err(FormatError::unsupported(
@@ -269,7 +270,7 @@ impl Format {
                 0,
                 0,
                 alloc::format!("dialect `{}`", d.name()),
-                "dialects are for .fcl files; .fis and .fll have one dialect each (standard)",
+                "dialects are for .fcl and .fis files; .fll has one dialect (standard)",
             )),
         }
     }
@@ -301,9 +302,7 @@ pub fn read_bounded(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
     if !meta.is_file() && !meta.is_dir() {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
-            alloc::format!(
-                "not a regular file (a device, FIFO or socket); give the path of a file"
-            ),
+            "not a regular file (a device, FIFO or socket); give the path of a file",
         ));
     }
     let too_large = |n: u64| {

@@ -12,8 +12,16 @@ Files: ``FuzzySystem.load("x.fis")`` / ``system.save("x.fll")`` read and write M
 ``FuzzySystem.from_string(text, "fcl")`` / ``system.to_string("fis")`` the same text in
 memory. A file that does not parse raises :class:`ParseError` with ``line``, ``column`` and
 ``path``; a construct a format cannot express exactly is an error, never an approximation.
-The thesis systems are :mod:`braitenberg.fuzzy.thesis`; ``braitenberg.data`` gives each
-by name and as the text of its file (``crates/fuzzy/data/thesis/`` in the source repository).
+The thesis systems are :mod:`braitenberg.fuzzy.thesis`; ``FuzzySystem.builtin(name)`` (the
+same as ``braitenberg.data.fuzzy_system(name)``) gives each by name, and ``braitenberg.data``
+the text of its file (``crates/fuzzy/data/thesis/`` in the source repository).
+
+Inputs: ``evaluate`` takes them by keyword, as one mapping, as one sequence or as one number
+per input (``system.evaluate(10, 10, 1, 10, 10, 10)``); ``evaluate_array`` takes an array of
+any real dtype or a nested list, converted to float64 only where that is exact (float16,
+float32 such as a Gymnasium observation, integers within 2**53). Bools, complex numbers and
+``numpy.longdouble`` are refused with an :class:`InputError` that names the argument, the
+shape expected and what was given.
 
 Example::
 
