@@ -8,13 +8,15 @@ VPY    := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 OUT    ?= out
 
-.PHONY: demo test venv browser fuzzylite-tool python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean package-data sdist wheel package-check
+DOC_CRATES := -p braitenberg-fuzzy -p braitenberg-robot -p braitenberg-control -p braitenberg-sim
+
+.PHONY: docs demo test venv browser fuzzylite-tool python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean package-data sdist wheel package-check
 
 demo: python-build
 	$(VPY) -m braitenberg thesis --out $(OUT)/thesis --overwrite
 	@echo "open $(OUT)/thesis/report.html (or report.md): every thesis experiment, its figures and numbers"
 
-test: rust-lint rust-test nostd python-test package-check
+test: rust-lint docs rust-test nostd python-test package-check
 
 $(STAMP): python/requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -32,6 +34,15 @@ rust-lint: venv
 	cargo fmt --all -- --check
 	PYO3_PYTHON=$(CURDIR)/$(VPY) cargo clippy --workspace --all-targets -- -D warnings
 	cargo clippy -p braitenberg-fuzzy --no-default-features --features libm -- -D warnings
+
+# The API docs with every warning an error, for the default features and the no_std sets a
+# microcontroller build uses (links to items of a missing feature would break there).
+docs:
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps $(DOC_CRATES)
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-fuzzy --no-default-features --features libm
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-fuzzy --no-default-features --features libm,alloc
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-robot --no-default-features --features libm
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-control --no-default-features
 
 rust-test:
 	cargo test

@@ -27,6 +27,7 @@
 //! ```toml
 //! braitenberg-control = { version = "0.1", default-features = false }
 //! ```
+#![cfg_attr(docsrs, feature(doc_cfg))]
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 #![warn(clippy::std_instead_of_core, clippy::std_instead_of_alloc)]

@@ -8,13 +8,13 @@ use core::fmt;
 
 use crate::{FuzzyError, FuzzySystem, NoRuleFired, Real, ScratchSpace};
 
-/// The smallest number of rows a thread of
-/// [`evaluate_rows_parallel`](FuzzySystem::evaluate_rows_parallel) is given: below it, starting
-/// a thread (tens of microseconds) costs more than the rows it would take over.
+/// The smallest number of rows a thread of `FuzzySystem::evaluate_rows_parallel` (`std`) is
+/// given: below it, starting a thread (tens of microseconds) costs more than the rows it would
+/// take over.
 pub const MIN_ROWS_PER_THREAD: usize = 2048;
 
-/// The rows of one block of [`evaluate_rows_parallel`](FuzzySystem::evaluate_rows_parallel):
-/// the unit the threads claim.
+/// The rows of one block of `FuzzySystem::evaluate_rows_parallel` (`std`): the unit the threads
+/// claim.
 pub const BLOCK_ROWS: usize = 512;
 
 /// An evaluation of a batch that failed: the row (0-based) and why.

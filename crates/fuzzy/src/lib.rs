@@ -19,20 +19,28 @@
 //! - [`FuzzySystem::new`] checks a definition once (every error names the variable, term or
 //!   rule) and computes its [`Requirements`].
 //! - [`FuzzySystem::evaluate`] reads inputs and writes outputs using caller-owned scratch
-//!   ([`FixedScratch`] on arrays, or [`Scratch`] with `alloc`): it never allocates or panics.
-//! - With `alloc`, [`SystemBuilder`] builds systems by name and parses rule text such as
+//!   ([`FixedScratch`] on arrays, or `Scratch` with `alloc`): it never allocates or panics.
+//! - With `alloc`, `SystemBuilder` builds systems by name and parses rule text such as
 //!   `if front_left is near and not right is far then steer is hard_right with 0.5`.
-//! - With `std`, [`formats`] reads and writes MATLAB `.fis`, fuzzylite `.fll` and IEC 61131-7
-//!   `.fcl` files ([`formats::load`], [`formats::save`]), mapping every construct exactly or
+//! - With `std`, the `formats` module reads and writes MATLAB `.fis`, fuzzylite `.fll` and IEC
+//!   61131-7 `.fcl` files (`formats::load`, `formats::save`), mapping every construct exactly or
 //!   refusing it by name.
 //!
 //! # Features
 //! | feature | default | what it adds |
 //! |---|---|---|
-//! | `std` | yes | float maths from `std`, the [`formats`] module; implies `alloc` |
-//! | `alloc` | via `std` | owned systems, [`SystemBuilder`], the rule parser, [`Scratch`] |
+//! | `std` | yes | float maths from `std`, the `formats` module; implies `alloc` |
+//! | `alloc` | via `std` | owned systems, `SystemBuilder`, the rule parser, `Scratch` |
 //! | `libm` | no | float maths from `libm` (the `no_std` backend; wins over `std` when both are on) |
 //! | `serde` | no | `Serialize`/`Deserialize` on every definition type (needs `alloc`) |
+#![cfg_attr(
+    feature = "alloc",
+    doc = "\nIn this build: [`Scratch`](crate::Scratch), [`SystemBuilder`](crate::SystemBuilder)."
+)]
+#![cfg_attr(
+    feature = "std",
+    doc = "\nIn this build: [`formats`](crate::formats) ([`formats::load`](crate::formats::load), [`formats::save`](crate::formats::save))."
+)]
 #![no_std]
 #![deny(missing_docs)]
 #![warn(

@@ -91,7 +91,7 @@ impl<'a, T> Definition<'a, T> {
 
 /// A checked fuzzy system, ready to evaluate.
 ///
-/// Build it once with [`FuzzySystem::new`] (or the `alloc` [`SystemBuilder`](crate::SystemBuilder)),
+/// Build it once with [`FuzzySystem::new`] (or the `alloc` `SystemBuilder`),
 /// then call [`evaluate`](Self::evaluate) as often as needed: it never allocates and never panics.
 ///
 /// ```

@@ -23,7 +23,7 @@
 //! | 4.3/4.4 | Campion's mount-relative `beta`; 4.4 has a spurious `+ r phi_dot` | `J1`, `C1` rows of 4.7/4.9 with `beta` the body-frame heading ([`ChassisGeometry::j1`], [`ChassisGeometry::c1`]) |
 //! | 4.5/4.6 | rectangle numbered clockwise only | contact-point velocity heading ([`ChassisGeometry::betas_from_pair`]); printed form in [`ChassisGeometry::printed_beta_3_4`] |
 //! | 4.13 | `h1 Phi1_dot zeta eta` | `h1 eta_dot + Phi1 zeta eta = Sigma^T E tau` ([`ChassisGeometry::drive_effort`]) |
-//! | 4.19/4.20 | `eta` for `eta_dot`; `0/0` when `sum a_i = 0` | `tau_i = sign(a_i) L / sum |a_j|` ([`distribute_torque`]) |
+//! | 4.19/4.20 | `eta` for `eta_dot`; `0/0` when `sum a_i = 0` | `tau_i = sign(a_i) L / sum \|a_j\|` ([`distribute_torque`]) |
 //! | 4.3.2 | `beta_1 = -beta_2` rotates in place | only if `gamma_1 + gamma_2 = k pi`; exact [`ChassisGeometry::rotation_in_place_angles`] |
 //! | 4.3.3 | superposition | of wheel velocity vectors, not steer angles ([`ChassisGeometry::wheel_velocities`]) |
 //!
@@ -71,6 +71,7 @@
 //! and rotations ([`Posture::to_isometry`], [`Posture::from_isometry`]) are built with it
 //! rather than with nalgebra's own float maths, so the backend is chosen by this crate's
 //! features alone. [`RobotError`] implements `core::error::Error` with or without `std`.
+#![cfg_attr(docsrs, feature(doc_cfg))]
 #![cfg_attr(not(feature = "std"), no_std)]
 #![deny(missing_docs)]
 

@@ -19,6 +19,7 @@
 //! works): behaviours, gains (motivation and emotions), coordination and steering. The
 //! simulator feeds it what a robot would have: each sonar's [`SonarReading`] (from the ray
 //! casts' [`SonarEcho`], whose ground truth stays here) and the goal's bearing and distance.
+#![cfg_attr(docsrs, feature(doc_cfg))]
 #![deny(missing_docs)]
 
 pub use braitenberg_control as control_stack;

@@ -413,6 +413,19 @@ def _run(args: argparse.Namespace) -> int:
     if args.plot:
         for p in plot_run(rec, Path(args.plot), _safe(scn.name)):
             print(f"plot -> {p}")
+    if args.mcap or args.rerun_save or args.rerun:
+        from braitenberg import logs
+
+        try:
+            if args.mcap:
+                logs.to_mcap(rec, args.mcap)
+                print(f"mcap -> {args.mcap}")
+            if args.rerun_save or args.rerun:
+                logs.to_rerun(rec, args.rerun_save, spawn=args.rerun)
+                if args.rerun_save:
+                    print(f"rerun -> {args.rerun_save}")
+        except ImportError as e:
+            raise CliError(str(e)) from None
     return 0
 
 
@@ -695,6 +708,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scenario value (gains.avoid_obstacle=2, seed=3, "
                         "behaviors[1].variant=clear_ahead); repeatable")
     r.add_argument("--plot", metavar="DIR", help="write the run's pictures (PNG) into DIR")
+    r.add_argument("--mcap", metavar="FILE",
+                   help="write the run as an MCAP file for Foxglove (pip install "
+                        "'braitenberg[logs]')")
+    r.add_argument("--rerun-save", metavar="FILE",
+                   help="write the run as a rerun .rrd file (pip install 'braitenberg[rerun]')")
+    r.add_argument("--rerun", action="store_true",
+                   help="show the run in a rerun viewer started for it")
     r.add_argument("--export", metavar="FILE",
                    help="write the recording to FILE (.csv, .parquet or .npz)")
     r.set_defaults(func=_run)

@@ -93,7 +93,7 @@
 //!   (1.000) : 1`, as fuzzylite writes them) are read, and its hedge fractions (above).
 //!
 //! # Writing: two dialects
-//! [`write`] ([`Dialect::Standard`]) writes what MATLAB reads: `Version=2.0`, whole rule
+//! [`write()`] ([`Dialect::Standard`]) writes what MATLAB reads: `Version=2.0`, whole rule
 //! indices, NOT as the only hedge (a negative index). MATLAB's rule indices are membership
 //! function numbers (`readfis` keeps them as numbers, `fisrule` takes integers, its
 //! evaluation uses them as indices); it has no hedges, so a hedged rule is an error naming
