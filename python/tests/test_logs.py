@@ -107,3 +107,23 @@ def test_the_command_line_writes_both_logs(tmp_path: Path) -> None:
     assert f"mcap -> {tmp_path / 'r.mcap'}" in p.stdout
     assert (tmp_path / "r.mcap").stat().st_size > 1000
     assert (tmp_path / "r.rrd").stat().st_size > 1000
+
+
+def test_a_simulation_logs_live_to_rerun(tmp_path: Path) -> None:
+    pytest.importorskip("rerun")
+    import subprocess
+    import sys
+
+    path = tmp_path / "live.rrd"
+    s = sim.Simulation(sim.Scenario.builtin("avoid_gain"), rerun=str(path))
+    for _ in range(20):
+        s.step(10)
+    s._live.close()
+    beside = Path(sys.executable).parent / "rerun"
+    if beside.exists():
+        p = subprocess.run([str(beside), "rrd", "print", str(path)], capture_output=True,
+                           text=True, timeout=120)
+        assert p.returncode == 0 and "/world/robot" in p.stdout, p.stderr
+    assert path.stat().st_size > 1000
+    with pytest.raises(TypeError, match="rerun must be True"):
+        sim.Simulation(sim.Scenario.builtin("avoid_gain"), rerun=3)  # type: ignore[arg-type]

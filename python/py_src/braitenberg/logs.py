@@ -31,7 +31,7 @@ import math
 import os
 from typing import Any
 
-__all__ = ["to_mcap", "to_rerun"]
+__all__ = ["RerunLive", "to_mcap", "to_rerun"]
 
 _NS = 1_000_000_000
 
@@ -274,3 +274,65 @@ def to_rerun(rec: Any, path: str | os.PathLike[str] | None = None, *,
     stream.flush()
     if path is not None:
         stream.disconnect()
+
+
+class RerunLive:
+    """Live logging of a :class:`~braitenberg.sim.Simulation` to rerun, what
+    ``sim.Simulation(scenario, rerun=...)`` sets up: the world once, then after every
+    ``step``/``run_for``/``run`` call the state the simulation is in (robot position on the
+    ``sim_time`` timeline, speed, steer, yaw rate, the sonar ranges with +inf for no return).
+    Step in small chunks to watch the motion.
+
+    ``target``: ``True`` starts a viewer for it, a path saves an ``.rrd`` file.
+    """
+
+    def __init__(self, sim: Any, target: bool | str | os.PathLike[str]) -> None:
+        try:
+            import rerun as rr
+        except ImportError as e:
+            raise ImportError("Simulation(rerun=...) needs the rerun-sdk package: pip install "
+                              "'braitenberg[rerun]'") from e
+        self._rr = rr
+        self.stream = rr.RecordingStream("braitenberg")
+        if target is True:
+            self.stream.spawn()
+        elif isinstance(target, (str, os.PathLike)):
+            self.stream.save(os.fspath(target))
+        else:
+            raise TypeError(f"rerun must be True (a viewer) or a path of an .rrd file, got "
+                            f"{target!r}")
+        g = sim.world_geometry()
+        if g.get("walls"):
+            self.stream.log("world/walls", rr.LineStrips2D([list(w) for w in g["walls"]]),
+                            static=True)
+        circles = [o for o in g.get("obstacles", []) if not o.get("points")]
+        if circles:
+            self.stream.log("world/obstacles", rr.Points2D(
+                [o["center"] for o in circles],
+                radii=[float(o.get("radius") or 0.05) for o in circles]), static=True)
+        if g.get("goals"):
+            self.stream.log("world/goals", rr.Points2D(
+                [gl["at"] for gl in g["goals"]], radii=[gl["radius"] for gl in g["goals"]],
+                colors=[[40, 170, 60]] * len(g["goals"])), static=True)
+        self.log(sim)
+
+    def log(self, sim: Any) -> None:
+        """Logs the state ``sim`` is in now."""
+        rr = self._rr
+        st = sim.state()
+        self.stream.set_time("sim_time", duration=float(st["t_s"]))
+        x, y = (float(v) for v in st["posture"][:2])
+        self.stream.log("world/robot", rr.Points2D([[x, y]], radii=[0.1]))
+        for k in ("speed_mps", "steer_rad", "yaw_rate_radps"):
+            v = st.get("cmd", {}).get(k)
+            if v is not None and math.isfinite(float(v)):
+                self.stream.log(f"signals/cmd.{k}", rr.Scalars(float(v)))
+        for ring in ("obstacle_sonars", "wall_sonars"):
+            for r in st.get(ring, []):
+                v = math.inf if r.get("no_echo") else float(r["range_m"])
+                self.stream.log(f"signals/{ring}.{r['name']}_m", rr.Scalars(v))
+
+    def close(self) -> None:
+        """Flushes and ends the stream."""
+        self.stream.flush()
+        self.stream.disconnect()

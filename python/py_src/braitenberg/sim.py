@@ -809,18 +809,32 @@ class Simulation:
     """A simulation stepped by the caller (the viewer, the gym environment).
 
     ``record=False`` keeps no per-tick signals (events are still kept), so a simulation can
-    step forever in constant memory.
+    step forever in constant memory. ``rerun`` logs it live to rerun
+    (:class:`braitenberg.logs.RerunLive`; ``True`` opens a viewer, a path saves an ``.rrd``):
+    the world, then the state after every ``step``/``run_for``/``run`` call.
 
     Raises:
         ScenarioError: the scenario does not validate.
+        ImportError: ``rerun`` without the rerun-sdk package.
     """
 
-    __slots__ = ("_native", "_scenario")
+    __slots__ = ("_native", "_scenario", "_live")
 
-    def __init__(self, scenario: Scenario, record: bool = True) -> None:
+    def __init__(self, scenario: Scenario, record: bool = True,
+                 rerun: bool | str | os.PathLike[str] = False) -> None:
         """Builds the simulation of ``scenario`` at its start posture, t = 0."""
         self._native = _native.Simulation(_native_of(scenario), record)
         self._scenario = scenario
+        self._live: Any = None
+        if rerun is not False:
+            from braitenberg.logs import RerunLive
+
+            self._live = RerunLive(self, rerun)
+
+    def _logged(self, outcome: str) -> str:
+        if self._live is not None:
+            self._live.log(self)
+        return outcome
 
     def step(
         self,
@@ -844,7 +858,7 @@ class Simulation:
                 non-number, NaN or an infinite value (``field`` names the entry).
             SimulationError: the drive refused a command.
         """
-        return self._native.step(n, command, until_contact)
+        return self._logged(self._native.step(n, command, until_contact))
 
     def obstacle_ranges(self) -> npt.NDArray[np.float64]:
         """The obstacle sonar ranges [m] at the current posture, in the ring's order (``inf``
@@ -873,7 +887,7 @@ class Simulation:
             ScenarioError: ``seconds`` negative, NaN or infinite.
             SimulationError: the drive refused a command.
         """
-        return self._native.run_for(seconds)
+        return self._logged(self._native.run_for(seconds))
 
     def run(self) -> str:
         """Steps to the time limit or the end; why it ended (``"time_limit"``,
@@ -882,7 +896,7 @@ class Simulation:
         Raises:
             SimulationError: the drive refused a command.
         """
-        return self._native.run()
+        return self._logged(self._native.run())
 
     def reset(self) -> None:
         """Back to t = 0 at the initial posture (the scenario's start, or the last
