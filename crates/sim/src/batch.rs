@@ -211,19 +211,16 @@ pub struct Kept {
 impl Kept {
     /// Everything of `rec`, with its `summary`.
     pub fn whole(summary: RunSummary, rec: Recording) -> Self {
-        let names = rec.names().to_vec();
-        let events = rec.events().to_vec();
-        let behaviors = rec.behavior_names().to_vec();
-        let emotions = rec.emotion_names().to_vec();
-        let end = rec.end();
+        // moved, not copied: a batch of long runs hands over every event and column once
+        let p = rec.into_parts();
         Self {
             summary,
-            names,
-            columns: rec.into_columns(),
-            events,
-            behaviors,
-            emotions,
-            end,
+            names: p.names,
+            columns: p.columns,
+            events: p.events,
+            behaviors: p.behaviors,
+            emotions: p.emotions,
+            end: p.end,
         }
     }
 

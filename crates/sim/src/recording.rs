@@ -268,6 +268,16 @@ pub struct Recording {
     end: EndReason,
 }
 
+/// What [`Recording::into_parts`] returns.
+pub(crate) struct RecordingParts {
+    pub(crate) names: Vec<String>,
+    pub(crate) columns: Vec<Vec<f64>>,
+    pub(crate) events: Vec<Event>,
+    pub(crate) behaviors: Vec<String>,
+    pub(crate) emotions: Vec<String>,
+    pub(crate) end: EndReason,
+}
+
 const COMPONENTS: [&str; 3] = ["speed_mps", "steer_rad", "yaw_rate_radps"];
 
 /// Room for this many events before pushing one allocates.
@@ -451,6 +461,19 @@ impl Recording {
     #[must_use]
     pub fn into_columns(self) -> Vec<Vec<f64>> {
         self.columns
+    }
+
+    /// The recording taken apart without copying: names, columns, events, behaviour names,
+    /// emotion names and end (for [`crate::batch::Kept`]).
+    pub(crate) fn into_parts(self) -> RecordingParts {
+        RecordingParts {
+            names: self.names,
+            columns: self.columns,
+            events: self.events,
+            behaviors: self.behaviors,
+            emotions: self.emotions,
+            end: self.end,
+        }
     }
 
     /// Number of ticks recorded.

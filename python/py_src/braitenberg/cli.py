@@ -429,6 +429,16 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _refuse_to_overwrite(out: Path, names: Sequence[str], overwrite: bool) -> None:
+    """A clean error if any of ``names`` is already in ``out`` and ``--overwrite`` is off."""
+    if overwrite:
+        return
+    taken = [n for n in names if (out / n).exists()]
+    if taken:
+        raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
+                       "folder or pass --overwrite")
+
+
 def _safe(name: str) -> str:
     return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "run"
 
@@ -455,13 +465,10 @@ def _sweep(args: argparse.Namespace) -> int:
     keys = list(grid)
     params = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
     scenarios = [base.with_overrides(p) for p in params]
-    if args.out and not args.overwrite:
+    if args.out:
         stem = _safe(base.name)
-        taken = [n for n in (f"{stem}_sweep.csv", f"{stem}_sweep.png")
-                 if (Path(args.out) / n).exists()]
-        if taken:
-            raise CliError(f"{args.out}: {', '.join(taken)} exist already: choose another "
-                           "--out folder or pass --overwrite")
+        _refuse_to_overwrite(Path(args.out), (f"{stem}_sweep.csv", f"{stem}_sweep.png"),
+                             args.overwrite)
     started = time.perf_counter()
     interrupted: sim.Interrupted | None = None
     try:
@@ -518,12 +525,7 @@ def _sweep(args: argparse.Namespace) -> int:
 def _thesis(args: argparse.Namespace) -> int:
     from braitenberg import thesis
 
-    out = Path(args.out)
-    if not args.overwrite:
-        taken = [n for n in thesis.OUTPUTS if (out / n).exists()]
-        if taken:
-            raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
-                           "folder or pass --overwrite")
+    _refuse_to_overwrite(Path(args.out), thesis.OUTPUTS, args.overwrite)
 
     report = thesis.run_thesis(Path(args.out), quiet=args.quiet, scenarios=args.scenarios,
                                 threads=args.threads)
@@ -570,11 +572,7 @@ def _bench_nav(args: argparse.Namespace) -> int:
     chosen = args.family or ["barn"]
     families = list(nav.FAMILIES) if "all" in chosen else list(dict.fromkeys(chosen))
     out = Path(args.out)
-    if not args.overwrite:
-        taken = [n for n in nav.OUTPUTS if (out / n).exists()]
-        if taken:
-            raise CliError(f"{out}: {', '.join(taken)} exist already: choose another --out "
-                           "folder or pass --overwrite")
+    _refuse_to_overwrite(out, nav.OUTPUTS, args.overwrite)
     started = time.perf_counter()
     result = nav.bench(preset, families=families, count=args.worlds, seed=args.seed,
                        footprint_radius_m=args.footprint_radius, threads=args.threads,

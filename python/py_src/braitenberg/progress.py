@@ -16,9 +16,9 @@ from __future__ import annotations
 import sys
 import time
 from collections.abc import Callable
-from typing import IO, Union
+from typing import IO, Protocol, Union
 
-__all__ = ["Callback", "ProgressArg", "Reporter", "reporter"]
+__all__ = ["Callback", "ProgressArg", "Reporter", "Sink", "reporter"]
 
 #: ``progress(done, total)``.
 Callback = Callable[[int, int], None]
@@ -26,8 +26,16 @@ Callback = Callable[[int, int], None]
 ProgressArg = Union[bool, Callback, None]
 
 
+class Sink(Protocol):
+    """What a job reports to: called ``(done, total)``, closed at the end."""
+
+    def __call__(self, done: int, total: int) -> None: ...
+
+    def close(self) -> None: ...
+
+
 class Reporter:
-    """A callback ``(done, total)`` that draws progress, and :meth:`close` to finish it."""
+    """A :class:`Sink` that draws progress on ``stream``."""
 
     def __init__(self, total: int, desc: str, *, stream: IO[str] | None = None) -> None:
         self.total = max(0, int(total))
@@ -81,10 +89,7 @@ class Reporter:
             self.stream.flush()
 
 
-class _Quiet(Reporter):
-    def __init__(self) -> None:
-        pass
-
+class _Quiet:
     def __call__(self, done: int, total: int) -> None:
         pass
 
@@ -93,7 +98,7 @@ class _Quiet(Reporter):
 
 
 def reporter(progress: ProgressArg, total: int, desc: str, *,
-             stream: IO[str] | None = None) -> Reporter:
+             stream: IO[str] | None = None) -> Sink:
     """The reporter of a job for a ``progress=`` argument (see the module docs).
 
     Raises:
@@ -112,7 +117,7 @@ def reporter(progress: ProgressArg, total: int, desc: str, *,
                     f"{type(progress).__name__}")
 
 
-class _Wrapped(Reporter):
+class _Wrapped:
     def __init__(self, fn: Callback) -> None:
         self.fn = fn
 

@@ -235,8 +235,7 @@ def _runs() -> list[Run]:
     for rate in LOOP_STEER_RATES:
         runs.append(Run(f"goal_loop_steer_rate_{rate:g}", "goal_loop.toml",
                         {**_IDEALISED_LOOP, "robot.drive": {
-                            "kind": "four_wheel_steer", "max_steer_rate_radps": rate,
-                            "actuators": "ideal"}},
+                            **_IDEALISED_LOOP["robot.drive"], "max_steer_rate_radps": rate}},
                         f'narrow "ahead", idealised drive, steering {rate:g} rad/s'))
     for h in LOOP_HEAD_ON_GAINS:
         runs.append(Run(f"goal_loop_head_on_{h:g}", "goal_loop.toml",
