@@ -29,6 +29,8 @@ venv: $(STAMP)
 python-build: venv
 	VIRTUAL_ENV=$(CURDIR)/$(VENV) PATH=$(CURDIR)/$(VENV)/bin:$$PATH \
 		$(VENV)/bin/maturin develop --quiet --release -m python/Cargo.toml
+	@# An editable install skips the wheel's start-up line (gymnasium.make without an import).
+	cp python/py_src/braitenberg_gym.pth "$$($(VPY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/"
 
 rust-lint: venv
 	cargo fmt --all -- --check
@@ -86,12 +88,16 @@ package-check: sdist wheel
 	$(PYTHON) -m venv $(PKG_DIR)/sdist-venv
 	@echo "pip install $$(ls $(DIST)/braitenberg-*.tar.gz) (compiles the extension)"
 	CARGO_TARGET_DIR=$(PKG_TARGET) $(PKG_DIR)/sdist-venv/bin/pip install --quiet \
-		"$$(ls $(DIST)/braitenberg-*.tar.gz)[plot,data]"
+		"$$(ls $(DIST)/braitenberg-*.tar.gz)[plot,data,gym]"
 	cd $(PKG_DIR)/sdist-run && $(PKG_DIR)/sdist-venv/bin/python ../readme.py
+	cd $(PKG_DIR)/sdist-run && $(PKG_DIR)/sdist-venv/bin/python $(CURDIR)/ci/gym_make_check.py
 	$(PYTHON) -m venv $(PKG_DIR)/wheel-venv
-	$(PKG_DIR)/wheel-venv/bin/pip install --quiet "$$(ls $(DIST)/braitenberg-*.whl)[plot,data]"
+	$(PKG_DIR)/wheel-venv/bin/pip install --quiet "$$(ls $(DIST)/braitenberg-*.whl)[plot,data,gym]"
 	cd $(PKG_DIR)/wheel-run && $(PKG_DIR)/wheel-venv/bin/python ../readme.py
-	@echo "package-check: the sdist and the manylinux wheel install and run README's Python block"
+	cd $(PKG_DIR)/wheel-run && $(PKG_DIR)/wheel-venv/bin/python $(CURDIR)/ci/gym_make_check.py
+	$(VPY) ci/readme_cli_lines.py README.md > $(PKG_DIR)/readme_cli.sh
+	cd $(PKG_DIR)/wheel-run && PATH=$(PKG_DIR)/wheel-venv/bin:$$PATH sh ../readme_cli.sh
+	@echo "package-check: the sdist and the manylinux wheel install, run README's Python block, its checked command lines and gymnasium.make without an import"
 
 # The no_std crates (fuzzy, robot, control) in a #![no_std] staticlib: built for the host and
 # linked into a C harness that runs one thesis control tick, and built for a Cortex-M4F.
@@ -130,13 +136,16 @@ bench-python: python-build
 	$(VPY) python/bench/bench_fuzzy.py
 	$(VPY) python/bench/bench_sim.py
 
-# Ten minutes of libFuzzer per format parser (nightly toolchain + `cargo install cargo-fuzz`).
-# `make test` does not fuzz: it replays the committed corpus (crates/fuzzy/tests/formats_corpus.rs).
+# Ten minutes of libFuzzer per target: the three fuzzy-file readers and the scenario text
+# (nightly toolchain + `cargo install cargo-fuzz`). `make test` does not fuzz: it replays the
+# committed corpora (crates/fuzzy/tests/formats_corpus.rs, crates/sim/tests/scenario_corpus.rs).
 FUZZ_SECONDS ?= 600
 fuzz:
 	cd crates/fuzzy/fuzz && for t in fis fll fcl; do \
-		cargo +nightly fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -dict=dict/$$t.dict || exit 1; \
+		cargo +nightly fuzz run -O $$t -- -max_total_time=$(FUZZ_SECONDS) -dict=dict/$$t.dict -max_len=8192 || exit 1; \
 	done
+	cd crates/sim/fuzz && cargo +nightly fuzz run -O scenario -- -max_total_time=$(FUZZ_SECONDS) \
+		-dict=dict/scenario.dict -max_len=16384
 
 clean:
 	cargo clean

@@ -233,6 +233,30 @@ def test_run_errors(tmp_path: Path) -> None:
     assert_clean_error(bt("run", str(broken)), "broken.toml")
 
 
+def test_built_in_scenario_names_run_anywhere(tmp_path: Path) -> None:
+    """A bare built-in name (what a pip user has) runs the shipped scenario, the same run as
+    its file; a file of that name in the working folder wins; --export makes its folder."""
+    by_name = bt("run", "avoid_gain", "--set", "duration_s=5", "--export", "out/a/r.npz",
+                 cwd=tmp_path)
+    assert by_name.returncode == 0, by_name.stderr
+    by_file = bt("run", str(SCENARIOS / "avoid_gain.toml"), "--set", "duration_s=5",
+                 "--export", str(tmp_path / "f.npz"))
+    named = sim.Recording.load(str(tmp_path / "out" / "a" / "r.npz"))
+    filed = sim.Recording.load(str(tmp_path / "f.npz"))
+    assert np.array_equal(named["x_m"], filed["x_m"]) and len(named["x_m"]) == 500
+    assert summary_value(by_name.stdout, "distance") == summary_value(by_file.stdout, "distance")
+    assert bt("run", "avoid_gain.toml", "--set", "duration_s=1", cwd=tmp_path).returncode == 0
+    # A file called like a built-in is the file.
+    (tmp_path / "avoid_gain.toml").write_text("name = 'mine'\n[world\n")
+    assert_clean_error(bt("run", "avoid_gain.toml", cwd=tmp_path), "avoid_gain.toml")
+    p = bt("run", "avoid_gian", cwd=tmp_path)
+    assert_clean_error(p, "'avoid_gian' does not exist", "built-in scenarios: avoid_gain,",
+                       "wall_gain")
+    (tmp_path / "blocker").write_text("a file\n")
+    assert_clean_error(bt("run", "avoid_gain", "--export", "blocker/r.npz", cwd=tmp_path),
+                       "'blocker' is a file, not a folder")
+
+
 def test_sweep_table_and_overlay(tmp_path: Path) -> None:
     p = bt("sweep", str(SCENARIOS / "avoid_gain.toml"), "--grid", "gains.avoid_obstacle=0,3.5",
            "--threads", "2", "--out", str(tmp_path))
@@ -290,6 +314,10 @@ def test_view_calls_the_viewer(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) 
     assert cli.main(["view", scn, "--port", "8123", "--no-browser"]) == 0
     assert calls == [dict(scenario=scn, replay=None, host="127.0.0.1", port=8123,
                           allow_remote=False, open_browser=False)]
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["view", "goal_loop", "--no-browser"]) == 0
+    assert isinstance(calls[-1]["scenario"], sim.Scenario)
+    assert calls[-1]["scenario"].name == sim.Scenario.load(scn).name
     rec = tmp_path / "r.npz"
     rec.write_bytes(b"x")
     assert cli.main(["view", "--replay", str(rec), "--host", "0.0.0.0", "--allow-remote"]) == 0

@@ -349,24 +349,76 @@ def test_human_render_mode_without_windows_draws_quietly(monkeypatch):
     assert bgym._backend_has_windows()
 
 
-def test_make_needs_no_import_of_braitenberg_gym():
-    """In a fresh interpreter, ``gymnasium.make`` with the module-qualified id imports the
-    module itself. (Gymnasium 1.0 removed the entry-point plugins that registered a package's
-    ids on ``import gymnasium``, so the bare id needs the module imported.)"""
+def _fresh(code: str, **env: str) -> "subprocess.CompletedProcess[str]":
+    import os
     import subprocess
     import sys
 
+    return subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={**os.environ, **env},
+    )
+
+
+def test_make_needs_no_import_of_braitenberg():
+    """In a fresh interpreter, ``gymnasium.make`` of the bare id works with nothing of
+    braitenberg imported: the installed start-up line registered it when gymnasium was
+    imported (``make python-build`` installs the line into the development venv as a wheel
+    does). The module-qualified id works too."""
     code = (
         "import sys, gymnasium\n"
-        "assert 'braitenberg.gym' not in sys.modules\n"
-        "env = gymnasium.make('braitenberg.gym:braitenberg/Navigate-v0', obstacles=2)\n"
+        "assert 'braitenberg' not in sys.modules\n"
+        "env = gymnasium.make('braitenberg/Navigate-v0', obstacles=2)\n"
         "obs, info = env.reset(seed=1)\n"
         "print(type(env.unwrapped).__name__, obs.dtype, obs.shape)\n"
-        "print(gymnasium.make('braitenberg/Navigate-v0').spec.id)\n"  # registered by now
+        "env = gymnasium.make('braitenberg.gym:braitenberg/Navigate-v0', obstacles=2)\n"
+        "print(env.spec.id)\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    out = _fresh(code)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[:2] == ["NavigateEnv float32 (8,)", bgym.ENV_ID]
+    assert "Overriding environment" not in out.stderr, out.stderr
+
+
+def test_the_start_up_hook_is_what_registers_and_imports_nothing():
+    import _braitenberg_gym
+
+    assert _braitenberg_gym.ENVIRONMENTS == {bgym.ENV_ID: "braitenberg.gym:NavigateEnv"}
+    # Without the hook the bare id is unknown until braitenberg.gym is imported.
+    out = _fresh(
+        "import gymnasium\n"
+        "try:\n"
+        "    gymnasium.make('braitenberg/Navigate-v0')\n"
+        "except gymnasium.error.NamespaceNotFound as e:\n"
+        "    print('not found')\n",
+        BRAITENBERG_NO_GYM_HOOK="1",
+    )
+    assert out.returncode == 0 and out.stdout.strip() == "not found", out.stdout + out.stderr
+    # Start-up imports nothing: neither gymnasium nor numpy nor braitenberg.
+    out = _fresh("import sys; print(sorted(m for m in ('gymnasium', 'numpy', 'braitenberg') if m in sys.modules))")
+    assert out.returncode == 0 and out.stdout.strip() == "[]", out.stdout + out.stderr
+    # Gymnasium keeps its own loader once imported.
+    out = _fresh("import gymnasium; print(type(gymnasium.__spec__.loader).__name__, type(gymnasium.__loader__).__name__)")
+    assert out.stdout.split() == ["SourceFileLoader", "SourceFileLoader"], out.stdout + out.stderr
+
+
+def test_a_failed_registration_is_a_warning_not_a_failed_import():
+    code = (
+        "import warnings, _braitenberg_gym\n"
+        "_braitenberg_gym.ENVIRONMENTS['not an id!'] = 'nowhere:Nothing'\n"
+        "with warnings.catch_warnings(record=True) as caught:\n"
+        "    warnings.simplefilter('always')\n"
+        "    import gymnasium\n"
+        "print(gymnasium.__name__, [str(w.message).split('(')[0] for w in caught])\n"
+    )
+    out = _fresh(code)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == (
+        "gymnasium ['braitenberg could not register its Gymnasium environments ']"
+    ), out.stdout
 
 
 def test_missing_gymnasium_is_a_clear_import_error():

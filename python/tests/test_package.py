@@ -51,3 +51,50 @@ def test_installed_metadata_is_complete():
     assert "braitenberg.data" in description
     extras = set(meta.get_all("Provides-Extra"))
     assert {"plot", "data", "distributed", "tune", "gym", "test"} <= extras
+
+
+def test_readme_links_work_on_pypi():
+    """PyPI shows README.md with no repository around it: every link is absolute, and each one
+    into the repository names a file or folder that exists at that path."""
+    import pathlib
+    import re
+
+    import pytest
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    if not (root / "README.md").is_file():
+        pytest.skip("needs the repository checkout")
+    text = (root / "README.md").read_text(encoding="utf-8")
+    targets = re.findall(r"\]\s?\(([^)\s]+)\)", text)
+    assert len(targets) > 10
+    relative = [t for t in targets if not re.match(r"(https?:|mailto:)", t)]
+    assert relative == []
+    base = "https://github.com/braitenberg-robotics/braitenberg/"
+    inside = [t for t in targets if t.startswith(base)]
+    assert len(inside) >= 10
+    for url in inside:
+        kind, branch, path = url[len(base):].split("#")[0].split("/", 2)
+        assert (kind, branch) in (("blob", "main"), ("tree", "main")), url
+        assert (root / path).is_dir() if kind == "tree" else (root / path).is_file(), url
+
+
+def test_readme_command_lines_marked_checked_run_anywhere():
+    """The README lines `make package-check` runs in a fresh venv use built-in names only."""
+    import pathlib
+    import sys
+
+    import pytest
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    if not (root / "ci" / "readme_cli_lines.py").is_file():
+        pytest.skip("needs the repository checkout")
+    sys.path.insert(0, str(root / "ci"))
+    try:
+        from readme_cli_lines import checked_lines
+    finally:
+        sys.path.pop(0)
+    lines = checked_lines(root / "README.md")
+    assert len(lines) >= 5
+    for line in lines:
+        assert line.startswith("braitenberg "), line
+        assert "scenarios/" not in line and "crates/" not in line, line

@@ -121,3 +121,22 @@ fn fll_writer_refuses_names_it_would_trim() {
     let back = fll::read(&fll::write(&def).unwrap()).unwrap();
     assert_eq!(&*back.name, "the tipper");
 }
+
+/// Crash found by the `fll` target (`artifacts/fll/crash-0da4227c...`): with an input variable
+/// after an output, an output's `Linear` term with too few coefficients was reported at line 0
+/// (the term lines were looked up as if every input came first). The error names its line.
+#[test]
+fn fll_linear_coefficient_errors_name_their_line_when_inputs_follow_outputs() {
+    use braitenberg_fuzzy::formats::fll;
+    let text = "Engine: e\n\
+        InputVariable: a\n  range: 0 1\n  term: t Triangle 0 0.5 1\n\
+        OutputVariable: y\n  range: 0 1\n  defuzzifier: WeightedAverage TakagiSugeno\n\
+        \x20 term: c Linear 1 2 3\n\
+        \x20 term: d Linear 1\n\
+        InputVariable: b\n  range: 0 1\n  term: t Triangle 0 0.5 1\n\
+        RuleBlock: r\n  rule: if a is t then y is c\n";
+    let e = fll::read(text).unwrap_err();
+    assert_eq!((e.line, e.column), (9, 1), "{e}");
+    assert!(e.to_string().contains("Linear term `d` of `y`"), "{e}");
+    assert!(e.to_string().contains("2 or 3 coefficients"), "{e}");
+}

@@ -604,3 +604,49 @@ fn fuzzylite_fis_hedges_read_and_write_as_index_fractions() {
     let e = fis::write_dialect(&cube, Dialect::Fuzzylite).unwrap_err();
     assert!(e.to_string().contains("it has no cube"), "{e}");
 }
+
+/// IEC 61131-7 has no hedges: in FCL a term may be called `any` or `very`, and a rule
+/// that ends on that word names the term; fuzzylite's `x IS any` (no such term) stays the hedge.
+/// (Found by the `fis` fuzz target: a `.fis` term `any` written to FCL read back as the hedge.)
+#[test]
+fn fcl_term_names_that_are_hedge_words_are_terms() {
+    use braitenberg_fuzzy::format_rule;
+    let text = |terms: &str, rule: &str| {
+        format!(
+            "FUNCTION_BLOCK h\nVAR_INPUT x : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\n\
+             FUZZIFY x\n{terms}RANGE := (0 .. 1);\nEND_FUZZIFY\n\
+             DEFUZZIFY y\nTERM t := (0, 0) (0.5, 1) (1, 0);\nMETHOD : COG;\nDEFAULT := 0;\n\
+             RANGE := (0 .. 1);\nEND_DEFUZZIFY\n\
+             RULEBLOCK r\nAND : MIN;\nACT : MIN;\nACCU : MAX;\nRULE 1 : IF {rule} THEN y IS t;\nEND_RULEBLOCK\n\
+             END_FUNCTION_BLOCK\n"
+        )
+    };
+    // At x = 0 the terms `any`, `not` and `very` are 0 (the rule does not fire: DEFAULT 0),
+    // the hedge `any` is 1 (the rule fires: y = 0.5, the centroid of t).
+    let at_zero = |def: &Def| -> (String, f64) {
+        let sys = FuzzySystem::new(def.clone()).unwrap();
+        let rule = format_rule(&sys.rules()[0], sys.inputs(), sys.outputs());
+        (rule, sys.evaluate_to_vec(&[0.0]).unwrap()[0])
+    };
+    // (`NOT` is a keyword: no term can be called `not`.)
+    let named =
+        "TERM low := (0, 1) (1, 0);\nTERM any := (0, 0) (1, 1);\nTERM very := (0, 0) (1, 1);\n";
+    for (rule, expected, y) in [
+        ("x IS any", "if x is any then y is t", 0.0),
+        ("x IS very", "if x is very then y is t", 0.0),
+        ("x IS NOT any", "if x is not any then y is t", 0.5),
+        ("x IS very low", "if x is very low then y is t", 0.5),
+    ] {
+        let def = fcl::read(&text(named, rule)).unwrap_or_else(|e| panic!("{rule}: {e}"));
+        let (got, value) = at_zero(&def);
+        assert_eq!((got.as_str(), value), (expected, y), "{rule}");
+        // IEC's own text has no hedges; fuzzylite's dialect writes them.
+        let again = Format::Fcl.write_dialect(&def, Dialect::Fuzzylite).unwrap();
+        let back = fcl::read(&again).unwrap();
+        assert!(same(&def, &back), "{rule}\n{again}");
+        assert_eq!(at_zero(&back).1, y, "{rule}\n{again}");
+    }
+    // Without a term of that name, fuzzylite's `x IS any` is the hedge: it fires everywhere.
+    let def = fcl::read(&text("TERM low := (0, 1) (1, 0);\n", "x IS any")).unwrap();
+    assert_eq!(at_zero(&def).1, 0.5);
+}

@@ -118,6 +118,10 @@ def _assignments(items: Sequence[str] | None, option: str) -> dict[str, Any]:
     return out
 
 
+def _count(items: Sequence[Any], noun: str) -> str:
+    return f"{len(items)} {noun}" + ("" if len(items) == 1 else "s")
+
+
 def _existing_file(path: str, what: str) -> Path:
     p = Path(path)
     if not p.exists():
@@ -290,8 +294,8 @@ def _fuzzy_convert(args: argparse.Namespace) -> int:
                        "file; give another output name")
     system = load_system(args.input)
     save_system(system, args.output, args.dialect)
-    print(f"{args.input} -> {args.output} ({system.name}: {len(system.inputs)} inputs, "
-          f"{len(system.outputs)} outputs, {len(system.rules)} rules)")
+    print(f"{args.input} -> {args.output} ({system.name}: {_count(system.inputs, 'input')}, "
+          f"{_count(system.outputs, 'output')}, {_count(system.rules, 'rule')})")
     return 0
 
 
@@ -350,10 +354,38 @@ def _print_summary(name: str, rec: Any, wall_s: float) -> None:
         print(f"{k:<{width}}  {v}")
 
 
-def _load_scenario(path: str, sets: Mapping[str, Any]) -> Any:
-    file = _existing_file(path, "scenario file")
-    from braitenberg import BraitenbergError, sim
+def _builtin_scenario_name(arg: str) -> str | None:
+    """The built-in scenario ``arg`` names when it is not a file: a bare name such as
+    ``avoid_gain`` or ``avoid_gain.toml``, no folder (a file of that name wins)."""
+    from braitenberg import data
 
+    if Path(arg).exists() or Path(arg).name != arg:
+        return None
+    stem = arg[: -len(".toml")] if arg.endswith(".toml") else arg
+    return stem if stem in data.scenarios() else None
+
+
+def _scenario_file(path: str) -> Path:
+    """``path`` as an existing scenario file; a missing one is a FileNotFoundError that lists
+    the built-in names a pip user can give instead."""
+    try:
+        return _existing_file(path, "scenario file")
+    except FileNotFoundError as e:
+        from braitenberg import data
+
+        raise FileNotFoundError(
+            f"{e}; give a file, or one of the built-in scenarios: {', '.join(data.scenarios())}"
+        ) from None
+
+
+def _load_scenario(path: str, sets: Mapping[str, Any]) -> Any:
+    from braitenberg import BraitenbergError, data, sim
+
+    builtin = _builtin_scenario_name(path)
+    if builtin is not None:
+        scn = data.scenario(builtin)
+        return scn.with_overrides(dict(sets)) if sets else scn
+    file = _scenario_file(path)
     try:
         scn = sim.Scenario.load(str(file))
     except (BraitenbergError, ValueError) as e:
@@ -370,8 +402,14 @@ def _check_export(path: str) -> Path:
     if p.suffix.lower() not in (".csv", ".parquet", ".npz"):
         raise CliError(f"--export {path!r}: unknown format {p.suffix or '(no extension)'!r}; use "
                        ".csv, .parquet or .npz")
-    if not p.parent.is_dir():
-        raise FileNotFoundError(f"--export {path!r}: folder {str(p.parent)!r} does not exist")
+    # Made when the recording is saved, like --plot's and --out's folders; a file in the way
+    # of the folder is refused before the run.
+    for folder in (p.parent, *p.parent.parents):
+        if folder.exists():
+            if not folder.is_dir():
+                raise NotADirectoryError(f"--export {path!r}: {str(folder)!r} is a file, "
+                                         "not a folder")
+            break
     return p
 
 
@@ -408,6 +446,7 @@ def _run(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - started
     _print_summary(scn.name, rec, wall)
     if export is not None:
+        export.parent.mkdir(parents=True, exist_ok=True)
         rec.save(str(export))
         print(f"recording -> {export}")
     if args.plot:
@@ -660,8 +699,12 @@ def _tune(args: argparse.Namespace) -> int:
 
 
 def _view(args: argparse.Namespace) -> int:
-    if args.scenario is not None:
-        _existing_file(args.scenario, "scenario file")
+    scenario: Any = args.scenario
+    if scenario is not None:
+        if _builtin_scenario_name(scenario) is not None:
+            scenario = _load_scenario(scenario, {})
+        else:
+            _scenario_file(scenario)
     if args.replay is not None:
         _existing_file(args.replay, "replay file")
     try:
@@ -672,7 +715,7 @@ def _view(args: argparse.Namespace) -> int:
         raise CliError("the viewer is not part of this build of braitenberg "
                        "(braitenberg.viewer is missing)") from None
     viewer.serve(
-        scenario=args.scenario,
+        scenario=scenario,
         replay=args.replay,
         host=args.host,
         port=args.port,
@@ -701,7 +744,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
 
     r = sub.add_parser("run", help="run one scenario and print its summary")
-    r.add_argument("scenario", metavar="SCENARIO", help="scenario file (.toml/.json/.yaml)")
+    r.add_argument("scenario", metavar="SCENARIO", help="scenario file (.toml/.json/.yaml) or a built-in name (avoid_gain, navigate, ...)")
     r.add_argument("--set", action="append", metavar="PATH=VALUE",
                    help="override a scenario value (gains.avoid_obstacle=2, seed=3, "
                         "behaviors[1].variant=clear_ahead); repeatable")
@@ -718,7 +761,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=_run)
 
     s = sub.add_parser("sweep", help="run a scenario over a grid of values")
-    s.add_argument("scenario", metavar="SCENARIO")
+    s.add_argument("scenario", metavar="SCENARIO", help="scenario file or built-in name")
     s.add_argument("--grid", action="append", required=True, metavar="PATH=V1,V2,...",
                    help="values of one scenario path; several --grid make a Cartesian grid")
     s.add_argument("--set", action="append", metavar="PATH=VALUE",
@@ -821,7 +864,7 @@ def build_parser() -> argparse.ArgumentParser:
     tu.set_defaults(func=_tune, family=None)
 
     v = sub.add_parser("view", help="open the browser viewer")
-    v.add_argument("scenario", nargs="?", metavar="SCENARIO")
+    v.add_argument("scenario", nargs="?", metavar="SCENARIO", help="scenario file or built-in name")
     v.add_argument("--replay", metavar="FILE.npz", help="replay a saved recording")
     v.add_argument("--host", default="127.0.0.1")
     v.add_argument("--port", type=int, default=0, help="0 picks a free port")

@@ -48,13 +48,16 @@ reached when the core's goal check says so. The observation's ranges are
 tick uses. This module only converts actions to commands and computes the reward.
 
 Gymnasium 1.0 removed the entry-point plugins through which a package could register its
-environments when Gymnasium is imported, so the id exists once this module is imported;
+environments when Gymnasium is imported. The installed package registers the id all the same:
+its ``braitenberg_gym.pth`` start-up line puts a finder on ``sys.meta_path`` (top-level module
+``_braitenberg_gym``, which imports nothing else) that registers the ids the moment Gymnasium
+is imported, so no import of this module is needed. Importing this module registers them too
+(for a checkout on ``PYTHONPATH``, where the ``.pth`` line does not run), and
 ``gymnasium.make("braitenberg.gym:braitenberg/Navigate-v0")`` imports it itself.
 
 Example::
 
     import gymnasium
-    import braitenberg.gym  # registers the id
 
     env = gymnasium.make("braitenberg/Navigate-v0", obstacles=4)
     obs, info = env.reset(seed=1)
@@ -80,6 +83,7 @@ except ImportError as _error:  # pragma: no cover - exercised only without gymna
         "The rest of braitenberg works without it."
     ) from _error
 
+import _braitenberg_gym
 from braitenberg import sim as _sim
 from braitenberg.robot import wrap_angle
 
@@ -695,5 +699,4 @@ def _scenario_limits(scenario: Any) -> dict[str, float]:
     }
 
 
-if ENV_ID not in gymnasium.registry:
-    gymnasium.register(id=ENV_ID, entry_point="braitenberg.gym:NavigateEnv")
+_braitenberg_gym.register()

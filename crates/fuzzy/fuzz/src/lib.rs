@@ -102,6 +102,18 @@ fn well_formed(e: &FormatError, text: &str) {
 }
 
 /// Two definitions are the same (`NaN` equal to itself; `-0.0` and `0.0` distinct).
+fn without_mamdani_output_locks(def: &Def) -> Def {
+    let mut def = def.clone();
+    let mut outputs = def.outputs.to_vec();
+    for o in &mut outputs {
+        if !o.defuzzifier.is_sugeno() {
+            o.clamp_to_universe = false;
+        }
+    }
+    def.outputs = outputs.into();
+    def
+}
+
 fn as_matlab_writes(def: &Def) -> Def {
     use braitenberg_fuzzy::MembershipFunction as Mf;
     use braitenberg_fuzzy::Term;
@@ -187,10 +199,14 @@ fn round_trips(format: Format, def: &Def) {
             // MATLAB has no rectangle or ramp (fuzzylite's `.fis` has them): `.fis` writes them
             // as `trapmf` (`[s s e e]`, `[s e inf inf]`), the same degrees, which read back
             // as trapezoids (documented in `fis`).
-            let expected = if target == Format::Fis {
-                as_matlab_writes(def)
-            } else {
-                def.clone()
+            let expected = match (target, dialect) {
+                (Format::Fis, _) => as_matlab_writes(def),
+                (Format::Fcl, Dialect::Fuzzylite) => def.clone(),
+                // Only fuzzylite's dialect writes `LOCK : RANGE`: a Mamdani output is
+                // defuzzified within its range with or without it (the readers refuse a
+                // locked default outside the range), so the others leave it out.
+                (Format::Fcl, _) => without_mamdani_output_locks(def),
+                _ => def.clone(),
             };
             assert!(
                 same_definition(&expected, &back),

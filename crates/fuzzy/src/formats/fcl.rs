@@ -1690,7 +1690,12 @@ fn unary<R: Real>(
         return Err(p.err(construct, "the name of an input variable"));
     };
     p.expect_kw("IS", construct)?;
-    let hedges = hedges(p);
+    let hedges = hedges(p, |w| {
+        inputs[i]
+            .terms
+            .iter()
+            .any(|x| x.name.eq_ignore_ascii_case(w))
+    });
     let k = if hedges.last() == Some(&Node::Hedge(crate::operators::Hedge::Any)) && !term_follows(p)
     {
         0 // fuzzylite's `x is any`: the hedge ignores the term
@@ -1721,8 +1726,10 @@ fn term_follows(p: &P<'_>) -> bool {
 
 /// The words between `IS` and the term: IEC's `NOT`, and fuzzylite's hedges (`very`,
 /// `somewhat`, `extremely`, `seldom`, `any`, `not`), as in its rule text. A hedge word
-/// directly before the end of the proposition is the term's name instead.
-fn hedges(p: &mut P<'_>) -> Vec<Node> {
+/// directly before the end of the proposition is the term's name instead, when it is not
+/// `any` or `not` (fuzzylite's `x is any`, IEC's `x IS NOT`) or when the variable has a term
+/// of that name (`is_term`): IEC has no hedges, so its term names come first.
+fn hedges(p: &mut P<'_>, is_term: impl Fn(&str) -> bool) -> Vec<Node> {
     let mut out = Vec::new();
     while let Tok::Ident(w) = p.peek().tok {
         let lower = w.to_ascii_lowercase();
@@ -1732,7 +1739,7 @@ fn hedges(p: &mut P<'_>) -> Vec<Node> {
         let next = p.toks.get(p.pos + 1).map(|t| t.tok);
         let before_term =
             matches!(next, Some(Tok::Ident(n)) if !is_reserved(n) || n.eq_ignore_ascii_case("NOT"));
-        if !(before_term || lower == "any" || lower == "not") {
+        if !(before_term || ((lower == "any" || lower == "not") && !is_term(w))) {
             break;
         }
         out.push(h);

@@ -481,7 +481,8 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
     let mut name = String::new();
     let mut inputs: Vec<InputVariable<'static, T>> = Vec::new();
     let mut outputs: Vec<OutputVariable<'static, T>> = Vec::new();
-    let mut lines_of_terms: Vec<Vec<usize>> = Vec::new();
+    // The line of every output's terms, in output order (inputs and outputs may interleave).
+    let mut output_term_lines: Vec<Vec<usize>> = Vec::new();
     // Per output: (aggregation, resolution, line).
     let mut out_meta: Vec<(Option<SNorm>, Option<usize>, usize, bool)> = Vec::new();
     let mut blocks: Vec<Block<'_>> = Vec::new();
@@ -579,7 +580,9 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
                 universe.check(vname).map_err(|e| {
                     FormatError::definition(F, rline, format!("range of `{vname}`"), e)
                 })?;
-                lines_of_terms.push(terms.iter().map(|t| t.line).collect());
+                if output {
+                    output_term_lines.push(terms.iter().map(|t| t.line).collect());
+                }
                 let terms: Vec<Term<'static, T>> = terms.into_iter().map(|t| t.term).collect();
                 if output {
                     let (defuzzifier, res) = defuzz.ok_or_else(|| {
@@ -713,8 +716,6 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
     // Complete Linear terms: a missing constant is 0.
     let ni = inputs.len();
     for (o, out) in outputs.iter_mut().enumerate() {
-        let lines = &lines_of_terms[inputs.len() + o];
-        let _ = lines;
         if let Seq::Owned(terms) = &mut out.terms {
             for (k, t) in terms.iter_mut().enumerate() {
                 if let Mf::Linear {
@@ -725,8 +726,8 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
                         c.push(T::ZERO);
                     }
                     if c.len() != ni + 1 {
-                        let ln = lines_of_terms
-                            .get(ni + o)
+                        let ln = output_term_lines
+                            .get(o)
                             .and_then(|l| l.get(k))
                             .copied()
                             .unwrap_or(0);
