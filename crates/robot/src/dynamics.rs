@@ -64,11 +64,17 @@ pub struct TorqueSplit {
     pub saturated: bool,
 }
 
+/// A wheel is on the ICR when its rolling coefficient (or its contact point's speed) is at most
+/// this fraction of the largest of the four: 0 up to the rounding of `Sigma` and `E`.
+pub const ON_ICR_RELATIVE: f64 = 1e-12;
+
 /// Splits the effort `L` \[N m\] (the right-hand side of 4.19) over wheels with coefficients
 /// `a_i = (Sigma^T E)_i` \[1/m\], then applies the torque limits (`None` = unlimited).
 ///
-/// Wheels with `a_i == 0` (on the ICR, or undriven when you pass 0) get no torque. If all
-/// `a_i` are zero the result is all zeros.
+/// Wheels with `|a_i| <= ON_ICR_RELATIVE * max |a_j|` (on the ICR, where `a_i` is 0 up to
+/// rounding, or undriven when you pass 0) get no torque and take no share of the effort; this
+/// is the rule inverse kinematics uses for a wheel on the ICR (its contact point's speed at
+/// most [`ON_ICR_RELATIVE`] times the fastest). If all `a_i` are zero the result is all zeros.
 ///
 /// ```
 /// use braitenberg_robot::{distribute_torque, TorqueDistribution};
@@ -88,12 +94,22 @@ pub fn distribute_torque(
     max_torque_nm: &[Option<f64>; 4],
 ) -> TorqueSplit {
     let mut torques = [0.0; 4];
+    // A coefficient that is a rounding residue of 0 (the wheel on the ICR) is 0: with the even
+    // split it would otherwise take a full +-tau0 for a wheel that does not roll.
+    let largest = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    let a = a.map(|ai| {
+        if ai.abs() <= ON_ICR_RELATIVE * largest {
+            0.0
+        } else {
+            ai
+        }
+    });
     match distribution {
         TorqueDistribution::EqualMagnitude => {
             let sum_abs: f64 = a.iter().map(|x| x.abs()).sum();
             if sum_abs > 0.0 && sum_abs.is_finite() {
                 let tau0 = effort / sum_abs;
-                for (t, &ai) in torques.iter_mut().zip(a) {
+                for (t, &ai) in torques.iter_mut().zip(&a) {
                     *t = if ai > 0.0 {
                         tau0
                     } else if ai < 0.0 {
@@ -107,7 +123,7 @@ pub fn distribute_torque(
         TorqueDistribution::MinimumNorm => {
             let sum_sq: f64 = a.iter().map(|x| x * x).sum();
             if sum_sq > 0.0 && sum_sq.is_finite() {
-                for (t, &ai) in torques.iter_mut().zip(a) {
+                for (t, &ai) in torques.iter_mut().zip(&a) {
                     *t = ai * effort / sum_sq;
                 }
             }

@@ -102,7 +102,7 @@ pub use drive::{
     FourWheelSteer, TickRecord,
 };
 pub use dynamics::{
-    TorqueDistribution, TorqueSplit, distribute_torque, printed_even_distribution,
+    ON_ICR_RELATIVE, TorqueDistribution, TorqueSplit, distribute_torque, printed_even_distribution,
     try_distribute_torque,
 };
 pub use error::{

@@ -267,7 +267,7 @@ impl ChassisGeometry {
             let current = current_steer_rad[i];
             finite("current_steer_rad", current)?;
             let (vx, vy, speed) = contact[i];
-            if speed <= 1e-12 * fastest {
+            if speed <= crate::dynamics::ON_ICR_RELATIVE * fastest {
                 // On the ICR: the heading is free; keep the angle.
                 let kept = current.clamp(set.steer[i].min_rad, set.steer[i].max_rad);
                 wheels[i] = WheelCommand::new(kept, 0.0);

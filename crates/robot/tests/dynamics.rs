@@ -171,3 +171,98 @@ fn power_integrates_to_kinetic_energy() {
     }
     assert!((energy - t).abs() / t < 2e-3, "{energy} vs {t}");
 }
+
+/// The drive on an irregular layout, commanded about an ICR on wheel `k`: two ticks from rest
+/// (the second accelerates) after a straight one, returning the last tick's record.
+fn icr_on_wheel(gamma: [f64; 4], l: [f64; 4], k: usize, w: f64) -> braitenberg_robot::TickRecord {
+    use braitenberg_robot::{Posture, WheelConfig};
+    let mut config = ChassisConfig::thesis();
+    for (i, wheel) in config.wheels.iter_mut().enumerate() {
+        *wheel = WheelConfig {
+            mount_distance_m: l[i],
+            mount_angle_rad: gamma[i],
+            ..WheelConfig::thesis(gamma[i])
+        };
+    }
+    let geometry = ChassisGeometry::new(config).unwrap();
+    let mut drive = FourWheelSteer::new(geometry, Posture::new(0.0, 0.0, 0.0));
+    let (x, y) = (l[k] * gamma[k].cos(), l[k] * gamma[k].sin());
+    // The ICR on wheel k: the contact point's velocity (vx - w y, vy + w x) is 0.
+    let about_k = |w: f64| DriveCommand::Twist(BodyTwist::new(w * y, -w * x, w));
+    // Wheels first steered to 0.3 rad (a straight drive), which wheel k keeps on the ICR:
+    // its a_k is then 0 only up to rounding.
+    let (c, s) = (0.3_f64.cos(), 0.3_f64.sin());
+    drive
+        .step(
+            &DriveCommand::Twist(BodyTwist::new(0.2 * c, 0.2 * s, 0.0)),
+            0.01,
+        )
+        .unwrap();
+    drive.step(&about_k(w), 0.01).unwrap();
+    drive.step(&about_k(1.1 * w), 0.01).unwrap()
+}
+
+/// The even split gave the wheel on the ICR a full tau0 when its a_i was a rounding residue
+/// (reported on this layout: 0.127 N m, and 24.17 N m in a drive run with the wheel's spin 0;
+/// the property test below finds such residues on most random layouts without the threshold).
+#[test]
+fn the_wheel_on_the_icr_gets_no_torque_on_an_irregular_layout() {
+    let rec = icr_on_wheel([0.75, 2.40, -2.47, -0.62], [0.20, 0.23, 0.19, 0.25], 2, 0.8);
+    assert_eq!(rec.wheel_speeds_radps[2], 0.0, "{rec:?}");
+    assert_eq!(rec.wheel_torques_nm[2], 0.0, "{rec:?}");
+    let others = [0, 1, 3].map(|i| rec.wheel_torques_nm[i].abs());
+    assert!(
+        others
+            .iter()
+            .all(|&t| t > 0.01 && (t - others[0]).abs() < 1e-12),
+        "{others:?}"
+    );
+}
+
+#[test]
+fn a_rounding_residue_is_not_a_driven_wheel() {
+    // a_3 a residue of 0: no share, the others split the whole effort evenly.
+    let a = [4.0, -2.5, 3e-17, 1.5];
+    for d in [
+        TorqueDistribution::EqualMagnitude,
+        TorqueDistribution::MinimumNorm,
+    ] {
+        let s = distribute_torque(&a, 6.0, d, &[None; 4]);
+        assert_eq!(s.torques_nm[2], 0.0, "{d:?}");
+        let l: f64 = a.iter().zip(&s.torques_nm).map(|(x, t)| x * t).sum();
+        assert!((l - 6.0).abs() < 1e-12, "{d:?}: {l}");
+    }
+    let s = distribute_torque(&a, 6.0, TorqueDistribution::EqualMagnitude, &[None; 4]);
+    assert_eq!(s.torques_nm, [0.75, -0.75, 0.0, 0.75]);
+    // Small but real coefficients keep their share.
+    let s = distribute_torque(
+        &[4.0, 1e-6, 0.0, 0.0],
+        1.0,
+        TorqueDistribution::EqualMagnitude,
+        &[None; 4],
+    );
+    assert!(s.torques_nm[1] > 0.0);
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(800))]
+
+    /// On random irregular layouts (each mount within 0.35 rad and 6 cm of the thesis's), with
+    /// the ICR on any wheel and any yaw rate, that wheel neither spins nor takes torque, and
+    /// the three others take the same magnitude.
+    #[test]
+    fn no_torque_at_the_icr_on_random_layouts(
+        dg in proptest::array::uniform4(-0.35..0.35f64),
+        dl in proptest::array::uniform4(-0.06..0.06f64),
+        k in 0usize..4,
+        w in proptest::prop_oneof![-3.0..-0.1f64, 0.1..3.0f64],
+    ) {
+        let gamma = [0.69 + dg[0], 2.44 + dg[1], -2.44 + dg[2], -0.69 + dg[3]];
+        let l = dl.map(|d| 0.21 + d);
+        let rec = icr_on_wheel(gamma, l, k, w);
+        proptest::prop_assert_eq!(rec.wheel_speeds_radps[k], 0.0);
+        proptest::prop_assert_eq!(rec.wheel_torques_nm[k], 0.0);
+        let others: Vec<f64> = (0..4).filter(|&i| i != k).map(|i| rec.wheel_torques_nm[i].abs()).collect();
+        proptest::prop_assert!(others.iter().all(|&t| (t - others[0]).abs() <= 1e-9 * others[0].max(1.0)), "{:?}", others);
+    }
+}
