@@ -10,13 +10,13 @@ OUT    ?= out
 
 DOC_CRATES := -p braitenberg-fuzzy -p braitenberg-robot -p braitenberg-control -p braitenberg-sim
 
-.PHONY: docs demo test venv browser fuzzylite-tool python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean package-data sdist wheel package-check
+.PHONY: changelog-check msrv docs demo test venv browser fuzzylite-tool python-build rust-lint rust-test nostd python-test bench bench-python fuzz clean package-data sdist wheel package-check
 
 demo: python-build
 	$(VPY) -m braitenberg thesis --out $(OUT)/thesis --overwrite
 	@echo "open $(OUT)/thesis/report.html (or report.md): every thesis experiment, its figures and numbers"
 
-test: rust-lint docs rust-test nostd python-test package-check
+test: changelog-check rust-lint docs rust-test nostd msrv python-test package-check
 
 $(STAMP): python/requirements-dev.txt
 	$(PYTHON) -m venv $(VENV)
@@ -111,6 +111,29 @@ nostd:
 	cargo build --release --manifest-path ci/nostd-check/Cargo.toml --target $(NOSTD_TARGET)
 	cargo build -p braitenberg-control -p braitenberg-robot --no-default-features --target $(NOSTD_TARGET)
 	cargo build --manifest-path ci/robot-loop-check/Cargo.toml && ci/robot-loop-check/target/debug/robot_loop crates/control/examples/data/sonar_log.txt > ci/robot-loop-check/target/wheels.txt && test $$(wc -l < ci/robot-loop-check/target/wheels.txt) -eq 300
+
+# Every user-visible change updates CHANGELOG.md in the same commit (ci/changelog_check.py).
+changelog-check:
+	$(PYTHON) ci/changelog_check.py HEAD
+
+# The minimum supported Rust versions are what the Cargo.toml files say (read from them here):
+# each crate is built with that very toolchain (installed if missing; skipped with a message
+# only where rustup cannot install it).
+MSRV       := $(shell sed -n 's/^rust-version = "\(.*\)"/\1/p' Cargo.toml)
+MSRV_FUZZY := $(shell sed -n 's/^rust-version = "\(.*\)"/\1/p' crates/fuzzy/Cargo.toml)
+MSRV_CHECK  = CARGO_TARGET_DIR=$(CURDIR)/target/msrv PYO3_PYTHON=$(CURDIR)/$(VPY) cargo
+msrv: venv
+	@for v in $(MSRV) $(MSRV_FUZZY); do \
+		rustup toolchain list | grep -q "^$$v-" || rustup toolchain install $$v --profile minimal || \
+		{ echo "msrv: Rust $$v cannot be installed here: skipped"; exit 0; }; \
+	done; \
+	set -e; \
+	$(MSRV_CHECK) +$(MSRV_FUZZY) check -q -p braitenberg-fuzzy --all-features; \
+	$(MSRV_CHECK) +$(MSRV_FUZZY) check -q -p braitenberg-fuzzy --no-default-features --features libm; \
+	$(MSRV_CHECK) +$(MSRV) check -q -p braitenberg-robot -p braitenberg-control -p braitenberg-sim \
+		-p braitenberg-python --all-features; \
+	$(MSRV_CHECK) +$(MSRV) check -q --manifest-path ci/nostd-check/Cargo.toml; \
+	echo "msrv: braitenberg-fuzzy builds with Rust $(MSRV_FUZZY), the other crates with $(MSRV)"
 
 # The viewer's browser tests drive Debian's chromium through chromedriver (Selenium).
 browser:

@@ -806,9 +806,31 @@ pub(crate) fn robot_err(py: Python<'_>, error: &RobotCore) -> PyErr {
     Raise::robot(error).into_pyerr(py)
 }
 
-/// `SimError` -> `ScenarioError` or `SimulationError`, by variant.
+/// `SimError` -> `ScenarioError` or `SimulationError`, by variant; a file that cannot be read
+/// ([`SimError::Io`]) is an [`os_error`], like every I/O problem of the package.
 pub(crate) fn sim_err(py: Python<'_>, error: &SimError) -> PyErr {
+    if let SimError::Io { path, source } = error {
+        return os_error(source, &path.display().to_string());
+    }
     Raise::sim(error).into_pyerr(py)
+}
+
+/// An I/O error -> `OSError(errno, strerror, path)`, which Python turns into the subclass of
+/// the errno (`FileNotFoundError`, `PermissionError`, `IsADirectoryError`, ...); an error
+/// without an errno (a device refused, a file over the size limit) is a plain `OSError`
+/// naming the path.
+pub(crate) fn os_error(e: &std::io::Error, path: &str) -> PyErr {
+    match e.raw_os_error() {
+        Some(code) => {
+            let text = e.to_string();
+            let strerror = text
+                .strip_suffix(&format!(" (os error {code})"))
+                .unwrap_or(&text)
+                .to_owned();
+            pyo3::exceptions::PyOSError::new_err((code, strerror, path.to_owned()))
+        }
+        None => pyo3::exceptions::PyOSError::new_err(format!("{path}: {e}")),
+    }
 }
 
 /// A bad argument of a simulator function -> `ScenarioError` (kind `"invalid_argument"`).

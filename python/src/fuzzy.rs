@@ -13,7 +13,6 @@ use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayDescr, PyArrayDescrMethods, PyArrayLike1,
     PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods, dtype,
 };
-use pyo3::exceptions::PyOSError;
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{
@@ -23,7 +22,7 @@ use pythonize::{depythonize, pythonize};
 use serde::de::DeserializeOwned;
 use std::path::{Path, PathBuf};
 
-use crate::errors::{Raise, argument_err, description_err, fuzzy_err};
+use crate::errors::{Raise, argument_err, description_err, fuzzy_err, os_error};
 
 /// A fuzzy inference system (Mamdani or Sugeno), ready to evaluate.
 ///
@@ -1255,22 +1254,6 @@ fn format_of_path(py: Python<'_>, path: &Path) -> PyResult<Format> {
             ),
         )
     })
-}
-
-/// An I/O error -> `OSError(errno, strerror, path)`, which Python turns into the subclass of
-/// the errno (`FileNotFoundError`, `PermissionError`, `IsADirectoryError`, ...).
-fn os_error(e: &std::io::Error, path: &str) -> PyErr {
-    match e.raw_os_error() {
-        Some(code) => {
-            let text = e.to_string();
-            let strerror = text
-                .strip_suffix(&format!(" (os error {code})"))
-                .unwrap_or(&text)
-                .to_owned();
-            PyOSError::new_err((code, strerror, path.to_owned()))
-        }
-        None => PyOSError::new_err(format!("{path}: {e}")),
-    }
 }
 
 fn thesis_system(

@@ -335,9 +335,11 @@ impl PyScenario {
     /// Reads a scenario file (``.toml``, ``.json``, ``.yaml``/``.yml``).
     ///
     /// Raises:
-    ///     ScenarioError: unreadable file (``kind == "io"``), unknown extension
-    ///         (``"unknown_format"``), malformed text or unknown key (``"parse"``), a NaN or
-    ///         infinite number (``"invalid_field"``, ``field`` its path).
+    ///     OSError: the file cannot be read (``FileNotFoundError``, ... ; ``filename`` is the
+    ///         path);
+    ///     ScenarioError: unknown extension (``kind == "unknown_format"``), malformed text or
+    ///         unknown key (``"parse"``), a NaN or infinite number (``"invalid_field"``,
+    ///         ``field`` its path).
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let inner = Scenario::load(path).map_err(|e| sim_err(py, &e))?;
@@ -425,6 +427,8 @@ impl PyScenario {
                     batch::with_param(&s, &key, as_int)
                         .map_err(|_| Raise::sim(&e).with_field(&key, &path).into_pyerr(py))?
                 }
+                // A `system_file` that cannot be read is an OSError, as everywhere.
+                (Err(e @ SimError::Io { .. }), None) => return Err(sim_err(py, &e)),
                 (Err(e), None) => {
                     return Err(Raise::sim(&e).with_field(&key, &path).into_pyerr(py));
                 }

@@ -25,11 +25,11 @@ pub(crate) fn run_watched<T: Send>(
         let mut reported = usize::MAX;
         loop {
             let finished = worker.is_finished();
-            if stopped.is_none() {
-                if let Err(e) = py.check_signals() {
-                    watch.cancel();
-                    stopped = Some(e);
-                }
+            if stopped.is_none()
+                && let Err(e) = py.check_signals()
+            {
+                watch.cancel();
+                stopped = Some(e);
             }
             if let (Some(cb), None) = (progress, &stopped) {
                 let done = watch.done();

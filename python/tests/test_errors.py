@@ -289,11 +289,10 @@ def test_device_files_and_fifos_are_refused_before_reading(tmp_path):
     (tmp_path / "zero.toml").symlink_to("/dev/zero")
     os.mkfifo(tmp_path / "pipe.fll")
     started = time.perf_counter()
-    for load, name in ((FuzzySystem.load, "zero.fis"), (FuzzySystem.load, "pipe.fll")):
+    for load, name in ((FuzzySystem.load, "zero.fis"), (FuzzySystem.load, "pipe.fll"),
+                       (sim.Scenario.load, "zero.toml")):
         with pytest.raises(OSError, match="not a regular file"):
             load(str(tmp_path / name))
-    with pytest.raises(sim.ScenarioError, match="not a regular file"):
-        sim.Scenario.load(str(tmp_path / "zero.toml"))
     assert time.perf_counter() - started < 5
 
 

@@ -183,9 +183,14 @@ def test_robot_inside_an_obstacle_is_refused():
 
 
 def test_file_and_format_errors(tmp_path):
-    with pytest.raises(ScenarioError) as e:
+    # File problems are OSErrors (the errno's subclass, the path as filename), as everywhere.
+    with pytest.raises(FileNotFoundError) as e:
         sim.Scenario.load(tmp_path / "missing.toml")
-    assert e.value.kind == "io" and "missing.toml" in str(e.value) and e.value.path.endswith("missing.toml")
+    assert e.value.filename == str(tmp_path / "missing.toml") and e.value.errno == 2
+    (tmp_path / "folder.toml").mkdir()
+    with pytest.raises(IsADirectoryError) as e:
+        sim.Scenario.load(tmp_path / "folder.toml")
+    assert e.value.filename.endswith("folder.toml")
     (tmp_path / "s.txt").write_text(SMALL)
     with pytest.raises(ScenarioError) as e:
         sim.Scenario.load(tmp_path / "s.txt")

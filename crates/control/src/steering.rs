@@ -109,13 +109,13 @@ impl Steering {
     /// [`ControlError::InvalidField`] (`steering.turn_toward.turn_rate_per_s`) when the turn rate
     /// is not finite and > 0.
     pub fn validate(self) -> Result<(), ControlError> {
-        if let Steering::TurnToward { turn_rate_per_s } = self {
-            if !(turn_rate_per_s.is_finite() && turn_rate_per_s > 0.0) {
-                return Err(ControlError::field(
-                    "steering.turn_toward.turn_rate_per_s",
-                    format!("must be finite and > 0 (got {turn_rate_per_s})"),
-                ));
-            }
+        if let Steering::TurnToward { turn_rate_per_s } = self
+            && !(turn_rate_per_s.is_finite() && turn_rate_per_s > 0.0)
+        {
+            return Err(ControlError::field(
+                "steering.turn_toward.turn_rate_per_s",
+                format!("must be finite and > 0 (got {turn_rate_per_s})"),
+            ));
         }
         Ok(())
     }

@@ -194,7 +194,7 @@ impl<T: Real> FuzzySystem<'_, T> {
                 found,
             },
         };
-        if ni == 0 || inputs.len() % ni != 0 {
+        if ni == 0 || !inputs.len().is_multiple_of(ni) {
             // The smallest whole number of rows above what was given.
             let expected = if ni == 0 {
                 0

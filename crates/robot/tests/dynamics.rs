@@ -202,7 +202,7 @@ fn icr_on_wheel(gamma: [f64; 4], l: [f64; 4], k: usize, w: f64) -> braitenberg_r
     drive.step(&about_k(1.1 * w), 0.01).unwrap()
 }
 
-/// The even split gave the wheel on the ICR a full tau0 when its a_i was a rounding residue
+/// The even split gave the wheel on the ICR a full tau0 when its `a_i` was a rounding residue
 /// (reported on this layout: 0.127 N m, and 24.17 N m in a drive run with the wheel's spin 0;
 /// the property test below finds such residues on most random layouts without the threshold).
 #[test]

@@ -128,7 +128,7 @@ pub fn run_scenario_watched(
                 break;
             }
             ticks += 1;
-            if ticks % CANCEL_CHECK_TICKS == 0 && watch.is_cancelled() {
+            if ticks.is_multiple_of(CANCEL_CHECK_TICKS) && watch.is_cancelled() {
                 return Ok(None);
             }
         }

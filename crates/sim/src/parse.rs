@@ -423,15 +423,15 @@ fn refine<T: DeserializeOwned>(
     at: &str,
 ) -> SimError {
     // Inside a tagged or untagged enum the tracked path stops at the enum: probe deeper.
-    if let Some(doc) = doc {
-        if let Some(baseline) = json_error::<T>(doc) {
-            // A missing field has no entry to blame: its name is appended below.
-            if baseline.0 == path && quoted_after(&message, "missing field ").is_none() {
-                while let Some(child) = blame_child::<T>(doc, &path, &baseline) {
-                    path.push(child);
-                    if path.len() > 64 {
-                        break;
-                    }
+    if let Some(doc) = doc
+        && let Some(baseline) = json_error::<T>(doc)
+    {
+        // A missing field has no entry to blame: its name is appended below.
+        if baseline.0 == path && quoted_after(&message, "missing field ").is_none() {
+            while let Some(child) = blame_child::<T>(doc, &path, &baseline) {
+                path.push(child);
+                if path.len() > 64 {
+                    break;
                 }
             }
         }
@@ -449,10 +449,10 @@ fn refine<T: DeserializeOwned>(
         }
     }
     for prefix in ["unknown field ", "missing field "] {
-        if let Some(name) = quoted_after(&message, prefix) {
-            if path.last() != Some(&Segment::Key(name.to_string())) {
-                path.push(Segment::Key(name.to_string()));
-            }
+        if let Some(name) = quoted_after(&message, prefix)
+            && path.last() != Some(&Segment::Key(name.to_string()))
+        {
+            path.push(Segment::Key(name.to_string()));
         }
     }
     if path.is_empty() {

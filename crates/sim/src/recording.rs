@@ -535,10 +535,10 @@ impl Recording {
         let mut emotion_activations: BTreeMap<String, usize> =
             self.emotions.iter().map(|e| (e.clone(), 0)).collect();
         for e in &self.events {
-            if let EventKind::EmotionSwitch { emotion } = e.kind {
-                if let Some(name) = self.emotions.get(emotion) {
-                    *emotion_activations.entry(name.clone()).or_default() += 1;
-                }
+            if let EventKind::EmotionSwitch { emotion } = e.kind
+                && let Some(name) = self.emotions.get(emotion)
+            {
+                *emotion_activations.entry(name.clone()).or_default() += 1;
             }
         }
         let min = |i: usize| c[i].iter().copied().fold(f64::INFINITY, f64::min);

@@ -996,25 +996,24 @@ impl Scenario {
                 ));
             }
         }
-        if self.track_target.is_none() {
-            if let Some((i, s)) = specs
+        if self.track_target.is_none()
+            && let Some((i, s)) = specs
                 .iter()
                 .enumerate()
                 .find(|(_, s)| matches!(s, BehaviorSpec::Track(_)))
-            {
-                return Err(SimError::field(
-                    "track_target",
-                    format!(
-                        "behaviors[{i}] ({:?}) is a track behaviour, which follows a moving \
+        {
+            return Err(SimError::field(
+                "track_target",
+                format!(
+                    "behaviors[{i}] ({:?}) is a track behaviour, which follows a moving \
                          target, but the scenario sets no track_target: add `track_target = 0` \
                          (the index of the target in world.targets) and the target, e.g. \
                          `targets = [{{ kind = \"linear\", start_m = [10.0, 5.0], \
                          velocity_mps = [0.0, 0.3] }}]` under [world], or remove the behaviour \
                          (move_to_goal heads for world.goals)",
-                        s.name()
-                    ),
-                ));
-            }
+                    s.name()
+                ),
+            ));
         }
         let mut behaviors = Vec::with_capacity(specs.len());
         for (i, s) in specs.iter().enumerate() {

@@ -508,7 +508,7 @@ impl Simulation {
     pub fn sense(&mut self) -> Result<(), SimError> {
         if !self.sensed {
             let posture = self.drive.posture();
-            let due = |period: u64| self.scanned_at.is_none() || self.tick % period == 0;
+            let due = |period: u64| self.scanned_at.is_none() || self.tick.is_multiple_of(period);
             let [obstacle_due, wall_due] = self.scan_period_ticks.map(due);
             if obstacle_due {
                 self.obstacle_sonars

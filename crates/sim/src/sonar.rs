@@ -330,13 +330,13 @@ impl SonarRingSpec {
     /// number, a beam width outside `[0, pi)`, a non-positive range, zero rays, a
     /// grazing limit outside `(0, pi/2]` or negative noise.
     pub fn validate(&self) -> Result<(), SimError> {
-        if let Some(hz) = self.update_hz {
-            if !(hz.is_finite() && hz > 0.0) {
-                return Err(SimError::field(
-                    "update_hz",
-                    format!("must be finite and > 0 (got {hz}); leave it out to read every tick"),
-                ));
-            }
+        if let Some(hz) = self.update_hz
+            && !(hz.is_finite() && hz > 0.0)
+        {
+            return Err(SimError::field(
+                "update_hz",
+                format!("must be finite and > 0 (got {hz}); leave it out to read every tick"),
+            ));
         }
         let mut names = std::collections::HashSet::with_capacity(self.sonars.len());
         for (i, s) in self.sonars.iter().enumerate() {
@@ -635,10 +635,11 @@ impl SonarRing {
                 }
                 if range > 0.0 {
                     // Occluded if something else is hit first on the line of sight.
-                    if let Some(hit) = world.cast_ray(origin, d / dist, range) {
-                        if hit.object != p.object && hit.distance_m < range {
-                            continue;
-                        }
+                    if let Some(hit) = world.cast_ray(origin, d / dist, range)
+                        && hit.object != p.object
+                        && hit.distance_m < range
+                    {
+                        continue;
                     }
                 }
                 best = range;

@@ -1067,11 +1067,11 @@ impl World {
             if slab(b.mins, b.maxs, origin, inv_dir, best) > best {
                 continue;
             }
-            if let Some(hit) = self.leaves[leaf as usize].primitive.cast(&ray, best) {
-                if hit.time_of_impact < best {
-                    best = hit.time_of_impact;
-                    found = Some((leaf, hit));
-                }
+            if let Some(hit) = self.leaves[leaf as usize].primitive.cast(&ray, best)
+                && hit.time_of_impact < best
+            {
+                best = hit.time_of_impact;
+                found = Some((leaf, hit));
             }
         }
         found.map(|(leaf, hit)| self.hit(leaf, &ray, &hit))

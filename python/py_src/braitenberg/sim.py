@@ -103,9 +103,11 @@ class Scenario:
         """Reads a scenario file (``.toml``, ``.json``, ``.yaml`` / ``.yml``).
 
         Raises:
-            ScenarioError: unreadable file (``kind == "io"``), unknown extension
-                (``"unknown_format"``), malformed text or unknown key (``"parse"``), a NaN or
-                infinite number (``"invalid_field"``, ``field`` its path).
+            FileNotFoundError, PermissionError, IsADirectoryError, OSError: the file cannot be
+                read (``filename`` is the path), as for every file the package reads;
+            ScenarioError: unknown extension (``kind == "unknown_format"``), malformed text or
+                unknown key (``"parse"``), a NaN or infinite number (``"invalid_field"``,
+                ``field`` its path).
         """
         return cls(_native.Scenario.load(os.fspath(path)))
 

@@ -1357,16 +1357,16 @@ fn output_of<R: Real>(
         }
         other => other,
     };
-    if let (true, NoRuleFired::Default(d) | NoRuleFired::HoldPrevious(d)) = (v.lock_range, nrf) {
-        if !(universe.min.to_f64() <= d && d <= universe.max.to_f64()) {
-            return Err(FormatError::unsupported(
-                F,
-                v.line,
-                1,
-                format!("LOCK : RANGE on `{name}` with a default outside the range"),
-                "fuzzylite clamps the default too; the engine does not",
-            ));
-        }
+    if let (true, NoRuleFired::Default(d) | NoRuleFired::HoldPrevious(d)) = (v.lock_range, nrf)
+        && !(universe.min.to_f64() <= d && d <= universe.max.to_f64())
+    {
+        return Err(FormatError::unsupported(
+            F,
+            v.line,
+            1,
+            format!("LOCK : RANGE on `{name}` with a default outside the range"),
+            "fuzzylite clamps the default too; the engine does not",
+        ));
     }
     let no_rule_fired = match nrf {
         NoRuleFired::Default(d) => NoRuleFired::Default(R::from_f64(d)),

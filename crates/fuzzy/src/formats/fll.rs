@@ -748,15 +748,15 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
     let mut first: Option<(Option<TNorm>, Option<SNorm>, Option<TNorm>)> = None;
     for b in &blocks {
         let (c, d, m, line) = b.ops.unwrap_or((None, None, None, 0));
-        if let Some(f) = first {
-            if f != (c, d, m) {
-                return Err(unsup(
-                    line,
-                    1,
-                    "RuleBlock",
-                    "several rule blocks with different connectives",
-                ));
-            }
+        if let Some(f) = first
+            && f != (c, d, m)
+        {
+            return Err(unsup(
+                line,
+                1,
+                "RuleBlock",
+                "several rule blocks with different connectives",
+            ));
         }
         first = Some((c, d, m));
     }

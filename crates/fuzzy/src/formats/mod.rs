@@ -531,10 +531,11 @@ pub(crate) fn col(line: &str, at: usize) -> usize {
 
 /// An error whose column counts bytes of its line (1-based) with the column in characters.
 pub(crate) fn with_char_columns(mut e: FormatError, text: &str) -> FormatError {
-    if e.line > 0 && e.column > 0 {
-        if let Some(line) = text.split('\n').nth(e.line - 1) {
-            e.column = col(line, e.column - 1);
-        }
+    if e.line > 0
+        && e.column > 0
+        && let Some(line) = text.split('\n').nth(e.line - 1)
+    {
+        e.column = col(line, e.column - 1);
     }
     e
 }

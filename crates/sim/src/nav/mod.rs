@@ -202,7 +202,7 @@ fn score_world(
             break end;
         }
         ticks += 1;
-        if ticks % CANCEL_CHECK_TICKS == 0 && watch.is_cancelled() {
+        if ticks.is_multiple_of(CANCEL_CHECK_TICKS) && watch.is_cancelled() {
             return Ok(None);
         }
     };
