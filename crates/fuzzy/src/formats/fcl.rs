@@ -501,101 +501,124 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 ///
 /// # Errors
 /// As [`read`].
-#[allow(clippy::too_many_lines)]
 pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatError> {
     let text = without_bom(text);
     check_text(F, text)?;
+    let (p, name, raw) = function_block(text)?;
+    let declared = merged_operators(&raw.blocks)?;
+    let inputs = inputs_of::<R>(raw.fuzz, &raw.in_names, &raw.var_ranges)?;
+    let outputs = outputs_of::<R>(
+        raw.defuzz,
+        &raw.out_names,
+        &raw.var_ranges,
+        raw.rule_block_accu,
+        raw.in_names.len(),
+    )?;
+    let operators = operators_of(declared, &raw.blocks, &outputs)?;
+    let rules = rules_of(&p, &raw.rule_toks, &inputs, &outputs, declared)?;
+    let def = Definition {
+        name: Text::Owned(String::from(name)),
+        inputs: Seq::Owned(inputs),
+        outputs: Seq::Owned(outputs),
+        rules: Seq::Owned(rules),
+        operators,
+        resolution: DEFAULT_RESOLUTION,
+    };
+    validate(F, def)
+}
+
+// ---- the steps of `read_as`: blocks -> operators -> variables -> rules -------------------
+
+/// Lexes `text` and reads its one `FUNCTION_BLOCK`: the tokens (the rules are parsed from
+/// them once the variables are known), the block's name and its raw blocks.
+fn function_block(text: &str) -> Result<(P<'_>, &str, Raw<'_>), FormatError> {
     let mut p = P {
         toks: lex(text)?,
         pos: 0,
     };
-    let (fb_name, raw) = sections(&mut p)?;
-    let Raw {
-        in_names,
-        out_names,
-        var_ranges,
-        fuzz,
-        defuzz,
-        blocks,
-        rule_block_accu,
-        rule_toks,
-    } = raw;
+    let (name, raw) = sections(&mut p)?;
     if p.peek().tok != Tok::End {
         return Err(p.unsup("a second FUNCTION_BLOCK", "one function block per file"));
     }
-    // Operators: merge the blocks.
-    let (mut and, mut or, mut act, mut accu) = (None, None, None, None);
-    for &(a, o, m, c, line) in &blocks {
-        let clash = |what: &str| {
-            FormatError::unsupported(F, line, 1, what, "rule blocks with different operators")
-        };
-        if let Some(a) = a {
-            if and.is_some_and(|x| x != a) {
-                return Err(clash("AND"));
-            }
-            and = Some(a);
-        }
-        if let Some(o) = o {
-            if or.is_some_and(|x| x != o) {
-                return Err(clash("OR"));
-            }
-            or = Some(o);
-        }
-        if let Some(m) = m {
-            if act.is_some_and(|x| x != m) {
-                return Err(clash("ACT"));
-            }
-            act = Some(m);
-        }
-        if let Some(c) = c {
-            if accu.is_some_and(|x| x != c) {
-                return Err(clash("ACCU"));
-            }
-            accu = Some(c);
-        }
+    Ok((p, name, raw))
+}
+
+/// The operators the rule blocks (and fuzzylite's `ACCU` in `DEFUZZIFY`) name, merged into
+/// one set; `None` where none names one.
+#[derive(Clone, Copy)]
+struct Declared {
+    and: Option<TNorm>,
+    or: Option<SNorm>,
+    act: Option<TNorm>,
+    accu: Option<SNorm>,
+}
+
+impl Declared {
+    /// `AND`, or the De Morgan dual of `OR`.
+    fn conjunction(self) -> Option<TNorm> {
+        self.and.or(self.or.map(dual_and))
     }
-    let conjunction = and.or(or.map(dual_and));
-    let disjunction = or.or(and.map(dual_or));
-    let inputs = inputs_of::<R>(fuzz, &in_names, &var_ranges)?;
-    let mut defuzz_left = defuzz;
-    let mut outputs = Vec::new();
-    let mut mamdani_curves = false;
-    let mut mamdani = false;
-    for &(name, line) in &out_names {
-        let mut v = var_of(&mut defuzz_left, name).ok_or_else(|| {
-            FormatError::syntax(
-                F,
-                line,
-                1,
-                format!("output `{name}`"),
-                "a DEFUZZIFY block for it",
-                "",
-            )
-        })?;
-        if v.range.is_none() {
-            v.range = declared_range(&var_ranges, name);
+    /// `OR`, or the De Morgan dual of `AND`.
+    fn disjunction(self) -> Option<SNorm> {
+        self.or.or(self.and.map(dual_or))
+    }
+}
+
+/// Merges the operators of the blocks, in file order; two blocks naming different operators
+/// for one slot are an error at the second.
+fn merged_operators(blocks: &[BlockOps]) -> Result<Declared, FormatError> {
+    fn merge<X: Copy + PartialEq>(
+        slot: &mut Option<X>,
+        given: Option<X>,
+        what: &str,
+        line: usize,
+    ) -> Result<(), FormatError> {
+        if let Some(x) = given {
+            if slot.is_some_and(|s| s != x) {
+                return Err(FormatError::unsupported(
+                    F,
+                    line,
+                    1,
+                    what,
+                    "rule blocks with different operators",
+                ));
+            }
+            *slot = Some(x);
         }
-        let aggregated = v.accu.is_some() || rule_block_accu;
-        let o = output_of::<R>(v, aggregated, in_names.len())?;
-        mamdani |= !o.defuzzifier.is_sugeno();
-        mamdani_curves |= !o.defuzzifier.is_sugeno()
+        Ok(())
+    }
+    let mut d = Declared {
+        and: None,
+        or: None,
+        act: None,
+        accu: None,
+    };
+    for &(and, or, act, accu, line) in blocks {
+        merge(&mut d.and, and, "AND", line)?;
+        merge(&mut d.or, or, "OR", line)?;
+        merge(&mut d.act, act, "ACT", line)?;
+        merge(&mut d.accu, accu, "ACCU", line)?;
+    }
+    Ok(d)
+}
+
+/// The engine's operators: `AND`/`OR` (each the dual of the other when only one is given),
+/// `ACT` (required when a Mamdani output has point-list terms, else `MIN`) and `ACCU`
+/// (required when any output is Mamdani, else `MAX`); errors at the first rule block.
+fn operators_of<R: Real>(
+    declared: Declared,
+    blocks: &[BlockOps],
+    outputs: &[OutputVariable<'static, R>],
+) -> Result<Operators, FormatError> {
+    let mamdani = outputs.iter().any(|o| !o.defuzzifier.is_sugeno());
+    let mamdani_curves = outputs.iter().any(|o| {
+        !o.defuzzifier.is_sugeno()
             && o.terms
                 .iter()
-                .any(|t| !matches!(t.membership, Mf::Singleton { .. }));
-        outputs.push(o);
-    }
-    if let Some(v) = defuzz_left.first() {
-        return Err(FormatError::syntax(
-            F,
-            v.line,
-            1,
-            format!("DEFUZZIFY {}", v.name),
-            "a variable declared in VAR_OUTPUT",
-            v.name,
-        ));
-    }
+                .any(|t| !matches!(t.membership, Mf::Singleton { .. }))
+    });
     let bline = blocks.first().map_or(1, |b| b.4);
-    let implication = match act {
+    let implication = match declared.act {
         Some(a) => a,
         None if mamdani_curves => {
             return Err(FormatError::syntax(
@@ -609,7 +632,7 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
         }
         None => TNorm::Minimum,
     };
-    let aggregation = match accu {
+    let aggregation = match declared.accu {
         Some(a) => a,
         None if mamdani => {
             return Err(FormatError::syntax(
@@ -623,9 +646,25 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
         }
         None => SNorm::Maximum,
     };
-    // Rules.
+    Ok(Operators {
+        conjunction: declared.conjunction().unwrap_or(TNorm::Minimum),
+        disjunction: declared.disjunction().unwrap_or(SNorm::Maximum),
+        implication,
+        aggregation,
+    })
+}
+
+/// The rules, each parsed from its token range (set aside by [`rule_block`]) now that the
+/// variables and their terms are known.
+fn rules_of<R: Real>(
+    p: &P<'_>,
+    spans: &[(usize, usize)],
+    inputs: &[InputVariable<'static, R>],
+    outputs: &[OutputVariable<'static, R>],
+    declared: Declared,
+) -> Result<Vec<Rule<'static, R>>, FormatError> {
     let mut rules = Vec::new();
-    for (r, &(start, end)) in rule_toks.iter().enumerate() {
+    for (r, &(start, end)) in spans.iter().enumerate() {
         let mut sub = P {
             toks: p.toks[start..end].to_vec(),
             pos: 0,
@@ -640,26 +679,13 @@ pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatErro
         rules.push(rule::<R>(
             &mut sub,
             r,
-            &inputs,
-            &outputs,
-            conjunction.is_some(),
-            disjunction.is_some(),
+            inputs,
+            outputs,
+            declared.conjunction().is_some(),
+            declared.disjunction().is_some(),
         )?);
     }
-    let def = Definition {
-        name: Text::Owned(String::from(fb_name)),
-        inputs: Seq::Owned(inputs),
-        outputs: Seq::Owned(outputs),
-        rules: Seq::Owned(rules),
-        operators: Operators {
-            conjunction: conjunction.unwrap_or(TNorm::Minimum),
-            disjunction: disjunction.unwrap_or(SNorm::Maximum),
-            implication,
-            aggregation,
-        },
-        resolution: DEFAULT_RESOLUTION,
-    };
-    validate(F, def)
+    Ok(rules)
 }
 
 // ---- reading, step by step: sections -> variables -> terms -> rules ----------------------
@@ -1190,6 +1216,48 @@ fn inputs_of<R: Real>(
         ));
     }
     Ok(inputs)
+}
+
+/// The output variables, in declaration order, each from its `DEFUZZIFY` block (with the
+/// range declared in `VAR_OUTPUT` if the block gives none); `rule_block_accu` if a
+/// `RULEBLOCK` has an `ACCU` (which then applies to every output).
+fn outputs_of<R: Real>(
+    defuzz: Vec<RawVar<'_>>,
+    names: &[(&str, usize)],
+    ranges: &[(&str, (f64, f64, usize))],
+    rule_block_accu: bool,
+    n_inputs: usize,
+) -> Result<Vec<OutputVariable<'static, R>>, FormatError> {
+    let mut left = defuzz;
+    let mut outputs = Vec::new();
+    for &(name, line) in names {
+        let mut v = var_of(&mut left, name).ok_or_else(|| {
+            FormatError::syntax(
+                F,
+                line,
+                1,
+                format!("output `{name}`"),
+                "a DEFUZZIFY block for it",
+                "",
+            )
+        })?;
+        if v.range.is_none() {
+            v.range = declared_range(ranges, name);
+        }
+        let aggregated = v.accu.is_some() || rule_block_accu;
+        outputs.push(output_of::<R>(v, aggregated, n_inputs)?);
+    }
+    if let Some(v) = left.first() {
+        return Err(FormatError::syntax(
+            F,
+            v.line,
+            1,
+            format!("DEFUZZIFY {}", v.name),
+            "a variable declared in VAR_OUTPUT",
+            v.name,
+        ));
+    }
+    Ok(outputs)
 }
 
 /// Sugeno terms of an output defuzzified by `COGS`/`COGSS` without aggregation (fuzzylite's

@@ -403,11 +403,55 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
 
 fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let (secs, rule_lines) = sections(text)?;
+    let system = System::read(system_section(&secs)?)?;
+    check_section_indexes(&secs, &system)?;
+    let mut inputs = Vec::new();
+    for i in 1..=system.num_inputs {
+        inputs.push(input::<T>(numbered(&secs, &system, "Input", i)?, &system)?);
+    }
+    let mut outputs = Vec::new();
+    for i in 1..=system.num_outputs {
+        outputs.push(output::<T>(
+            numbered(&secs, &system, "Output", i)?,
+            &system,
+        )?);
+    }
+    let rules = read_rules::<T>(&rule_lines, &system, &inputs, &outputs)?;
+    let def = Definition {
+        name: Text::Owned(String::from(system.name)),
+        inputs: Seq::Owned(inputs),
+        outputs: Seq::Owned(outputs),
+        rules: Seq::Owned(rules),
+        operators: system.operators,
+        resolution: system.resolution,
+    };
+    validate(F, def)
+}
+
+/// What `[System]` says.
+struct System<'t> {
+    /// The line of `[System]`, where a missing section or rule is reported.
+    line: usize,
+    name: &'t str,
+    /// The file's `Version` is fuzzylite's (see [`written_by_fuzzylite`]).
+    by_fuzzylite: bool,
+    sugeno: bool,
+    num_inputs: usize,
+    num_outputs: usize,
+    num_rules: usize,
+    operators: Operators,
+    /// `DefuzzMethod`, with the line and column of its value (each output maps it).
+    defuzz_method: (&'t str, usize, usize),
+    resolution: usize,
+}
+
+/// The `[System]` section, once every section is known to be one this reader reads.
+fn system_section<'s, 't>(secs: &'s [Section<'t>]) -> Result<&'s Section<'t>, FormatError> {
     let sys = secs
         .iter()
         .find(|s| s.name.eq_ignore_ascii_case("System"))
         .ok_or_else(|| syn(1, 1, "file", "a [System] section", ""))?;
-    for s in &secs {
+    for s in secs {
         let known = s.name.eq_ignore_ascii_case("System")
             || s.name.eq_ignore_ascii_case("Rules")
             || index_of(s.name, "Input").is_some()
@@ -421,6 +465,11 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
             ));
         }
     }
+    Ok(sys)
+}
+
+/// Refuses any key of `[System]` this reader does not know (naming type-2 systems).
+fn check_system_keys(sys: &Section<'_>) -> Result<(), FormatError> {
     for e in &sys.entries {
         let known = if e.ext {
             ["Resolution"].iter().any(|k| k.eq_ignore_ascii_case(e.key))
@@ -460,111 +509,115 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
             ));
         }
     }
-    let name = quoted(sys.need("Name")?, "Name")?;
-    let by_fuzzylite = written_by_fuzzylite(sys);
-    let (ty, tl, tc) = method(sys, "Type")?;
-    let sugeno = match ty.to_ascii_lowercase().as_str() {
-        "mamdani" => false,
-        "sugeno" => true,
-        _ => {
-            return Err(unsup(
-                tl,
-                tc,
-                &format!("Type '{ty}'"),
-                "only 'mamdani' and 'sugeno'",
-            ));
-        }
-    };
-    let ni = integer(sys.need("NumInputs")?, "NumInputs", 255)?;
-    let no = integer(sys.need("NumOutputs")?, "NumOutputs", 255)?;
-    let nr = integer(sys.need("NumRules")?, "NumRules", MAX_ITEMS)?;
-    let (and, l, c) = method(sys, "AndMethod")?;
-    let conjunction = match and {
-        "min" => TNorm::Minimum,
-        "prod" => TNorm::AlgebraicProduct,
-        x if fuzzylite_tnorm(x).is_some() => fuzzylite_tnorm(x).unwrap_or(TNorm::Minimum),
-        _ => {
-            return Err(unsup(
-                l,
-                c,
-                &format!("AndMethod '{and}'"),
-                "only 'min', 'prod' and fuzzylite's t-norm names (a custom MATLAB function cannot be mapped)",
-            ));
-        }
-    };
-    let (or, l, c) = method(sys, "OrMethod")?;
-    let disjunction = match or {
-        "max" => SNorm::Maximum,
-        "probor" => SNorm::AlgebraicSum,
-        x if fuzzylite_snorm(x).is_some() => fuzzylite_snorm(x).unwrap_or(SNorm::Maximum),
-        _ => {
-            return Err(unsup(
-                l,
-                c,
-                &format!("OrMethod '{or}'"),
-                "only 'max', 'probor' and fuzzylite's s-norm names (a custom MATLAB function cannot be mapped)",
-            ));
-        }
-    };
-    let (imp, l, c) = method(sys, "ImpMethod")?;
-    let implication = match imp {
-        "min" => TNorm::Minimum,
-        "prod" => TNorm::AlgebraicProduct,
-        x if fuzzylite_tnorm(x).is_some() => fuzzylite_tnorm(x).unwrap_or(TNorm::Minimum),
-        _ => {
-            return Err(unsup(
-                l,
-                c,
-                &format!("ImpMethod '{imp}'"),
-                "only 'min', 'prod' and fuzzylite's t-norm names (a custom MATLAB function cannot be mapped)",
-            ));
-        }
-    };
-    let (agg, l, c) = method(sys, "AggMethod")?;
-    let aggregation = match agg {
-        "max" => SNorm::Maximum,
-        "probor" => SNorm::AlgebraicSum,
-        "sum" if sugeno => SNorm::BoundedSum,
-        x if fuzzylite_snorm(x).is_some() => fuzzylite_snorm(x).unwrap_or(SNorm::Maximum),
-        "sum" => {
-            return Err(unsup(
-                l,
-                c,
-                "AggMethod 'sum'",
-                "MATLAB's sum aggregation is unbounded; the engine's BoundedSum caps at 1",
-            ));
-        }
-        _ => {
-            return Err(unsup(
-                l,
-                c,
-                &format!("AggMethod '{agg}'"),
-                "only 'max', 'probor' and fuzzylite's s-norm names (a custom MATLAB function cannot be mapped)",
-            ));
-        }
-    };
-    let (dm, dl, dc) = method(sys, "DefuzzMethod")?;
-    let resolution = match sys.ext("Resolution") {
-        Some(e) => integer(e, "Resolution", 10_000_000)?,
-        None => DEFAULT_RESOLUTION,
-    };
+    Ok(())
+}
 
-    let find = |kind: &str, i: usize| {
-        secs.iter()
-            .find(|s| index_of(s.name, kind) == Some(i))
-            .ok_or_else(|| {
-                syn(
-                    sys.line,
-                    1,
-                    "file",
-                    &format!("a [{kind}{i}] section (NumInputs/NumOutputs say so)"),
-                    "",
-                )
-            })
-    };
-    for s in &secs {
-        let over = index_of(s.name, "Input").is_some_and(|i| i == 0 || i > ni)
-            || index_of(s.name, "Output").is_some_and(|i| i == 0 || i > no);
+impl<'t> System<'t> {
+    /// Reads `[System]`: its keys, the type, the counts, the methods and the resolution.
+    fn read(sys: &Section<'t>) -> Result<Self, FormatError> {
+        check_system_keys(sys)?;
+        let name = quoted(sys.need("Name")?, "Name")?;
+        let by_fuzzylite = written_by_fuzzylite(sys);
+        let (ty, tl, tc) = method(sys, "Type")?;
+        let sugeno = match ty.to_ascii_lowercase().as_str() {
+            "mamdani" => false,
+            "sugeno" => true,
+            _ => {
+                return Err(unsup(
+                    tl,
+                    tc,
+                    &format!("Type '{ty}'"),
+                    "only 'mamdani' and 'sugeno'",
+                ));
+            }
+        };
+        let num_inputs = integer(sys.need("NumInputs")?, "NumInputs", 255)?;
+        let num_outputs = integer(sys.need("NumOutputs")?, "NumOutputs", 255)?;
+        let num_rules = integer(sys.need("NumRules")?, "NumRules", MAX_ITEMS)?;
+        let conjunction = tnorm_method(sys, "AndMethod")?;
+        let disjunction = snorm_of("OrMethod", method(sys, "OrMethod")?)?;
+        let implication = tnorm_method(sys, "ImpMethod")?;
+        let aggregation = aggregation_method(sys, sugeno)?;
+        let defuzz_method = method(sys, "DefuzzMethod")?;
+        let resolution = match sys.ext("Resolution") {
+            Some(e) => integer(e, "Resolution", 10_000_000)?,
+            None => DEFAULT_RESOLUTION,
+        };
+        Ok(Self {
+            line: sys.line,
+            name,
+            by_fuzzylite,
+            sugeno,
+            num_inputs,
+            num_outputs,
+            num_rules,
+            operators: Operators {
+                conjunction,
+                disjunction,
+                implication,
+                aggregation,
+            },
+            defuzz_method,
+            resolution,
+        })
+    }
+}
+
+/// `AndMethod` or `ImpMethod`: MATLAB's `min`/`prod` or a fuzzylite t-norm name.
+fn tnorm_method(sys: &Section<'_>, key: &str) -> Result<TNorm, FormatError> {
+    let (m, l, c) = method(sys, key)?;
+    match m {
+        "min" => Ok(TNorm::Minimum),
+        "prod" => Ok(TNorm::AlgebraicProduct),
+        x => fuzzylite_tnorm(x).ok_or_else(|| {
+            unsup(
+                l,
+                c,
+                &format!("{key} '{m}'"),
+                "only 'min', 'prod' and fuzzylite's t-norm names (a custom MATLAB function cannot be mapped)",
+            )
+        }),
+    }
+}
+
+/// The value of `OrMethod` or `AggMethod` (`key`), with its line and column: MATLAB's
+/// `max`/`probor` or a fuzzylite s-norm name.
+fn snorm_of(key: &str, (m, l, c): (&str, usize, usize)) -> Result<SNorm, FormatError> {
+    match m {
+        "max" => Ok(SNorm::Maximum),
+        "probor" => Ok(SNorm::AlgebraicSum),
+        x => fuzzylite_snorm(x).ok_or_else(|| {
+            unsup(
+                l,
+                c,
+                &format!("{key} '{m}'"),
+                "only 'max', 'probor' and fuzzylite's s-norm names (a custom MATLAB function cannot be mapped)",
+            )
+        }),
+    }
+}
+
+/// `AggMethod`: as [`snorm_of`], and MATLAB's `sum`, which a Sugeno system does not use (read
+/// as `BoundedSum`) and a Mamdani system cannot have (unbounded).
+fn aggregation_method(sys: &Section<'_>, sugeno: bool) -> Result<SNorm, FormatError> {
+    let (m, l, c) = method(sys, "AggMethod")?;
+    match m {
+        "sum" if sugeno => Ok(SNorm::BoundedSum),
+        "sum" if fuzzylite_snorm(m).is_none() => Err(unsup(
+            l,
+            c,
+            "AggMethod 'sum'",
+            "MATLAB's sum aggregation is unbounded; the engine's BoundedSum caps at 1",
+        )),
+        _ => snorm_of("AggMethod", (m, l, c)),
+    }
+}
+
+/// Refuses an `[InputN]`/`[OutputN]` section numbered 0 or beyond `NumInputs`/`NumOutputs`.
+fn check_section_indexes(secs: &[Section<'_>], system: &System<'_>) -> Result<(), FormatError> {
+    for s in secs {
+        let over = index_of(s.name, "Input").is_some_and(|i| i == 0 || i > system.num_inputs)
+            || index_of(s.name, "Output").is_some_and(|i| i == 0 || i > system.num_outputs);
         if over {
             return Err(syn(
                 s.line,
@@ -575,117 +628,168 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
             ));
         }
     }
-    let mut inputs = Vec::new();
-    for i in 1..=ni {
-        let s = find("Input", i)?;
-        let (vname, universe, terms) = variable::<T>(s, false, sugeno, by_fuzzylite)?;
-        let mut out_of_range = OutOfRange::Allow;
-        if let Some(e) = s.ext("OutOfRange") {
-            out_of_range = match quoted(e, "OutOfRange")? {
-                "clamp" => OutOfRange::Clamp,
-                "reject" => OutOfRange::Reject,
-                "allow" => OutOfRange::Allow,
-                other => {
-                    return Err(syn(
-                        e.line,
-                        e.vcol,
-                        "OutOfRange",
-                        "'clamp', 'reject' or 'allow'",
-                        other,
-                    ));
-                }
-            };
-        }
-        inputs.push(InputVariable {
-            name: Text::Owned(vname),
-            universe,
-            terms: Seq::Owned(terms),
-            out_of_range,
-        });
+    Ok(())
+}
+
+/// The `[{kind}{i}]` section (`[Input2]`), which `NumInputs`/`NumOutputs` say is there.
+fn numbered<'s, 't>(
+    secs: &'s [Section<'t>],
+    system: &System<'_>,
+    kind: &str,
+    i: usize,
+) -> Result<&'s Section<'t>, FormatError> {
+    secs.iter()
+        .find(|s| index_of(s.name, kind) == Some(i))
+        .ok_or_else(|| {
+            syn(
+                system.line,
+                1,
+                "file",
+                &format!("a [{kind}{i}] section (NumInputs/NumOutputs say so)"),
+                "",
+            )
+        })
+}
+
+/// Reads an `[InputN]` section: the variable and its `OutOfRange` extension line.
+fn input<T: Real>(
+    s: &Section<'_>,
+    system: &System<'_>,
+) -> Result<InputVariable<'static, T>, FormatError> {
+    let (vname, universe, terms) = variable::<T>(s, false, system.sugeno, system.by_fuzzylite)?;
+    let mut out_of_range = OutOfRange::Allow;
+    if let Some(e) = s.ext("OutOfRange") {
+        out_of_range = match quoted(e, "OutOfRange")? {
+            "clamp" => OutOfRange::Clamp,
+            "reject" => OutOfRange::Reject,
+            "allow" => OutOfRange::Allow,
+            other => {
+                return Err(syn(
+                    e.line,
+                    e.vcol,
+                    "OutOfRange",
+                    "'clamp', 'reject' or 'allow'",
+                    other,
+                ));
+            }
+        };
     }
-    let mut outputs = Vec::new();
-    for i in 1..=no {
-        let s = find("Output", i)?;
-        let (vname, universe, terms) = variable::<T>(s, true, sugeno, by_fuzzylite)?;
-        let lo = universe.min.to_f64();
-        let hi = universe.max.to_f64();
-        let cons = format!("DefuzzMethod '{dm}'");
-        let defuzzifier = match (dm, sugeno) {
-            ("centroid", false) => Defuzzifier::Centroid,
-            ("bisector", false) => Defuzzifier::Bisector,
-            ("mom", false) => Defuzzifier::MeanOfMaximum,
-            ("som" | "lom", false) => {
-                let som = dm == "som";
-                if lo >= 0.0 {
-                    if som {
-                        Defuzzifier::SmallestOfMaximum
-                    } else {
-                        Defuzzifier::LargestOfMaximum
-                    }
-                } else if hi <= 0.0 {
-                    if som {
-                        Defuzzifier::LargestOfMaximum
-                    } else {
-                        Defuzzifier::SmallestOfMaximum
-                    }
+    Ok(InputVariable {
+        name: Text::Owned(vname),
+        universe,
+        terms: Seq::Owned(terms),
+        out_of_range,
+    })
+}
+
+/// Reads an `[OutputN]` section: the variable, its defuzzifier, and its `NoRuleFired` and
+/// `ClampToUniverse` extension lines (without them, MATLAB's or fuzzylite's semantics).
+fn output<T: Real>(
+    s: &Section<'_>,
+    system: &System<'_>,
+) -> Result<OutputVariable<'static, T>, FormatError> {
+    let (vname, universe, terms) = variable::<T>(s, true, system.sugeno, system.by_fuzzylite)?;
+    let defuzzifier = defuzzifier(
+        system,
+        &vname,
+        (universe.min.to_f64(), universe.max.to_f64()),
+    )?;
+    let mid = (universe.min + universe.max) * T::HALF;
+    // fuzzylite reads the `.fis` it wrote with `default: nan` (no value when no rule
+    // fires), MATLAB with the middle of the range.
+    let mut no_rule_fired = if system.by_fuzzylite {
+        NoRuleFired::Error
+    } else {
+        NoRuleFired::Default(mid)
+    };
+    if let Some(e) = s.ext("NoRuleFired") {
+        no_rule_fired = no_rule(e)?;
+    }
+    let mut clamp = false;
+    if let Some(e) = s.ext("ClampToUniverse") {
+        clamp = match e.value {
+            "1" => true,
+            "0" => false,
+            v => return Err(syn(e.line, e.vcol, "ClampToUniverse", "0 or 1", v)),
+        };
+    }
+    Ok(OutputVariable {
+        name: Text::Owned(vname),
+        universe,
+        terms: Seq::Owned(terms),
+        defuzzifier,
+        no_rule_fired,
+        clamp_to_universe: clamp,
+    })
+}
+
+/// The defuzzifier `DefuzzMethod` means for output `vname` with range `lo..hi` (MATLAB's
+/// `som`/`lom` pick by absolute value, so their engine counterpart depends on the sign).
+fn defuzzifier(
+    system: &System<'_>,
+    vname: &str,
+    (lo, hi): (f64, f64),
+) -> Result<Defuzzifier, FormatError> {
+    let (dm, dl, dc) = system.defuzz_method;
+    let cons = format!("DefuzzMethod '{dm}'");
+    Ok(match (dm, system.sugeno) {
+        ("centroid", false) => Defuzzifier::Centroid,
+        ("bisector", false) => Defuzzifier::Bisector,
+        ("mom", false) => Defuzzifier::MeanOfMaximum,
+        ("som" | "lom", false) => {
+            let som = dm == "som";
+            if lo >= 0.0 {
+                if som {
+                    Defuzzifier::SmallestOfMaximum
                 } else {
-                    return Err(unsup(
-                        dl,
-                        dc,
-                        &format!("{cons} on output `{vname}`"),
-                        "MATLAB picks the maximum of smallest/largest absolute value; with a range across 0 that is neither the leftmost nor the rightmost maximum",
-                    ));
+                    Defuzzifier::LargestOfMaximum
                 }
-            }
-            ("wtaver", true) => Defuzzifier::WeightedAverage,
-            ("wtsum", true) => Defuzzifier::WeightedSum,
-            (_, false) => {
+            } else if hi <= 0.0 {
+                if som {
+                    Defuzzifier::LargestOfMaximum
+                } else {
+                    Defuzzifier::SmallestOfMaximum
+                }
+            } else {
                 return Err(unsup(
                     dl,
                     dc,
-                    &cons,
-                    "a Mamdani system needs 'centroid', 'bisector', 'mom', 'som' or 'lom'",
+                    &format!("{cons} on output `{vname}`"),
+                    "MATLAB picks the maximum of smallest/largest absolute value; with a range across 0 that is neither the leftmost nor the rightmost maximum",
                 ));
             }
-            (_, true) => {
-                return Err(unsup(
-                    dl,
-                    dc,
-                    &cons,
-                    "a Sugeno system needs 'wtaver' or 'wtsum'",
-                ));
-            }
-        };
-        let mid = (universe.min + universe.max) * T::HALF;
-        // fuzzylite reads the `.fis` it wrote with `default: nan` (no value when no rule
-        // fires), MATLAB with the middle of the range.
-        let mut no_rule_fired = if by_fuzzylite {
-            NoRuleFired::Error
-        } else {
-            NoRuleFired::Default(mid)
-        };
-        if let Some(e) = s.ext("NoRuleFired") {
-            no_rule_fired = no_rule(e)?;
         }
-        let mut clamp = false;
-        if let Some(e) = s.ext("ClampToUniverse") {
-            clamp = match e.value {
-                "1" => true,
-                "0" => false,
-                v => return Err(syn(e.line, e.vcol, "ClampToUniverse", "0 or 1", v)),
-            };
+        ("wtaver", true) => Defuzzifier::WeightedAverage,
+        ("wtsum", true) => Defuzzifier::WeightedSum,
+        (_, false) => {
+            return Err(unsup(
+                dl,
+                dc,
+                &cons,
+                "a Mamdani system needs 'centroid', 'bisector', 'mom', 'som' or 'lom'",
+            ));
         }
-        outputs.push(OutputVariable {
-            name: Text::Owned(vname),
-            universe,
-            terms: Seq::Owned(terms),
-            defuzzifier,
-            no_rule_fired,
-            clamp_to_universe: clamp,
-        });
-    }
+        (_, true) => {
+            return Err(unsup(
+                dl,
+                dc,
+                &cons,
+                "a Sugeno system needs 'wtaver' or 'wtsum'",
+            ));
+        }
+    })
+}
+
+/// Reads the `[Rules]` lines, as many as `NumRules` says.
+fn read_rules<T: Real>(
+    rule_lines: &[(usize, &str)],
+    system: &System<'_>,
+    inputs: &[InputVariable<'static, T>],
+    outputs: &[OutputVariable<'static, T>],
+) -> Result<Vec<Rule<'static, T>>, FormatError> {
+    let nr = system.num_rules;
     if rule_lines.len() != nr {
-        let ln = rule_lines.last().map_or(sys.line, |r| r.0);
+        let ln = rule_lines.last().map_or(system.line, |r| r.0);
         return Err(syn(
             ln,
             1,
@@ -696,22 +800,16 @@ fn parse<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     }
     let mut rules = Vec::new();
     for (r, &(ln, line)) in rule_lines.iter().enumerate() {
-        rules.push(rule::<T>(r, ln, line, &inputs, &outputs, by_fuzzylite)?);
+        rules.push(rule::<T>(
+            r,
+            ln,
+            line,
+            inputs,
+            outputs,
+            system.by_fuzzylite,
+        )?);
     }
-    let def = Definition {
-        name: Text::Owned(String::from(name)),
-        inputs: Seq::Owned(inputs),
-        outputs: Seq::Owned(outputs),
-        rules: Seq::Owned(rules),
-        operators: Operators {
-            conjunction,
-            disjunction,
-            implication,
-            aggregation,
-        },
-        resolution,
-    };
-    validate(F, def)
+    Ok(rules)
 }
 
 /// fuzzylite's names for the t-norms MATLAB lacks (its `.fis` export writes them).

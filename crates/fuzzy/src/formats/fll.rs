@@ -451,13 +451,53 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
     })
 }
 
-/// A rule block's conjunction, disjunction, implication and its line.
-type BlockOps = (Option<TNorm>, Option<SNorm>, Option<TNorm>, usize);
+/// A rule block's conjunction, disjunction and implication, as written (`none`: `None`).
+type Connectives = (Option<TNorm>, Option<SNorm>, Option<TNorm>);
 
-#[derive(Default)]
+/// One `RuleBlock:` section: its connectives, its line and its `rule:` lines (parsed once
+/// every variable is known).
 struct Block<'t> {
-    ops: Option<BlockOps>,
+    connectives: Connectives,
+    line: usize,
     rules: Vec<Kv<'t>>,
+}
+
+/// The lines of one `InputVariable:`/`OutputVariable:` section, as read (the output keys stay
+/// at their defaults on an input).
+struct VarLines<T: 'static> {
+    /// `(min, max)` and the line of `range:`.
+    range: Option<((f64, f64), usize)>,
+    terms: Vec<RawTerm<T>>,
+    lock_range: bool,
+    /// The value of `default:`, its line and column.
+    default: Option<(f64, usize, usize)>,
+    lock_previous: bool,
+    /// The defuzzifier and its resolution `N`, if written.
+    defuzzifier: Option<(Defuzzifier, Option<usize>)>,
+    aggregation: Option<SNorm>,
+}
+
+/// What an output says for the whole system (its aggregation and resolution, checked across
+/// outputs), and where.
+struct OutputMeta {
+    aggregation: Option<SNorm>,
+    resolution: Option<usize>,
+    /// The line of `OutputVariable:`.
+    line: usize,
+    sugeno: bool,
+    /// The line of each term, in term order.
+    term_lines: Vec<usize>,
+}
+
+/// The sections of a file as read, in file order; the rules are parsed from it once every
+/// variable is known.
+struct Sections<'t, T: 'static> {
+    name: String,
+    inputs: Vec<InputVariable<'static, T>>,
+    outputs: Vec<OutputVariable<'static, T>>,
+    /// One per output, in output order (inputs and outputs may interleave in the file).
+    meta: Vec<OutputMeta>,
+    blocks: Vec<Block<'t>>,
 }
 
 /// Reads an FLL file.
@@ -473,250 +513,140 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 ///
 /// # Errors
 /// As [`read`].
-#[allow(clippy::too_many_lines)]
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     let text = without_bom(text);
     check_text(F, text)?;
     let kvs = lines(text)?;
-    let mut name = String::new();
-    let mut inputs: Vec<InputVariable<'static, T>> = Vec::new();
-    let mut outputs: Vec<OutputVariable<'static, T>> = Vec::new();
-    // The line of every output's terms, in output order (inputs and outputs may interleave).
-    let mut output_term_lines: Vec<Vec<usize>> = Vec::new();
-    // Per output: (aggregation, resolution, line).
-    let mut out_meta: Vec<(Option<SNorm>, Option<usize>, usize, bool)> = Vec::new();
-    let mut blocks: Vec<Block<'_>> = Vec::new();
-    let mut i = 0;
-    while i < kvs.len() {
-        let kv = kvs[i];
-        match kv.key {
-            "Engine" => {
-                name = String::from(kv.value);
-                i += 1;
-            }
-            "description" => i += 1,
-            "InputVariable" | "OutputVariable" => {
-                let output = kv.key == "OutputVariable";
-                let vname = kv.value;
-                if vname.is_empty() || words(vname).len() != 1 {
-                    return Err(syn(kv.line, kv.vcol(), kv.key, "a variable name", vname));
+    let mut file = Sections::<T>::read(&kvs)?;
+    file.complete_linear_terms()?;
+    let (conj, disj, imp) = file.agreed_connectives()?;
+    let implication = file.implication(imp)?;
+    let (aggregation, resolution) = file.aggregation_and_resolution()?;
+    let rules = file.rules()?;
+    file.require_connectives(&rules, conj, disj)?;
+    let def = Definition {
+        name: Text::Owned(file.name),
+        inputs: Seq::Owned(file.inputs),
+        outputs: Seq::Owned(file.outputs),
+        rules: Seq::Owned(rules),
+        operators: Operators {
+            conjunction: conj.unwrap_or(TNorm::Minimum),
+            disjunction: disj.unwrap_or(SNorm::Maximum),
+            implication,
+            aggregation,
+        },
+        resolution: resolution.unwrap_or(crate::DEFAULT_RESOLUTION),
+    };
+    validate(F, def)
+}
+
+/// `true` for the keys that start a section (and end the one before).
+fn starts_section(key: &str) -> bool {
+    matches!(
+        key,
+        "InputVariable" | "OutputVariable" | "RuleBlock" | "Engine"
+    )
+}
+
+impl<'t, T: Real> Sections<'t, T> {
+    /// Reads the lines in order: `Engine:`, `description:`, and each variable or rule block
+    /// with the lines under it.
+    fn read(kvs: &[Kv<'t>]) -> Result<Self, FormatError> {
+        let mut file = Self {
+            name: String::new(),
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            meta: Vec::new(),
+            blocks: Vec::new(),
+        };
+        let mut i = 0;
+        while let Some(&kv) = kvs.get(i) {
+            i += 1;
+            match kv.key {
+                "Engine" => file.name = String::from(kv.value),
+                "description" => {}
+                "InputVariable" | "OutputVariable" | "RuleBlock" => {
+                    let end = kvs[i..]
+                        .iter()
+                        .position(|k| starts_section(k.key))
+                        .map_or(kvs.len(), |p| i + p);
+                    let body = &kvs[i..end];
+                    i = end;
+                    if kv.key == "RuleBlock" {
+                        file.blocks.push(rule_block(kv, body)?);
+                    } else {
+                        file.variable(kv, body)?;
+                    }
                 }
-                if inputs.len() + outputs.len() >= 2 * 255 {
+                k => {
                     return Err(unsup(
                         kv.line,
                         1,
-                        "variables",
-                        "at most 255 inputs and 255 outputs",
+                        &format!("key `{k}`"),
+                        "expected Engine, InputVariable, OutputVariable or RuleBlock",
                     ));
                 }
-                let start = kv;
-                i += 1;
-                let start_index = i;
-                let mut rng = None;
-                let mut terms: Vec<RawTerm<T>> = Vec::new();
-                let mut lock_range = false;
-                let mut default: Option<(f64, usize, usize)> = None;
-                let mut lock_prev = false;
-                let mut defuzz: Option<(Defuzzifier, Option<usize>)> = None;
-                let mut agg: Option<SNorm> = None;
-                while i < kvs.len()
-                    && !matches!(
-                        kvs[i].key,
-                        "InputVariable" | "OutputVariable" | "RuleBlock" | "Engine"
-                    )
-                {
-                    let kv = kvs[i];
-                    i += 1;
-                    if !matches!(kv.key, "term" | "Term" | "description")
-                        && kvs[start_index..i - 1].iter().any(|o| o.key == kv.key)
-                    {
-                        return Err(syn(
-                            kv.line,
-                            1,
-                            &format!("`{vname}`"),
-                            &format!("one `{}:` line", kv.key),
-                            "a second one",
-                        ));
-                    }
-                    match (kv.key, output) {
-                        ("description", _) => {}
-                        ("enabled", _) => enabled(&kv, &format!("`{vname}`"))?,
-                        ("range", _) => rng = Some((range(&kv)?, kv.line)),
-                        ("lock-range", _) => lock_range = boolean(&kv)?,
-                        ("term" | "Term", _) => {
-                            if terms.len() >= 255 {
-                                return Err(unsup(
-                                    kv.line,
-                                    1,
-                                    &format!("terms of `{vname}`"),
-                                    "at most 255 terms per variable",
-                                ));
-                            }
-                            terms.push(term(&kv, vname)?);
-                        }
-                        ("default", true) => {
-                            let v = parse_num(kv.value).ok_or_else(|| {
-                                syn(kv.line, kv.vcol(), "default", "a number or nan", kv.value)
-                            })?;
-                            default = Some((v, kv.line, kv.vcol()));
-                        }
-                        ("lock-previous" | "lock-valid", true) => lock_prev = boolean(&kv)?,
-                        ("aggregation" | "accumulation", true) => agg = snorm(&kv)?,
-                        ("defuzzifier", true) => defuzz = defuzzifier(&kv)?,
-                        (k, _) => {
-                            return Err(unsup(
-                                kv.line,
-                                1,
-                                &format!("key `{k}` in {} `{vname}`", start.key),
-                                "unknown key",
-                            ));
-                        }
-                    }
-                }
-                let ((lo, hi), rline) = rng.ok_or_else(|| {
-                    syn(start.line, 1, &format!("`{vname}`"), "a `range:` line", "")
-                })?;
-                let universe = Universe::new(T::from_f64(lo), T::from_f64(hi));
-                universe.check(vname).map_err(|e| {
-                    FormatError::definition(F, rline, format!("range of `{vname}`"), e)
-                })?;
-                if output {
-                    output_term_lines.push(terms.iter().map(|t| t.line).collect());
-                }
-                let terms: Vec<Term<'static, T>> = terms.into_iter().map(|t| t.term).collect();
-                if output {
-                    let (defuzzifier, res) = defuzz.ok_or_else(|| {
-                        syn(
-                            start.line,
-                            1,
-                            &format!("output `{vname}`"),
-                            "a `defuzzifier:` line",
-                            "",
-                        )
-                    })?;
-                    let (d, dl, dc) = default.unwrap_or((f64::NAN, start.line, 1));
-                    let no_rule_fired = match (d.is_nan(), lock_prev) {
-                        (true, false) => NoRuleFired::Error,
-                        (true, true) => {
-                            return Err(unsup(
-                                dl,
-                                dc,
-                                &format!("`default: nan` with `lock-previous: true` on `{vname}`"),
-                                "the engine holds a finite value before the first output",
-                            ));
-                        }
-                        (false, false) => NoRuleFired::Default(T::from_f64(d)),
-                        (false, true) => NoRuleFired::HoldPrevious(T::from_f64(d)),
-                    };
-                    if lock_range && d.is_finite() && !(lo <= d && d <= hi) {
-                        return Err(unsup(
-                            dl,
-                            dc,
-                            &format!(
-                                "default {d} outside the range of `{vname}` with `lock-range: true`"
-                            ),
-                            "fuzzylite clamps the default, the engine does not",
-                        ));
-                    }
-                    if d.is_infinite() {
-                        return Err(syn(
-                            dl,
-                            dc,
-                            "default",
-                            "a finite number or nan",
-                            &format!("{d}"),
-                        ));
-                    }
-                    out_meta.push((agg, res, start.line, defuzzifier.is_sugeno()));
-                    outputs.push(OutputVariable {
-                        name: Text::Owned(String::from(vname)),
-                        universe,
-                        terms: Seq::Owned(terms),
-                        defuzzifier,
-                        no_rule_fired,
-                        clamp_to_universe: lock_range,
-                    });
-                } else {
-                    inputs.push(InputVariable {
-                        name: Text::Owned(String::from(vname)),
-                        universe,
-                        terms: Seq::Owned(terms),
-                        out_of_range: if lock_range {
-                            OutOfRange::Clamp
-                        } else {
-                            OutOfRange::Allow
-                        },
-                    });
-                }
-            }
-            "RuleBlock" => {
-                i += 1;
-                let mut b = Block::default();
-                let (mut conj, mut disj, mut imp) = (None, None, None);
-                let line = kv.line;
-                while i < kvs.len()
-                    && !matches!(
-                        kvs[i].key,
-                        "InputVariable" | "OutputVariable" | "RuleBlock" | "Engine"
-                    )
-                {
-                    let kv = kvs[i];
-                    i += 1;
-                    match kv.key {
-                        "description" => {}
-                        "enabled" => enabled(&kv, "a rule block")?,
-                        "conjunction" => conj = tnorm(&kv)?,
-                        "disjunction" => disj = snorm(&kv)?,
-                        "implication" => imp = tnorm(&kv)?,
-                        "activation" => {
-                            if kv.value != "General" && kv.value != "none" && !kv.value.is_empty() {
-                                // fuzzylite 5: `activation: <TNorm>` is the implication.
-                                match tnorm(&kv) {
-                                    Ok(t) => imp = t,
-                                    Err(_) => {
-                                        return Err(unsup(
-                                            kv.line,
-                                            kv.vcol(),
-                                            &format!("activation `{}`", kv.value),
-                                            "only the General activation (every rule, in order)",
-                                        ));
-                                    }
-                                }
-                            }
-                        }
-                        "rule" | "Rule" => {
-                            if b.rules.len() >= MAX_ITEMS {
-                                return Err(unsup(kv.line, 1, "rules", "too many rules"));
-                            }
-                            b.rules.push(kv);
-                        }
-                        k => {
-                            return Err(unsup(
-                                kv.line,
-                                1,
-                                &format!("key `{k}` in RuleBlock"),
-                                "unknown key",
-                            ));
-                        }
-                    }
-                }
-                b.ops = Some((conj, disj, imp, line));
-                blocks.push(b);
-            }
-            k => {
-                return Err(unsup(
-                    kv.line,
-                    1,
-                    &format!("key `{k}`"),
-                    "expected Engine, InputVariable, OutputVariable or RuleBlock",
-                ));
             }
         }
+        Ok(file)
     }
-    // Complete Linear terms: a missing constant is 0.
-    let ni = inputs.len();
-    for (o, out) in outputs.iter_mut().enumerate() {
-        if let Seq::Owned(terms) = &mut out.terms {
+
+    /// Reads one `InputVariable:` or `OutputVariable:` section (`head`, and the lines under
+    /// it in `body`) and adds the variable.
+    fn variable(&mut self, head: Kv<'t>, body: &[Kv<'t>]) -> Result<(), FormatError> {
+        let output = head.key == "OutputVariable";
+        let vname = head.value;
+        if vname.is_empty() || words(vname).len() != 1 {
+            return Err(syn(
+                head.line,
+                head.vcol(),
+                head.key,
+                "a variable name",
+                vname,
+            ));
+        }
+        if self.inputs.len() + self.outputs.len() >= 2 * 255 {
+            return Err(unsup(
+                head.line,
+                1,
+                "variables",
+                "at most 255 inputs and 255 outputs",
+            ));
+        }
+        let lines = variable_lines::<T>(head, body, output)?;
+        let ((lo, hi), rline) = lines
+            .range
+            .ok_or_else(|| syn(head.line, 1, &format!("`{vname}`"), "a `range:` line", ""))?;
+        let universe = Universe::new(T::from_f64(lo), T::from_f64(hi));
+        universe
+            .check(vname)
+            .map_err(|e| FormatError::definition(F, rline, format!("range of `{vname}`"), e))?;
+        if output {
+            let (var, meta) = output_variable(head, lines, universe, (lo, hi))?;
+            self.meta.push(meta);
+            self.outputs.push(var);
+        } else {
+            self.inputs.push(InputVariable {
+                name: Text::Owned(String::from(vname)),
+                universe,
+                terms: Seq::Owned(lines.terms.into_iter().map(|t| t.term).collect()),
+                out_of_range: if lines.lock_range {
+                    OutOfRange::Clamp
+                } else {
+                    OutOfRange::Allow
+                },
+            });
+        }
+        Ok(())
+    }
+
+    /// Completes the `Linear` terms now that the inputs are known: a missing constant is 0.
+    fn complete_linear_terms(&mut self) -> Result<(), FormatError> {
+        let ni = self.inputs.len();
+        for (out, meta) in self.outputs.iter_mut().zip(&self.meta) {
+            let Seq::Owned(terms) = &mut out.terms else {
+                continue;
+            };
             for (k, t) in terms.iter_mut().enumerate() {
                 if let Mf::Linear {
                     coefficients: Seq::Owned(c),
@@ -726,13 +656,8 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
                         c.push(T::ZERO);
                     }
                     if c.len() != ni + 1 {
-                        let ln = output_term_lines
-                            .get(o)
-                            .and_then(|l| l.get(k))
-                            .copied()
-                            .unwrap_or(0);
                         return Err(syn(
-                            ln,
+                            meta.term_lines.get(k).copied().unwrap_or(0),
                             1,
                             &format!("Linear term `{}` of `{}`", t.name, out.name),
                             &format!("{ni} or {} coefficients", ni + 1),
@@ -742,123 +667,327 @@ pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatErro
                 }
             }
         }
+        Ok(())
     }
-    // Connectives and aggregation.
-    let mut ops = Operators::MAMDANI;
-    let mut first: Option<(Option<TNorm>, Option<SNorm>, Option<TNorm>)> = None;
-    for b in &blocks {
-        let (c, d, m, line) = b.ops.unwrap_or((None, None, None, 0));
-        if let Some(f) = first
-            && f != (c, d, m)
-        {
-            return Err(unsup(
-                line,
-                1,
-                "RuleBlock",
-                "several rule blocks with different connectives",
-            ));
+
+    /// The line of the first rule block (1 without one): where a missing connective is
+    /// reported.
+    fn first_block_line(&self) -> usize {
+        self.blocks.first().map_or(1, |b| b.line)
+    }
+
+    /// The connectives of the rule blocks, which must agree (all `None` without a block).
+    fn agreed_connectives(&self) -> Result<Connectives, FormatError> {
+        let mut first: Option<Connectives> = None;
+        for b in &self.blocks {
+            if first.is_some_and(|f| f != b.connectives) {
+                return Err(unsup(
+                    b.line,
+                    1,
+                    "RuleBlock",
+                    "several rule blocks with different connectives",
+                ));
+            }
+            first = Some(b.connectives);
         }
-        first = Some((c, d, m));
+        Ok(first.unwrap_or((None, None, None)))
     }
-    let (conj, disj, imp) = first.unwrap_or((None, None, None));
-    ops.conjunction = conj.unwrap_or(TNorm::Minimum);
-    ops.disjunction = disj.unwrap_or(SNorm::Maximum);
-    let mamdani = out_meta.iter().any(|m| !m.3);
-    if mamdani {
-        let line = blocks.first().and_then(|b| b.ops).map_or(1, |o| o.3);
-        ops.implication = imp.ok_or_else(|| {
-            syn(
-                line,
-                1,
-                "RuleBlock",
-                "an `implication:` T-norm (the system has Mamdani outputs)",
-                "none",
-            )
-        })?;
-    } else {
-        ops.implication = imp.unwrap_or(TNorm::Minimum);
+
+    /// The implication: required when an output is Mamdani, else `Minimum` if not written.
+    fn implication(&self, imp: Option<TNorm>) -> Result<TNorm, FormatError> {
+        if self.meta.iter().any(|m| !m.sugeno) {
+            imp.ok_or_else(|| {
+                syn(
+                    self.first_block_line(),
+                    1,
+                    "RuleBlock",
+                    "an `implication:` T-norm (the system has Mamdani outputs)",
+                    "none",
+                )
+            })
+        } else {
+            Ok(imp.unwrap_or(TNorm::Minimum))
+        }
     }
-    let mut agg: Option<SNorm> = None;
-    let mut resolution: Option<usize> = None;
-    for (o, &(a, res, line, sugeno)) in out_meta.iter().enumerate() {
-        let vname = &outputs[o].name;
-        if sugeno {
-            if a.is_some() {
+
+    /// The one aggregation and resolution of the Mamdani outputs (Sugeno outputs must have
+    /// none): `Maximum` and `None` without a Mamdani output.
+    fn aggregation_and_resolution(&self) -> Result<(SNorm, Option<usize>), FormatError> {
+        let mut agg: Option<SNorm> = None;
+        let mut resolution: Option<usize> = None;
+        for (out, meta) in self.outputs.iter().zip(&self.meta) {
+            let vname = &out.name;
+            let line = meta.line;
+            if meta.sugeno {
+                if meta.aggregation.is_some() {
+                    return Err(unsup(
+                        line,
+                        1,
+                        &format!("aggregation of Sugeno output `{vname}`"),
+                        "the engine's weighted defuzzifiers take every rule's value unaggregated; use `aggregation: none`",
+                    ));
+                }
+                continue;
+            }
+            let a = meta.aggregation.ok_or_else(|| {
+                syn(
+                    line,
+                    1,
+                    &format!("output `{vname}`"),
+                    "an `aggregation:` S-norm",
+                    "none",
+                )
+            })?;
+            if agg.is_some_and(|g| g != a) {
                 return Err(unsup(
                     line,
                     1,
-                    &format!("aggregation of Sugeno output `{vname}`"),
-                    "the engine's weighted defuzzifiers take every rule's value unaggregated; use `aggregation: none`",
+                    &format!("aggregation of `{vname}`"),
+                    "the engine has one aggregation for all outputs",
                 ));
             }
-            continue;
+            agg = Some(a);
+            let r = meta.resolution.unwrap_or(100);
+            if resolution.is_some_and(|x| x != r) {
+                return Err(unsup(
+                    line,
+                    1,
+                    &format!("defuzzifier resolution of `{vname}`"),
+                    "the engine has one resolution for all outputs",
+                ));
+            }
+            resolution = Some(r);
         }
-        let a = a.ok_or_else(|| {
-            syn(
-                line,
-                1,
-                &format!("output `{vname}`"),
-                "an `aggregation:` S-norm",
-                "none",
-            )
-        })?;
-        if agg.is_some_and(|g| g != a) {
-            return Err(unsup(
-                line,
-                1,
-                &format!("aggregation of `{vname}`"),
-                "the engine has one aggregation for all outputs",
-            ));
-        }
-        agg = Some(a);
-        let r = res.unwrap_or(100);
-        if resolution.is_some_and(|x| x != r) {
-            return Err(unsup(
-                line,
-                1,
-                &format!("defuzzifier resolution of `{vname}`"),
-                "the engine has one resolution for all outputs",
-            ));
-        }
-        resolution = Some(r);
+        Ok((agg.unwrap_or(SNorm::Maximum), resolution))
     }
-    ops.aggregation = agg.unwrap_or(SNorm::Maximum);
-    let mut rules = Vec::new();
-    for b in &blocks {
-        for kv in &b.rules {
-            rules.push(parse_rule::<T>(kv, &inputs, &outputs, rules.len())?);
+
+    /// Parses the rules of every block, in file order, numbered across blocks.
+    fn rules(&self) -> Result<Vec<Rule<'static, T>>, FormatError> {
+        let mut rules = Vec::new();
+        for kv in self.blocks.iter().flat_map(|b| &b.rules) {
+            rules.push(parse_rule::<T>(
+                kv,
+                &self.inputs,
+                &self.outputs,
+                rules.len(),
+            )?);
         }
+        Ok(rules)
     }
-    for r in &rules {
-        let uses = |n: Node| r.antecedent.contains(&n);
-        if uses(Node::And) && conj.is_none() {
-            return Err(syn(
-                blocks.first().and_then(|b| b.ops).map_or(1, |o| o.3),
-                1,
-                "RuleBlock",
-                "a `conjunction:` T-norm (rules use `and`)",
-                "none",
-            ));
+
+    /// Checks that a conjunction (disjunction) is written when a rule uses `and` (`or`).
+    fn require_connectives(
+        &self,
+        rules: &[Rule<'static, T>],
+        conj: Option<TNorm>,
+        disj: Option<SNorm>,
+    ) -> Result<(), FormatError> {
+        for r in rules {
+            let uses = |n: Node| r.antecedent.contains(&n);
+            if uses(Node::And) && conj.is_none() {
+                return Err(syn(
+                    self.first_block_line(),
+                    1,
+                    "RuleBlock",
+                    "a `conjunction:` T-norm (rules use `and`)",
+                    "none",
+                ));
+            }
+            if uses(Node::Or) && disj.is_none() {
+                return Err(syn(
+                    self.first_block_line(),
+                    1,
+                    "RuleBlock",
+                    "a `disjunction:` S-norm (rules use `or`)",
+                    "none",
+                ));
+            }
         }
-        if uses(Node::Or) && disj.is_none() {
-            return Err(syn(
-                blocks.first().and_then(|b| b.ops).map_or(1, |o| o.3),
-                1,
-                "RuleBlock",
-                "a `disjunction:` S-norm (rules use `or`)",
-                "none",
-            ));
-        }
+        Ok(())
     }
-    let def = Definition {
-        name: Text::Owned(name),
-        inputs: Seq::Owned(inputs),
-        outputs: Seq::Owned(outputs),
-        rules: Seq::Owned(rules),
-        operators: ops,
-        resolution: resolution.unwrap_or(crate::DEFAULT_RESOLUTION),
+}
+
+/// Reads the lines under a variable's `head` (each key once, `term:` and `description:`
+/// repeatable; the output keys only on an output).
+fn variable_lines<T: Real>(
+    head: Kv<'_>,
+    body: &[Kv<'_>],
+    output: bool,
+) -> Result<VarLines<T>, FormatError> {
+    let vname = head.value;
+    let mut v = VarLines {
+        range: None,
+        terms: Vec::new(),
+        lock_range: false,
+        default: None,
+        lock_previous: false,
+        defuzzifier: None,
+        aggregation: None,
     };
-    validate(F, def)
+    for (j, kv) in body.iter().enumerate() {
+        if !matches!(kv.key, "term" | "Term" | "description")
+            && body[..j].iter().any(|o| o.key == kv.key)
+        {
+            return Err(syn(
+                kv.line,
+                1,
+                &format!("`{vname}`"),
+                &format!("one `{}:` line", kv.key),
+                "a second one",
+            ));
+        }
+        match (kv.key, output) {
+            ("description", _) => {}
+            ("enabled", _) => enabled(kv, &format!("`{vname}`"))?,
+            ("range", _) => v.range = Some((range(kv)?, kv.line)),
+            ("lock-range", _) => v.lock_range = boolean(kv)?,
+            ("term" | "Term", _) => {
+                if v.terms.len() >= 255 {
+                    return Err(unsup(
+                        kv.line,
+                        1,
+                        &format!("terms of `{vname}`"),
+                        "at most 255 terms per variable",
+                    ));
+                }
+                v.terms.push(term(kv, vname)?);
+            }
+            ("default", true) => {
+                let d = parse_num(kv.value).ok_or_else(|| {
+                    syn(kv.line, kv.vcol(), "default", "a number or nan", kv.value)
+                })?;
+                v.default = Some((d, kv.line, kv.vcol()));
+            }
+            ("lock-previous" | "lock-valid", true) => v.lock_previous = boolean(kv)?,
+            ("aggregation" | "accumulation", true) => v.aggregation = snorm(kv)?,
+            ("defuzzifier", true) => v.defuzzifier = defuzzifier(kv)?,
+            (k, _) => {
+                return Err(unsup(
+                    kv.line,
+                    1,
+                    &format!("key `{k}` in {} `{vname}`", head.key),
+                    "unknown key",
+                ));
+            }
+        }
+    }
+    Ok(v)
+}
+
+/// Builds an output from its lines: the defuzzifier (required), the value when no rule fires
+/// (`default:` with `lock-previous:` and `lock-range:`), and what the system-wide checks need.
+fn output_variable<T: Real>(
+    head: Kv<'_>,
+    lines: VarLines<T>,
+    universe: Universe<T>,
+    (lo, hi): (f64, f64),
+) -> Result<(OutputVariable<'static, T>, OutputMeta), FormatError> {
+    let vname = head.value;
+    let term_lines = lines.terms.iter().map(|t| t.line).collect();
+    let terms: Vec<Term<'static, T>> = lines.terms.into_iter().map(|t| t.term).collect();
+    let (defuzzifier, resolution) = lines.defuzzifier.ok_or_else(|| {
+        syn(
+            head.line,
+            1,
+            &format!("output `{vname}`"),
+            "a `defuzzifier:` line",
+            "",
+        )
+    })?;
+    let (d, dl, dc) = lines.default.unwrap_or((f64::NAN, head.line, 1));
+    let no_rule_fired = match (d.is_nan(), lines.lock_previous) {
+        (true, false) => NoRuleFired::Error,
+        (true, true) => {
+            return Err(unsup(
+                dl,
+                dc,
+                &format!("`default: nan` with `lock-previous: true` on `{vname}`"),
+                "the engine holds a finite value before the first output",
+            ));
+        }
+        (false, false) => NoRuleFired::Default(T::from_f64(d)),
+        (false, true) => NoRuleFired::HoldPrevious(T::from_f64(d)),
+    };
+    if lines.lock_range && d.is_finite() && !(lo <= d && d <= hi) {
+        return Err(unsup(
+            dl,
+            dc,
+            &format!("default {d} outside the range of `{vname}` with `lock-range: true`"),
+            "fuzzylite clamps the default, the engine does not",
+        ));
+    }
+    if d.is_infinite() {
+        return Err(syn(
+            dl,
+            dc,
+            "default",
+            "a finite number or nan",
+            &format!("{d}"),
+        ));
+    }
+    let meta = OutputMeta {
+        aggregation: lines.aggregation,
+        resolution,
+        line: head.line,
+        sugeno: defuzzifier.is_sugeno(),
+        term_lines,
+    };
+    let var = OutputVariable {
+        name: Text::Owned(String::from(vname)),
+        universe,
+        terms: Seq::Owned(terms),
+        defuzzifier,
+        no_rule_fired,
+        clamp_to_universe: lines.lock_range,
+    };
+    Ok((var, meta))
+}
+
+/// Reads the lines under a `RuleBlock:` line: its connectives and its rule lines.
+fn rule_block<'t>(head: Kv<'t>, body: &[Kv<'t>]) -> Result<Block<'t>, FormatError> {
+    let (mut conj, mut disj, mut imp) = (None, None, None);
+    let mut rules = Vec::new();
+    for &kv in body {
+        match kv.key {
+            "description" => {}
+            "enabled" => enabled(&kv, "a rule block")?,
+            "conjunction" => conj = tnorm(&kv)?,
+            "disjunction" => disj = snorm(&kv)?,
+            "implication" => imp = tnorm(&kv)?,
+            "activation" => {
+                if kv.value != "General" && kv.value != "none" && !kv.value.is_empty() {
+                    // fuzzylite 5: `activation: <TNorm>` is the implication.
+                    imp = tnorm(&kv).map_err(|_| {
+                        unsup(
+                            kv.line,
+                            kv.vcol(),
+                            &format!("activation `{}`", kv.value),
+                            "only the General activation (every rule, in order)",
+                        )
+                    })?;
+                }
+            }
+            "rule" | "Rule" => {
+                if rules.len() >= MAX_ITEMS {
+                    return Err(unsup(kv.line, 1, "rules", "too many rules"));
+                }
+                rules.push(kv);
+            }
+            k => {
+                return Err(unsup(
+                    kv.line,
+                    1,
+                    &format!("key `{k}` in RuleBlock"),
+                    "unknown key",
+                ));
+            }
+        }
+    }
+    Ok(Block {
+        connectives: (conj, disj, imp),
+        line: head.line,
+        rules,
+    })
 }
 
 fn defuzzifier(kv: &Kv<'_>) -> Result<Option<(Defuzzifier, Option<usize>)>, FormatError> {
