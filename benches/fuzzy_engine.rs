@@ -129,34 +129,81 @@ fn thesis_systems(c: &mut Criterion) {
     );
 }
 
-/// Obstacle avoidance on inputs that change every call, as a robot's sonars do: 1024 rows
-/// drawn uniformly from [0, 10] m, taken in turn (the branch predictor cannot learn them, as
-/// it learns the fixed input of `obstacle_avoidance_f64`).
-fn changing_inputs(c: &mut Criterion) {
-    let system = thesis::obstacle_avoidance::<f64>().unwrap();
-    let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;
-    let rows: Vec<[f64; 6]> = (0..1024)
-        .map(|_| {
-            core::array::from_fn(|_| {
-                lcg = lcg
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                10.0 * ((lcg >> 11) as f64 / (1u64 << 53) as f64)
-            })
-        })
-        .collect();
-    let mut scratch = Scratch::new(&system);
-    let mut out = [0.0];
-    let mut i = 0usize;
-    c.bench_function("obstacle_avoidance_f64_changing_inputs", |b| {
-        b.iter(|| {
-            i = (i + 1) & 1023;
-            system
-                .evaluate(black_box(&rows[i]), &mut scratch, &mut out)
-                .unwrap();
-            black_box(out[0])
-        });
+/// Where input `var`'s terms change: from its smallest finite term vertex to its largest,
+/// widened by a quarter of that span on each side and kept inside the universe. (Uniform over
+/// the whole universe would put most rows where every term is flat: sonar ranges of 6-10 m
+/// with "far" at 1, goal bearings beyond +-0.3 rad.)
+fn active_span(var: &braitenberg_fuzzy::InputVariable<'static, f64>) -> (f64, f64) {
+    let vertices = var.terms.iter().flat_map(|t| match t.membership {
+        Mf::Triangle { left, peak, right } => vec![left, peak, right],
+        Mf::Trapezoid { a, b, c, d } => vec![a, b, c, d],
+        _ => vec![],
     });
+    let (lo, hi) = vertices
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    let margin = 0.25 * (hi - lo);
+    (
+        (lo - margin).max(var.universe.min),
+        (hi + margin).min(var.universe.max),
+    )
+}
+
+/// The rows of [`varied_inputs`]: `n` rows drawn uniformly from each input's
+/// [`active_span`] with a fixed LCG (the same table on every run and machine).
+fn varied_rows(system: &FuzzySystem<'static, f64>, n: usize) -> Vec<f64> {
+    let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;
+    let spans: Vec<(f64, f64)> = system.inputs().iter().map(active_span).collect();
+    let mut rows = Vec::with_capacity(n * spans.len());
+    for _ in 0..n {
+        for &(lo, hi) in &spans {
+            lcg = lcg
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let u = (lcg >> 11) as f64 / (1u64 << 53) as f64;
+            rows.push(lo + u * (hi - lo));
+        }
+    }
+    rows
+}
+
+/// One call per row on inputs that change every call, as a control loop's sonars and goal
+/// bearing do: 20 000 rows per system (see [`varied_rows`]), taken in turn, so the branch
+/// predictor cannot learn them as it learns the fixed inputs of [`thesis_systems`]. The
+/// figure is the time of one call. `python3 benches/compare.py BASE_REV` runs it against an
+/// older commit in the same run.
+fn varied_inputs(c: &mut Criterion) {
+    const ROWS: usize = 20_000;
+    let mut group = c.benchmark_group("varied_inputs");
+    for (label, system) in [
+        (
+            "obstacle_avoidance_f64",
+            thesis::obstacle_avoidance::<f64>().unwrap(),
+        ),
+        ("move_to_goal_f64", thesis::move_to_goal::<f64>().unwrap()),
+        (
+            "wall_following_f64",
+            thesis::wall_following::<f64>().unwrap(),
+        ),
+    ] {
+        let ni = system.inputs().len();
+        let rows = varied_rows(&system, ROWS);
+        let mut scratch = Scratch::new(&system);
+        let mut out = vec![0.0; system.outputs().len()];
+        let mut i = 0usize;
+        group.bench_function(label, |b| {
+            b.iter(|| {
+                i = if i + 1 == ROWS { 0 } else { i + 1 };
+                system
+                    .evaluate(black_box(&rows[i * ni..][..ni]), &mut scratch, &mut out)
+                    .unwrap();
+                black_box(out[0])
+            });
+        });
+    }
+    group.finish();
 }
 
 fn dense(c: &mut Criterion) {
@@ -189,5 +236,5 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, thesis_systems, changing_inputs, dense, batch);
+criterion_group!(benches, thesis_systems, varied_inputs, dense, batch);
 criterion_main!(benches);

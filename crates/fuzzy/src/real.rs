@@ -7,21 +7,10 @@ use core::fmt::{Debug, Display};
 use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 pub(crate) mod sealed {
-    /// Seals [`Real`](super::Real); also hands out the built-in systems of each precision.
-    pub trait Sealed: Sized + 'static {
-        /// The thesis systems as `static` definitions of this precision.
-        fn thesis() -> &'static crate::thesis::Definitions<Self>;
-    }
-    impl Sealed for f32 {
-        fn thesis() -> &'static crate::thesis::Definitions<Self> {
-            &crate::thesis::f32::DEFINITIONS
-        }
-    }
-    impl Sealed for f64 {
-        fn thesis() -> &'static crate::thesis::Definitions<Self> {
-            &crate::thesis::f64::DEFINITIONS
-        }
-    }
+    /// Seals [`Real`](super::Real): the engine's exactness is stated for f32 and f64 only.
+    pub trait Sealed: Sized + 'static {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
 }
 
 /// A floating-point type the engine can compute with: `f32` or `f64`.

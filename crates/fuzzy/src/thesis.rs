@@ -357,15 +357,41 @@ pub mod f64 {
     thesis_definitions!(f64);
 }
 
-fn defs<T: Real>() -> &'static Definitions<T> {
-    <T as crate::real::sealed::Sealed>::thesis()
+mod sealed {
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// A precision the thesis systems come in: `f32` and `f64`, every [`Real`]. (The built-in
+/// systems are `static` definitions, one set per precision; this trait hands them out, so
+/// the float trait knows nothing of them.)
+pub trait Precision: Real + sealed::Sealed {
+    /// The thesis definitions of this precision.
+    fn definitions() -> &'static Definitions<Self>;
+}
+
+impl Precision for f32 {
+    fn definitions() -> &'static Definitions<Self> {
+        &f32::DEFINITIONS
+    }
+}
+
+impl Precision for f64 {
+    fn definitions() -> &'static Definitions<Self> {
+        &f64::DEFINITIONS
+    }
+}
+
+fn defs<T: Precision>() -> &'static Definitions<T> {
+    T::definitions()
 }
 
 /// Section 3.2's two-sensor example (figure 3-7): `left = 8 m, right = 20 m` gives `-0.87` rad.
 ///
 /// # Errors
 /// Never in practice; the definition is checked like any other.
-pub fn two_sensor_example<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
+pub fn two_sensor_example<T: Precision>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
     FuzzySystem::new(defs::<T>().two_sensor_example.clone())
 }
 
@@ -373,7 +399,7 @@ pub fn two_sensor_example<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyErr
 ///
 /// # Errors
 /// Never in practice; the definition is checked like any other.
-pub fn obstacle_avoidance<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
+pub fn obstacle_avoidance<T: Precision>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
     FuzzySystem::new(defs::<T>().obstacle_avoidance.clone())
 }
 
@@ -381,7 +407,7 @@ pub fn obstacle_avoidance<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyErr
 ///
 /// # Errors
 /// Never in practice; the definition is checked like any other.
-pub fn move_to_goal<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
+pub fn move_to_goal<T: Precision>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
     FuzzySystem::new(defs::<T>().move_to_goal.clone())
 }
 
@@ -389,7 +415,7 @@ pub fn move_to_goal<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
 ///
 /// # Errors
 /// Never in practice; the definition is checked like any other.
-pub fn move_to_goal_clear_ahead<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
+pub fn move_to_goal_clear_ahead<T: Precision>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
     FuzzySystem::new(defs::<T>().move_to_goal_clear_ahead.clone())
 }
 
@@ -397,6 +423,6 @@ pub fn move_to_goal_clear_ahead<T: Real>() -> Result<FuzzySystem<'static, T>, Fu
 ///
 /// # Errors
 /// Never in practice; the definition is checked like any other.
-pub fn wall_following<T: Real>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
+pub fn wall_following<T: Precision>() -> Result<FuzzySystem<'static, T>, FuzzyError> {
     FuzzySystem::new(defs::<T>().wall_following.clone())
 }

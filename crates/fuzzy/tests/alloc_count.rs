@@ -2,61 +2,16 @@
 //!
 //! The counter is per thread (the test harness runs tests on several threads), so only the
 //! allocations of the evaluating thread are seen.
-#![allow(
-    clippy::unwrap_used,
-    clippy::float_cmp,
-    clippy::std_instead_of_core,
-    unsafe_code
-)]
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#![allow(clippy::unwrap_used, clippy::float_cmp, clippy::std_instead_of_core)]
 
 use braitenberg_fuzzy::{
     Defuzzifier, FixedScratch, FuzzySystem, MembershipFunction as Mf, NoRuleFired, SNorm, Scratch,
     ScratchSpace, SystemBuilder, TNorm, thesis,
 };
-
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn bump() {
-    // `try_with`: no panic while a thread is being torn down.
-    let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-}
-
-// SAFETY: forwards every call to the system allocator unchanged; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        bump();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        bump();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc_zeroed(layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        bump();
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+use braitenberg_test_support::{CountingAllocator, allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCS.with(Cell::get)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// Inputs for system `s`, case `k`: a deterministic sweep over (and a bit beyond) the universes.
 fn inputs_into(s: &FuzzySystem<'_, f64>, k: usize, buf: &mut [f64]) {
@@ -68,7 +23,7 @@ fn inputs_into(s: &FuzzySystem<'_, f64>, k: usize, buf: &mut [f64]) {
 }
 
 /// Evaluates `s` on 300 inputs with `scratch`, returning the allocations counted meanwhile.
-fn count<S: ScratchSpace<f64>>(s: &FuzzySystem<'_, f64>, scratch: &mut S) -> usize {
+fn count<S: ScratchSpace<f64>>(s: &FuzzySystem<'_, f64>, scratch: &mut S) -> u64 {
     let mut x = [0.0; 8];
     let mut out = [0.0; 4];
     let (x, out) = (&mut x[..s.inputs().len()], &mut out[..s.outputs().len()]);

@@ -669,14 +669,15 @@ impl Default for SensorsSection {
     }
 }
 
+// The run settings' defaults are [`SimConfig`]'s: written once, in `SimConfig::default`.
 fn default_dt() -> f64 {
-    0.01
+    SimConfig::default().dt_s
 }
 fn default_duration() -> f64 {
-    60.0
+    SimConfig::default().duration_s
 }
 fn default_target_reach() -> f64 {
-    0.5
+    SimConfig::default().target_reach_radius_m
 }
 
 /// A complete scenario (see the module docs for the file format).
@@ -895,9 +896,7 @@ impl Scenario {
             track_target: self.track_target,
             target_reach_radius_m: self.target_reach_radius_m,
             record: true,
-            max_ticks: self
-                .max_ticks
-                .unwrap_or(crate::simulation::DEFAULT_MAX_TICKS),
+            max_ticks: self.max_ticks.unwrap_or(SimConfig::default().max_ticks),
         }
     }
 

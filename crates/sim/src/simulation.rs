@@ -130,7 +130,7 @@ impl Default for SimConfig {
             duration_s: 60.0,
             seed: 0,
             stop_on_collision: false,
-            after_goal: AfterGoal::Next,
+            after_goal: AfterGoal::default(),
             track_target: None,
             target_reach_radius_m: 0.5,
             record: true,

@@ -1,8 +1,6 @@
 //! Behaviours, coordinators and motivations on real values (thesis chapters 2, 3 and 5).
 #![allow(clippy::float_cmp, clippy::unwrap_used, missing_docs)]
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use braitenberg_sim::behavior::{Behavior, Coordinator, GoalView, MotionCommand, Perception};
@@ -23,39 +21,12 @@ use braitenberg_sim::sonar::SonarRing;
 use braitenberg_sim::world::{Obstacle, World, WorldFormat, WorldSpec};
 use braitenberg_sim::{ControlError, SonarReading};
 use braitenberg_sim::{Footprint, SonarEcho};
+use braitenberg_test_support::{CountingAllocator, allocations};
 
 // ---- a per-thread counting allocator -------------------------------------------------------
 
-struct Counting;
-
-thread_local! {
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: forwards to the system allocator; only counts.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCS.with(Cell::get)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 // ---- perception helpers --------------------------------------------------------------------
 

@@ -10,48 +10,12 @@ use braitenberg_sim::sonar::{PointEcho, Sonar, SonarEcho, SonarRing, SonarRingSp
 use braitenberg_sim::world::{
     Goal, ObjectId, Obstacle, Target, Wall, World, WorldFormat, WorldSpec,
 };
+use braitenberg_test_support::{CountingAllocator, allocations_during};
 
-// ---------------------------------------------------------------- allocation counting
-
-/// Counts heap allocations made by the current thread, so that tests running in
-/// parallel do not disturb each other's counts.
-struct CountingAllocator;
-
-thread_local! {
-    static ALLOCATIONS: core::cell::Cell<usize> = const { core::cell::Cell::new(0) };
-}
-
-// SAFETY: forwards every call unchanged to the system allocator.
-unsafe impl core::alloc::GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: core::alloc::Layout) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { std::alloc::System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: core::alloc::Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { std::alloc::System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(
-        &self,
-        ptr: *mut u8,
-        layout: core::alloc::Layout,
-        new_size: usize,
-    ) -> *mut u8 {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-        // SAFETY: same contract as the caller's.
-        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
-    }
-}
-
+/// Counts heap allocations per thread, so that tests running in parallel do not disturb each
+/// other's counts.
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
-
-fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(core::cell::Cell::get);
-    f();
-    ALLOCATIONS.with(core::cell::Cell::get) - before
-}
 
 /// The thesis's arena: 20 m x 10 m, lower-left corner at the origin.
 fn arena() -> WorldSpec {

@@ -1848,10 +1848,3 @@ def _close(fig: Any) -> None:
         import matplotlib.pyplot as plt
 
         plt.close(fig)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m braitenberg thesis`` without the rest of the command line."""
-    from braitenberg.cli import main as cli_main
-
-    return cli_main(["thesis", *(argv or [])])

@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::Limits;
-use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use crate::behavior::{Coordinated, MotionCommand};
 
 /// How the adder normalises its sums.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -118,17 +118,4 @@ impl Adder {
     }
 }
 
-impl Coordinator for Adder {
-    fn name(&self) -> &str {
-        "adder"
-    }
-
-    fn coordinate(
-        &mut self,
-        _perception: &Perception<'_>,
-        responses: &[MotionCommand],
-        gains: &[f64],
-    ) -> Coordinated {
-        self.sum(responses, gains)
-    }
-}
+coordinator_from_responses!(Adder, "adder", sum);

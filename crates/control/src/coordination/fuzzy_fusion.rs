@@ -1,8 +1,8 @@
 //! Fuzzy command fusion (section 2.2.1.2: "the behaviors and responses are processed as fuzzy
 //! sets").
 
-use super::Limits;
-use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use super::{Limits, gained_steers, mean_speed_and_yaw_sum};
+use crate::behavior::{Coordinated, MotionCommand};
 
 /// Each behaviour's steer becomes a fuzzy set over the steer universe
 /// `[-steer_limit_rad, steer_limit_rad]`: a triangle centred on its (raw) steer, half-width
@@ -43,11 +43,8 @@ impl FuzzyFusion {
 
     /// The coordinated command.
     pub fn fuse(&mut self, responses: &[MotionCommand], gains: &[f64]) -> Coordinated {
-        let g_max = responses
-            .iter()
-            .zip(gains)
-            .filter(|(c, _)| c.steer_rad.is_some())
-            .map(|(_, &g)| g)
+        let g_max = gained_steers(responses, gains)
+            .map(|(_, g)| g)
             .fold(0.0_f64, f64::max);
         let lim = self.limits.steer_limit_rad;
         let n = self.resolution;
@@ -57,12 +54,10 @@ impl FuzzyFusion {
             for k in 0..n {
                 let x = -lim + step * k as f64;
                 let mut mu = 0.0_f64;
-                for (cmd, &g) in responses.iter().zip(gains) {
-                    if let (Some(s), true) = (cmd.steer_rad, g > 0.0) {
-                        let t = 1.0 - (x - s).abs() / self.half_width_rad;
-                        if t > 0.0 {
-                            mu = mu.max(t * g / g_max);
-                        }
+                for (s, g) in gained_steers(responses, gains) {
+                    let t = 1.0 - (x - s).abs() / self.half_width_rad;
+                    if t > 0.0 {
+                        mu = mu.max(t * g / g_max);
                     }
                 }
                 num += mu * x;
@@ -70,32 +65,9 @@ impl FuzzyFusion {
             }
         }
         let steer = if den > 0.0 { num / den } else { 0.0 };
-        let (mut v, mut gv, mut w) = (0.0, 0.0, 0.0);
-        for (cmd, &g) in responses.iter().zip(gains) {
-            if let (Some(x), true) = (cmd.speed_mps, g > 0.0) {
-                v += g * x;
-                gv += g;
-            }
-            if let Some(r) = cmd.yaw_rate_radps {
-                w += g * r;
-            }
-        }
-        let speed = if gv > 0.0 { v / gv } else { 0.0 };
-        self.limits.apply(speed, steer, w)
+        let (speed, yaw_rate) = mean_speed_and_yaw_sum(responses, gains);
+        self.limits.apply(speed, steer, yaw_rate)
     }
 }
 
-impl Coordinator for FuzzyFusion {
-    fn name(&self) -> &str {
-        "fuzzy_fusion"
-    }
-
-    fn coordinate(
-        &mut self,
-        _perception: &Perception<'_>,
-        responses: &[MotionCommand],
-        gains: &[f64],
-    ) -> Coordinated {
-        self.fuse(responses, gains)
-    }
-}
+coordinator_from_responses!(FuzzyFusion, "fuzzy_fusion", fuse);

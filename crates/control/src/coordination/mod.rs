@@ -28,6 +28,36 @@
 //! ```
 
 use crate::prelude::*;
+
+/// `impl Coordinator for $ty` for a coordinator that combines the gained responses alone (the
+/// perception is not needed): `name` is `$name`, `coordinate` is `self.$method(responses,
+/// gains)`, and `reset` (default: nothing to reset) is `$reset(self)`.
+macro_rules! coordinator_from_responses {
+    ($ty:ty, $name:literal, $method:ident $(, reset = $reset:expr)?) => {
+        impl $crate::behavior::Coordinator for $ty {
+            fn name(&self) -> &str {
+                $name
+            }
+
+            fn coordinate(
+                &mut self,
+                _perception: &$crate::behavior::Perception<'_>,
+                responses: &[$crate::behavior::MotionCommand],
+                gains: &[f64],
+            ) -> $crate::behavior::Coordinated {
+                self.$method(responses, gains)
+            }
+
+            $(
+                fn reset(&mut self) {
+                    let reset: fn(&mut Self) = $reset;
+                    reset(self);
+                }
+            )?
+        }
+    };
+}
+
 mod action_selection;
 mod adder;
 mod fuzzy_fusion;
@@ -55,6 +85,35 @@ use crate::validate::{non_negative, positive, resolve_name};
 /// The channels of a command: `[speed, steer, yaw rate]`.
 pub(crate) fn channels(cmd: &MotionCommand) -> [Option<f64>; 3] {
     [cmd.speed_mps, cmd.steer_rad, cmd.yaw_rate_radps]
+}
+
+/// `(steer, gain)` of every response that commands a steer and has gain > 0: the sets of
+/// [`FuzzyFusion`] and the voters of [`Voting`].
+pub(crate) fn gained_steers<'a>(
+    responses: &'a [MotionCommand],
+    gains: &'a [f64],
+) -> impl Iterator<Item = (f64, f64)> + 'a {
+    responses
+        .iter()
+        .zip(gains)
+        .filter_map(|(cmd, &g)| cmd.steer_rad.filter(|_| g > 0.0).map(|s| (s, g)))
+}
+
+/// `(speed, yaw rate)` of the coordinators that choose only the steer ([`FuzzyFusion`],
+/// [`Voting`]): speed is the gain-weighted mean of the speeds commanded by behaviours with
+/// gain > 0 (0 if there are none), yaw rate the sum of the gained yaw rates.
+pub(crate) fn mean_speed_and_yaw_sum(responses: &[MotionCommand], gains: &[f64]) -> (f64, f64) {
+    let (mut v, mut gv, mut w) = (0.0, 0.0, 0.0);
+    for (cmd, &g) in responses.iter().zip(gains) {
+        if let (Some(x), true) = (cmd.speed_mps, g > 0.0) {
+            v += g * x;
+            gv += g;
+        }
+        if let Some(r) = cmd.yaw_rate_radps {
+            w += g * r;
+        }
+    }
+    (if gv > 0.0 { v / gv } else { 0.0 }, w)
 }
 
 /// [`Adder`]'s spec.

@@ -4,7 +4,7 @@ use crate::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::{Limits, channels};
-use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use crate::behavior::{Coordinated, MotionCommand};
 
 /// One rung of a [`PriorityArbiter`]'s hierarchy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -129,21 +129,9 @@ impl PriorityArbiter {
     }
 }
 
-impl Coordinator for PriorityArbiter {
-    fn name(&self) -> &str {
-        "priority"
-    }
-
-    fn coordinate(
-        &mut self,
-        _perception: &Perception<'_>,
-        responses: &[MotionCommand],
-        gains: &[f64],
-    ) -> Coordinated {
-        self.arbitrate(responses, gains)
-    }
-
-    fn reset(&mut self) {
-        self.winner = None;
-    }
-}
+coordinator_from_responses!(
+    PriorityArbiter,
+    "priority",
+    arbitrate,
+    reset = |p| p.winner = None
+);

@@ -1,7 +1,7 @@
 //! Motor schemas / potential fields (sections 2.2.1.2 and 2.3.2): vector superposition.
 
 use super::Limits;
-use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use crate::behavior::{Coordinated, MotionCommand};
 
 /// Each gained command is a vector in the body frame, angle = steer, length = speed; the
 /// vectors are summed and the sum's angle is the steer, its length the speed.
@@ -54,17 +54,4 @@ impl VectorSum {
     }
 }
 
-impl Coordinator for VectorSum {
-    fn name(&self) -> &str {
-        "vector_sum"
-    }
-
-    fn coordinate(
-        &mut self,
-        _perception: &Perception<'_>,
-        responses: &[MotionCommand],
-        gains: &[f64],
-    ) -> Coordinated {
-        self.sum(responses, gains)
-    }
-}
+coordinator_from_responses!(VectorSum, "vector_sum", sum);

@@ -1,7 +1,7 @@
 //! Voting (section 2.2.1.1, figure 2-22; DAMN, Rosenblatt): the response with most votes.
 
-use super::Limits;
-use crate::behavior::{Coordinated, Coordinator, MotionCommand, Perception};
+use super::{Limits, gained_steers, mean_speed_and_yaw_sum};
+use crate::behavior::{Coordinated, MotionCommand};
 use crate::prelude::*;
 
 /// A discrete set of `angles` steer angles evenly spread over `[-steer_limit_rad,
@@ -51,11 +51,9 @@ impl Voting {
         for k in 0..self.votes.len() {
             let a = self.angle(k);
             let mut total = 0.0;
-            for (cmd, &g) in responses.iter().zip(gains) {
-                if let (Some(s), true) = (cmd.steer_rad, g > 0.0) {
-                    let z = (a - s) / self.spread_rad;
-                    total += g * libm::exp(-0.5 * z * z);
-                }
+            for (s, g) in gained_steers(responses, gains) {
+                let z = (a - s) / self.spread_rad;
+                total += g * libm::exp(-0.5 * z * z);
             }
             self.votes[k] = total;
             if total > best.0 {
@@ -67,36 +65,9 @@ impl Voting {
         } else {
             0.0
         };
-        let (mut v, mut gv, mut w) = (0.0, 0.0, 0.0);
-        for (cmd, &g) in responses.iter().zip(gains) {
-            if let (Some(x), true) = (cmd.speed_mps, g > 0.0) {
-                v += g * x;
-                gv += g;
-            }
-            if let Some(r) = cmd.yaw_rate_radps {
-                w += g * r;
-            }
-        }
-        let speed = if gv > 0.0 { v / gv } else { 0.0 };
-        self.limits.apply(speed, steer, w)
+        let (speed, yaw_rate) = mean_speed_and_yaw_sum(responses, gains);
+        self.limits.apply(speed, steer, yaw_rate)
     }
 }
 
-impl Coordinator for Voting {
-    fn name(&self) -> &str {
-        "voting"
-    }
-
-    fn coordinate(
-        &mut self,
-        _perception: &Perception<'_>,
-        responses: &[MotionCommand],
-        gains: &[f64],
-    ) -> Coordinated {
-        self.vote(responses, gains)
-    }
-
-    fn reset(&mut self) {
-        self.votes.iter_mut().for_each(|v| *v = 0.0);
-    }
-}
+coordinator_from_responses!(Voting, "voting", vote, reset = |v| v.votes.fill(0.0));

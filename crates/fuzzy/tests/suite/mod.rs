@@ -5,6 +5,7 @@ mod errors;
 mod exactness;
 mod membership;
 mod parser;
+mod pinned;
 mod properties;
 #[cfg(feature = "serde")]
 mod serde;
