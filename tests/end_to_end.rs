@@ -516,7 +516,7 @@ fn field_of(e: &SimError) -> String {
 fn bad_scenarios_are_refused_naming_the_field() {
     let base = load("avoid_gain");
     let toml_text = std::fs::read_to_string(scenario_path("avoid_gain")).unwrap();
-    let parse = |t: &str| Scenario::from_str(t, braitenberg_sim::WorldFormat::Toml);
+    let parse = |t: &str| Scenario::from_str(t, braitenberg_sim::TextFormat::Toml);
 
     let mut s = base.clone();
     s.gains.insert("wall_folowing".into(), 1.0);

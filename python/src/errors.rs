@@ -728,16 +728,6 @@ impl Raise {
         self
     }
 
-    /// Replaces the `field` attribute (and the field at the start of the message).
-    pub(crate) fn with_field(mut self, old: &str, new: &str) -> Self {
-        if let Some(rest) = self.message.strip_prefix(old) {
-            self.message = format!("{new}{rest}");
-        }
-        self.attrs.retain(|(k, _)| *k != "field");
-        self.attrs.push(("field", s(new)));
-        self
-    }
-
     /// Adds the 0-based row of a batch evaluation (attribute `row`, message prefix).
     pub(crate) fn at_row(mut self, row: usize) -> Self {
         self.message = format!("row {row}: {}", self.message);

@@ -36,11 +36,8 @@ fn on_threads<R: Send>(
     threads: Option<usize>,
     work: impl FnOnce() -> Result<R, braitenberg_sim::SimError> + Send,
 ) -> PyResult<R> {
-    py.detach(|| match threads {
-        None => work(),
-        Some(t) => batch::on_pool(t, work).and_then(|r| r),
-    })
-    .map_err(|e| sim_err(py, &e))
+    py.detach(|| batch::on_threads(threads, work).and_then(|r| r))
+        .map_err(|e| sim_err(py, &e))
 }
 
 /// ``count`` worlds of ``family`` (``"barn"``, ``"clutter"``, ``"traps"``) from the set seeded
@@ -90,9 +87,8 @@ fn nav_run<'py>(
     let preset = preset.get().inner.clone();
     let watch = BatchWatch::new();
     let work = || nav::run_worlds_watched(&preset, &ws, &p, &watch);
-    let (runs, stopped) = run_watched(py, progress, ws.len(), &watch, || match threads {
-        None => work(),
-        Some(t) => batch::on_pool(t, work).and_then(|r| r),
+    let (runs, stopped) = run_watched(py, progress, ws.len(), &watch, || {
+        batch::on_threads(threads, work).and_then(|r| r)
     });
     match stopped {
         None => {

@@ -8,8 +8,7 @@
 use braitenberg_robot::{
     self as core_robot, BodyTwist, CarLike, CarLikeConfig, ChassisConfig, ChassisGeometry,
     DifferentialDrive, DifferentialDriveConfig, Drive, DriveCommand, FourWheelSteer, Icr,
-    IkSolution, Integrator, Posture, RobotError as RobotCore, TickRecord, TorqueDistribution,
-    WheelCommand, WheelId,
+    IkSolution, Posture, RobotError as RobotCore, TickRecord, WheelCommand, WheelId,
 };
 use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods,
@@ -18,6 +17,8 @@ use numpy::{
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyMapping, PyString, PyTuple, PyType};
 use pythonize::{depythonize, pythonize};
+
+use braitenberg_sim::names;
 
 use crate::errors::{Raise, robot_argument_err, robot_err};
 
@@ -135,40 +136,27 @@ fn wheel_arg(py: Python<'_>, wheel: usize) -> PyResult<WheelId> {
     })
 }
 
-fn distribution_arg(py: Python<'_>, name: &str) -> PyResult<TorqueDistribution> {
-    match name {
-        "equal_magnitude" => Ok(TorqueDistribution::EqualMagnitude),
-        "minimum_norm" => Ok(TorqueDistribution::MinimumNorm),
-        other => Err(robot_argument_err(
+/// The value of the enum `T` named `name` (its serde name), or a `RobotValueError` for
+/// `argument` that lists the names.
+fn enum_arg<T: serde::de::DeserializeOwned>(
+    py: Python<'_>,
+    argument: &str,
+    name: &str,
+) -> PyResult<T> {
+    names::from_name(name).ok_or_else(|| {
+        robot_argument_err(
             py,
-            format!("distribution = {other:?}: expected \"equal_magnitude\" or \"minimum_norm\""),
-        )),
-    }
+            format!(
+                "{argument} = {name:?}: expected {}",
+                names::quoted_list(names::names_of::<T>())
+            ),
+        )
+    })
 }
 
-fn distribution_name(d: TorqueDistribution) -> &'static str {
-    match d {
-        TorqueDistribution::EqualMagnitude => "equal_magnitude",
-        TorqueDistribution::MinimumNorm => "minimum_norm",
-    }
-}
-
-fn integrator_arg(py: Python<'_>, name: &str) -> PyResult<Integrator> {
-    match name {
-        "exact_arc" => Ok(Integrator::ExactArc),
-        "rk4" => Ok(Integrator::Rk4),
-        other => Err(robot_argument_err(
-            py,
-            format!("integrator = {other:?}: expected \"exact_arc\" or \"rk4\""),
-        )),
-    }
-}
-
-fn integrator_name(i: Integrator) -> &'static str {
-    match i {
-        Integrator::ExactArc => "exact_arc",
-        Integrator::Rk4 => "rk4",
-    }
+/// The serde name of a value of an enum.
+fn enum_name<T: serde::Serialize>(value: &T) -> String {
+    names::name_of(value).unwrap_or_default()
 }
 
 /// The command of one row of `run`: which crate command three numbers are.
@@ -1465,7 +1453,7 @@ impl PyChassis {
         zeta_radps: (f64, f64),
         distribution: &str,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, bool)> {
-        let d = distribution_arg(py, distribution)?;
+        let d = enum_arg(py, "distribution", distribution)?;
         let split = self
             .inner
             .computed_torques(
@@ -1574,7 +1562,7 @@ pub(crate) fn distribute_torque<'py>(
     max_torque_nm: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, bool)> {
     let coeffs = numbers::<4>(a, "a")?;
-    let d = distribution_arg(py, distribution)?;
+    let d = enum_arg(py, "distribution", distribution)?;
     let limits: [Option<f64>; 4] = match max_torque_nm {
         None => [None; 4],
         Some(m) if m.is_none() => [None; 4],
@@ -1801,13 +1789,13 @@ macro_rules! drive_methods {
 
             /// Which posture integrator the drive uses: ``"exact_arc"`` or ``"rk4"``.
             #[getter]
-            fn integrator(&self) -> &'static str {
-                integrator_name(self.inner.integrator)
+            fn integrator(&self) -> String {
+                enum_name(&self.inner.integrator)
             }
 
             #[setter]
             fn set_integrator(&mut self, py: Python<'_>, integrator: &str) -> PyResult<()> {
-                self.inner.integrator = integrator_arg(py, integrator)?;
+                self.inner.integrator = enum_arg(py, "integrator", integrator)?;
                 Ok(())
             }
 
@@ -1882,8 +1870,8 @@ drive_methods!(PyFourWheelSteer, {
             FourWheelSteer::new(c, Posture::default()),
             initial_posture(posture)?,
         )?;
-        inner.distribution = distribution_arg(py, distribution)?;
-        inner.integrator = integrator_arg(py, integrator)?;
+        inner.distribution = enum_arg(py, "distribution", distribution)?;
+        inner.integrator = enum_arg(py, "integrator", integrator)?;
         Ok(Self { inner })
     }
 
@@ -1913,13 +1901,13 @@ drive_methods!(PyFourWheelSteer, {
 
     /// How the effort is split over the wheels: ``"equal_magnitude"`` or ``"minimum_norm"``.
     #[getter]
-    fn distribution(&self) -> &'static str {
-        distribution_name(self.inner.distribution)
+    fn distribution(&self) -> String {
+        enum_name(&self.inner.distribution)
     }
 
     #[setter]
     fn set_distribution(&mut self, py: Python<'_>, distribution: &str) -> PyResult<()> {
-        self.inner.distribution = distribution_arg(py, distribution)?;
+        self.inner.distribution = enum_arg(py, "distribution", distribution)?;
         Ok(())
     }
 
@@ -1966,7 +1954,7 @@ drive_methods!(PyDifferentialDrive, {
         let drive =
             DifferentialDrive::new(cfg, Posture::default()).map_err(|e| robot_err(py, &e))?;
         let mut inner = placed(py, drive, initial_posture(posture)?)?;
-        inner.integrator = integrator_arg(py, integrator)?;
+        inner.integrator = enum_arg(py, "integrator", integrator)?;
         Ok(Self { inner })
     }
 
@@ -2006,7 +1994,7 @@ drive_methods!(PyCarLike, {
         let cfg = config_with(py, &CarLikeConfig::default(), config)?;
         let drive = CarLike::new(cfg, Posture::default()).map_err(|e| robot_err(py, &e))?;
         let mut inner = placed(py, drive, initial_posture(posture)?)?;
-        inner.integrator = integrator_arg(py, integrator)?;
+        inner.integrator = enum_arg(py, "integrator", integrator)?;
         Ok(Self { inner })
     }
 

@@ -10,15 +10,16 @@ use std::sync::{Mutex, PoisonError};
 
 use braitenberg_sim::SimError;
 use braitenberg_sim::SonarReading;
+use braitenberg_sim::TextFormat;
 use braitenberg_sim::batch::{self, Kept};
 use braitenberg_sim::behavior::Coordinated;
-use braitenberg_sim::collision::FootprintSpec;
+use braitenberg_sim::names;
 use braitenberg_sim::recording::{EndReason, Event, Recording};
 use braitenberg_sim::robot::Posture;
 use braitenberg_sim::scenario::{RingChoice, Scenario};
 use braitenberg_sim::simulation::{Simulation, StepOutcome};
 use braitenberg_sim::sonar::SonarRingSpec;
-use braitenberg_sim::world::{Obstacle, WorldFormat, WorldSpec};
+use braitenberg_sim::world::WorldSpec;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyFloat, PyList, PyMapping, PyString, PyTuple};
@@ -33,17 +34,18 @@ const SIGNAL_CHECK_TICKS: u64 = 4096;
 /// Up to this many ticks run with the GIL held (cheaper than releasing it).
 const INLINE_TICKS: u64 = 4;
 
-fn format_arg(py: Python<'_>, format: &str) -> PyResult<WorldFormat> {
-    match format.to_ascii_lowercase().as_str() {
-        "toml" => Ok(WorldFormat::Toml),
-        "json" => Ok(WorldFormat::Json),
-        "yaml" | "yml" => Ok(WorldFormat::Yaml),
-        other => Err(sim_argument_err(
+fn format_arg(py: Python<'_>, format: &str) -> PyResult<TextFormat> {
+    TextFormat::from_name(format).ok_or_else(|| {
+        sim_argument_err(
             py,
             Some("format"),
-            format!("unknown scenario format {other:?} (expected \"toml\", \"json\" or \"yaml\")"),
-        )),
-    }
+            format!(
+                "unknown scenario format {:?} (expected {})",
+                format.to_ascii_lowercase(),
+                names::quoted_list(names::names_of::<TextFormat>())
+            ),
+        )
+    })
 }
 
 fn pythonize_err(py: Python<'_>, what: &str, e: &pythonize::PythonizeError) -> PyErr {
@@ -83,6 +85,13 @@ fn tuples_to_lists(obj: Bound<'_, PyAny>) -> PyResult<Bound<'_, PyAny>> {
 
 /// The path (`robot.start.x_m`, `behaviors[1].gain`) of the first NaN or infinite float in a
 /// Python object made of dicts, lists and tuples, and the value.
+///
+/// This walk stays in the binding because the core's dict input is a `serde_json::Value`,
+/// which cannot hold NaN or infinity: converting the Python object turns them into `null`
+/// (an "invalid type: null" error, or worse, an accepted `None` for an optional field) before
+/// the core could see them. The core's own walkers (`scenario.rs`, for TOML and YAML text)
+/// work on value types that do hold NaN; one core walker for all three would take a core
+/// input type that keeps non-finite floats (e.g. `Scenario::from_value` over a YAML value).
 fn find_non_finite(obj: &Bound<'_, PyAny>, path: &str) -> Option<(String, f64)> {
     if let Ok(f) = obj.cast::<PyFloat>() {
         let v = f.value();
@@ -127,18 +136,9 @@ fn refuse_non_finite(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyRe
     }
 }
 
-/// `behaviors[0].variant` -> `behaviors.0.variant` (the form of [`batch::with_param`]).
-fn dotted(path: &str) -> String {
-    path.replace('[', ".").replace(']', "")
-}
-
-fn end_name(end: EndReason) -> &'static str {
-    match end {
-        EndReason::TimeLimit => "time_limit",
-        EndReason::Collision => "collision",
-        EndReason::GoalsReached => "goals_reached",
-        EndReason::Running => "running",
-    }
+/// The serde name of why a run ended (`"time_limit"`, `"collision"`, ...).
+fn end_name(end: EndReason) -> String {
+    names::name_of(&end).unwrap_or_default()
 }
 
 fn ring_names(ring: &RingChoice, field: &str) -> Vec<String> {
@@ -200,109 +200,15 @@ fn point(p: [f64; 2]) -> Vec<f64> {
     p.to_vec()
 }
 
-/// Running bounds of a world.
-struct Bounds([f64; 4]);
-
-impl Bounds {
-    fn new() -> Self {
-        Self([
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ])
-    }
-    fn add(&mut self, p: [f64; 2], r: f64) {
-        let b = &mut self.0;
-        b[0] = b[0].min(p[0] - r);
-        b[1] = b[1].min(p[1] - r);
-        b[2] = b[2].max(p[0] + r);
-        b[3] = b[3].max(p[1] + r);
-    }
-}
-
-/// The drawing form of a world (see `Scenario.world_geometry`): walls as segments, obstacles,
-/// goals, targets at `t_s`, and bounds that also hold `robot_m` (with `robot_radius_m`).
+/// The drawing form of a world (see `Scenario.world_geometry`): the core's [`WorldSpec::drawing`].
 fn geometry<'py>(
     py: Python<'py>,
     spec: &WorldSpec,
     t_s: f64,
     robot_m: [f64; 2],
     robot_radius_m: f64,
-) -> PyResult<Bound<'py, PyDict>> {
-    let mut bounds = Bounds::new();
-    let mut walls: Vec<[[f64; 2]; 2]> = Vec::new();
-    for w in &spec.walls {
-        for (a, b) in w.segments() {
-            let (a, b) = ([a.x, a.y], [b.x, b.y]);
-            bounds.add(a, 0.0);
-            bounds.add(b, 0.0);
-            walls.push([a, b]);
-        }
-    }
-    let obstacles = PyList::empty(py);
-    for o in &spec.obstacles {
-        let d = PyDict::new(py);
-        let center = o.reference_point_m();
-        let (kind, radius, points): (&str, f64, Vec<[f64; 2]>) = match o {
-            Obstacle::Point {
-                collision_radius_m, ..
-            } => ("point", *collision_radius_m, Vec::new()),
-            Obstacle::Circle { radius_m, .. } => ("circle", *radius_m, Vec::new()),
-            Obstacle::Polygon { points_m } => {
-                let r = points_m
-                    .iter()
-                    .map(|p| (p[0] - center[0]).hypot(p[1] - center[1]))
-                    .fold(0.0, f64::max);
-                ("polygon", r, points_m.clone())
-            }
-        };
-        bounds.add(center, radius);
-        d.set_item("kind", kind)?;
-        d.set_item("center", point(center))?;
-        d.set_item("radius", radius)?;
-        d.set_item("points", points)?;
-        obstacles.append(d)?;
-    }
-    let goals = PyList::empty(py);
-    for g in &spec.goals {
-        bounds.add(g.at_m, g.reach_radius_m);
-        let d = PyDict::new(py);
-        d.set_item("at", point(g.at_m))?;
-        d.set_item("radius", g.reach_radius_m)?;
-        goals.append(d)?;
-    }
-    let targets = PyList::empty(py);
-    for t in &spec.targets {
-        let d = to_py(py, "a target", t)?;
-        let at = t.position_at(t_s);
-        bounds.add(at, 0.0);
-        d.set_item("position", point(at))?;
-        targets.append(d)?;
-    }
-    bounds.add(robot_m, robot_radius_m.max(1.0));
-    let out = PyDict::new(py);
-    out.set_item("walls", walls)?;
-    out.set_item("obstacles", obstacles)?;
-    out.set_item("goals", goals)?;
-    out.set_item("targets", targets)?;
-    out.set_item("bounds", bounds.0.to_vec())?;
-    Ok(out)
-}
-
-fn footprint_radius(spec: &FootprintSpec) -> f64 {
-    match spec {
-        FootprintSpec::Circle { radius_m } => *radius_m,
-        FootprintSpec::Rectangle {
-            length_m,
-            width_m,
-            offset_x_m,
-        } => (offset_x_m.abs() + length_m / 2.0).hypot(width_m / 2.0),
-        FootprintSpec::Polygon { points_m } => points_m
-            .iter()
-            .map(|p| p[0].hypot(p[1]))
-            .fold(0.0, f64::max),
-    }
+) -> PyResult<Bound<'py, PyAny>> {
+    to_py(py, "the world", &spec.drawing(t_s, robot_m, robot_radius_m))
 }
 
 fn layout<'py>(py: Python<'py>, spec: &SonarRingSpec) -> PyResult<Bound<'py, PyList>> {
@@ -414,25 +320,7 @@ impl PyScenario {
                     format!("{path}: cannot convert the value {v}: {e}"),
                 )
             })?;
-            let key = dotted(&path);
-            let whole = value
-                .as_f64()
-                .filter(|x| value.is_f64() && x.fract() == 0.0 && x.abs() < 9.0e15);
-            s = match (batch::with_param(&s, &key, value), whole) {
-                (Ok(next), _) => next,
-                // An integer field (`seed`) given as a whole float (numpy sweeps).
-                (Err(e), Some(x)) => {
-                    #[allow(clippy::cast_possible_truncation)]
-                    let as_int = serde_json::Value::from(x as i64);
-                    batch::with_param(&s, &key, as_int)
-                        .map_err(|_| Raise::sim(&e).with_field(&key, &path).into_pyerr(py))?
-                }
-                // A `system_file` that cannot be read is an OSError, as everywhere.
-                (Err(e @ SimError::Io { .. }), None) => return Err(sim_err(py, &e)),
-                (Err(e), None) => {
-                    return Err(Raise::sim(&e).with_field(&key, &path).into_pyerr(py));
-                }
-            };
+            s = batch::with_param(&s, &path, value).map_err(|e| sim_err(py, &e))?;
         }
         s.validate().map_err(|e| sim_err(py, &e))?;
         Ok(Self { inner: s })
@@ -480,21 +368,21 @@ impl PyScenario {
     /// The radius [m] of the smallest disc around the body origin that holds the footprint.
     #[getter]
     fn footprint_radius_m(&self) -> f64 {
-        footprint_radius(&self.inner.robot.footprint)
+        self.inner.robot.footprint.bounding_radius_m()
     }
 
     /// The world for drawing: ``walls`` (every wall as ``[[x0, y0], [x1, y1]]`` segments),
     /// ``obstacles`` (``kind``, ``center``, ``radius``, ``points``), ``goals`` (``at``,
     /// ``radius``), ``targets`` (their description and ``position`` at t = 0) and
     /// ``bounds`` ``[xmin, ymin, xmax, ymax]`` (the robot's start included).
-    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = &self.inner.robot.start;
         geometry(
             py,
             &self.inner.world.to_spec(),
             0.0,
             [s.x_m, s.y_m],
-            footprint_radius(&self.inner.robot.footprint),
+            self.inner.robot.footprint.bounding_radius_m(),
         )
     }
 
@@ -622,17 +510,16 @@ fn reading_dicts<'py>(
     readings: &[SonarReading],
     posture: &Posture,
 ) -> PyResult<Bound<'py, PyList>> {
-    let (sin, cos) = posture.heading_rad.sin_cos();
     let list = PyList::empty(py);
     for (s, r) in spec.sonars.iter().zip(readings) {
-        let m = &s.mount_in_body;
+        let at = s.mount_in_body.in_world(posture);
         let d = PyDict::new(py);
         d.set_item("name", &s.name)?;
         d.set_item("range_m", r.range_m)?;
         d.set_item("no_echo", r.no_echo)?;
-        d.set_item("x_m", posture.x_m + cos * m.x_m - sin * m.y_m)?;
-        d.set_item("y_m", posture.y_m + sin * m.x_m + cos * m.y_m)?;
-        d.set_item("angle_rad", posture.heading_rad + m.yaw_rad)?;
+        d.set_item("x_m", at.x_m)?;
+        d.set_item("y_m", at.y_m)?;
+        d.set_item("angle_rad", at.heading_rad)?;
         d.set_item("beam_rad", s.beam_width_rad)?;
         d.set_item("max_range_m", s.max_range_m)?;
         list.append(d)?;
@@ -828,7 +715,7 @@ impl PySimulation {
     ///
     /// Raises:
     ///     SimulationError: the drive refused a command.
-    fn run(&mut self, py: Python<'_>) -> PyResult<&'static str> {
+    fn run(&mut self, py: Python<'_>) -> PyResult<String> {
         let sim = self.sim();
         py.detach(|| sim.run())
             .map(end_name)
@@ -939,7 +826,7 @@ impl PySimulation {
 
     /// Why the run ended (``"time_limit"``, ``"collision"``, ``"goals_reached"``), or None.
     #[getter]
-    fn ended(&self) -> Option<&'static str> {
+    fn ended(&self) -> Option<String> {
         self.sim_ref().ended().map(end_name)
     }
 
@@ -986,14 +873,10 @@ impl PySimulation {
             "wall_sonars",
             reading_dicts(py, sim.wall_sonars().spec(), sim.wall_readings(), &p)?,
         )?;
-        let spec = sim.world().spec();
-        let goal = match sim.config().track_target {
-            Some(i) => spec.targets.get(i).map(|t| (i, t.position_at(t_s))),
-            None => spec
-                .goals
-                .get(sim.goal_index())
-                .map(|g| (sim.goal_index(), g.at_m)),
-        };
+        let goal =
+            sim.world()
+                .spec()
+                .current_goal(sim.config().track_target, sim.goal_index(), t_s);
         d.set_item("goal_index", goal.map(|g| g.0))?;
         d.set_item("goal", goal.map(|g| point(g.1)))?;
         let rec = sim.recording();
@@ -1052,7 +935,7 @@ impl PySimulation {
 
     /// The current world for drawing (moved obstacles and goals, targets at the current
     /// time), in the form of ``Scenario.world_geometry``.
-    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn world_geometry<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let sim = self.sim_ref();
         let p = sim.posture();
         geometry(
@@ -1060,7 +943,7 @@ impl PySimulation {
             sim.world().spec(),
             sim.time_s(),
             [p.x_m, p.y_m],
-            footprint_radius(sim.footprint().spec()),
+            sim.footprint().spec().bounding_radius_m(),
         )
     }
 

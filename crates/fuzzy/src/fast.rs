@@ -714,31 +714,32 @@ impl<T: Real> Tables<T> {
             let d = degrees.get(p as usize).copied().unwrap_or(T::ZERO);
             if NOT && negated { T::ONE - d } else { d }
         };
+        // Without a branch on the degrees (they change every call): every T-norm has
+        // T(0, x) = 0, so a zero degree is chosen as 0 rather than branched on, and a zero
+        // strength leaves a level as it is (levels are never below 0).
+        let zero_or = |d: T, v: T| core::hint::select_unpredictable(d > T::ZERO, v, T::ZERO);
         for (row, strength) in rows.iter().zip(firing.iter_mut()) {
             let mut acc = degree(row.first);
             if row.n_rest != 0 {
                 let r = row.rest as usize;
-                // Every T-norm has T(0, x) = 0: the first zero degree decides the rule.
                 for &q in self.props.get(r..r + row.n_rest as usize).unwrap_or(&[]) {
-                    if acc <= T::ZERO {
-                        break;
-                    }
                     let d = degree(q);
-                    acc = if d > T::ZERO { and(acc, d) } else { T::ZERO };
+                    acc = zero_or(acc, zero_or(d, and(acc, d)));
                 }
             }
             let w = acc * row.weight;
             *strength = w;
-            if w > T::ZERO {
-                if let Some(slot) = implied.get_mut(row.s0 as usize) {
-                    slot.level = slot.level.max(w);
-                }
-                if row.n_more != 0 {
-                    let m = row.more as usize;
-                    for &s in self.cons.get(m..m + row.n_more as usize).unwrap_or(&[]) {
-                        if let Some(slot) = implied.get_mut(s as usize) {
-                            slot.level = slot.level.max(w);
-                        }
+            let raise = |slot: &mut Implied<T>| {
+                slot.level = core::hint::select_unpredictable(w > slot.level, w, slot.level);
+            };
+            if let Some(slot) = implied.get_mut(row.s0 as usize) {
+                raise(slot);
+            }
+            if row.n_more != 0 {
+                let m = row.more as usize;
+                for &s in self.cons.get(m..m + row.n_more as usize).unwrap_or(&[]) {
+                    if let Some(slot) = implied.get_mut(s as usize) {
+                        raise(slot);
                     }
                 }
             }

@@ -213,6 +213,12 @@ mod serde_inf {
 /// Why a membership function's parameters are refused.
 pub(crate) type Invalid = &'static str;
 
+/// `if cond { a } else { b }`, compiled as a select rather than a branch.
+#[inline]
+fn select<T: Copy>(cond: bool, a: T, b: T) -> T {
+    core::hint::select_unpredictable(cond, a, b)
+}
+
 impl<T: Real> MembershipFunction<'_, T> {
     /// The degree of membership of `x`, in `[0, 1]`.
     ///
@@ -231,33 +237,25 @@ impl<T: Real> MembershipFunction<'_, T> {
         let zero = T::ZERO;
         let one = T::ONE;
         match *self {
+            // Both sides are computed and the result chosen without a branch (a control loop's
+            // inputs change every call, so a branch on the region would be mispredicted);
+            // the same value, to the bit, as choosing first and dividing after.
             Self::Triangle { left, peak, right } => {
                 // trimf: the centre assignment comes last, so x == peak is 1 even on a vertical edge.
-                if x == peak {
-                    one
-                } else if x <= left || right <= x {
-                    zero
-                } else if x < peak {
-                    (x - left) / (peak - left)
-                } else {
-                    (right - x) / (right - peak)
-                }
+                let rising = (x - left) / (peak - left);
+                let falling = (right - x) / (right - peak);
+                let inside = select(x < peak, rising, falling);
+                // `|`, not `||`: no branch on the first comparison either.
+                #[allow(clippy::needless_bitwise_bool)]
+                let outside = (x <= left) | (right <= x);
+                let inside = select(outside, zero, inside);
+                select(x == peak, one, inside)
             }
             Self::Trapezoid { a, b, c, d } => {
-                let y1 = if x >= b {
-                    one
-                } else if x < a {
-                    zero
-                } else {
-                    (x - a) / (b - a)
-                };
-                let y2 = if x <= c {
-                    one
-                } else if x > d {
-                    zero
-                } else {
-                    (d - x) / (d - c)
-                };
+                let y1 = select(x < a, zero, (x - a) / (b - a));
+                let y1 = select(x >= b, one, y1);
+                let y2 = select(x > d, zero, (d - x) / (d - c));
+                let y2 = select(x <= c, one, y2);
                 y1.min(y2)
             }
             Self::Rectangle { start, end } => {

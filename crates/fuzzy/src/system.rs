@@ -262,7 +262,33 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
         let (effective, rest) = rest.split_at_mut(req.inputs);
         let breakpoints = &mut rest[..req.breakpoints];
 
-        // 1. Sense: fuzzify every input.
+        // Sense -> fire (and imply) -> aggregate and defuzzify -> apply the no-rule policies.
+        self.fuzzify(inputs, degrees, effective)?;
+        self.fire(degrees, firing, b.implied);
+        self.defuzzify_outputs(
+            firing,
+            effective,
+            b.implied,
+            breakpoints,
+            b.pairs,
+            b.outputs,
+        );
+        self.apply_policies(b.outputs, outputs)
+    }
+
+    /// Step 1: every input's degree in each of its terms (`degrees`, `terms_per_input` per
+    /// input) and its effective value after the out-of-range policy (`effective`).
+    // One function in the compiled code, as before the split (measured: 2-3 % slower as
+    // separate calls).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn fuzzify(
+        &self,
+        inputs: &[T],
+        degrees: &mut [T],
+        effective: &mut [T],
+    ) -> Result<(), FuzzyError> {
+        let stride = self.req.terms_per_input;
         for (i, (var, &x)) in self.def.inputs.iter().zip(inputs).enumerate() {
             if !x.is_finite() {
                 return Err(FuzzyError::InputNotFinite {
@@ -287,22 +313,30 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 }
             };
             effective[i] = x;
-            let row = &mut degrees[i * req.terms_per_input..][..var.terms.len()];
+            let row = &mut degrees[i * stride..][..var.terms.len()];
             for (d, term) in row.iter_mut().zip(var.terms.iter()) {
                 *d = term.membership.degree(x);
             }
         }
+        Ok(())
+    }
 
-        // 2. Fire every rule (and, for maximum aggregation, imply: one level per term).
+    /// Step 2: every rule's firing strength (`firing`) and, for maximum aggregation (per
+    /// term), each Mamdani output term's level in its slot of `implied`.
+    // One function in the compiled code, as before the split (measured: 2-3 % slower as
+    // separate calls).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn fire(&self, degrees: &[T], firing: &mut [T], implied: &mut [Implied<T>]) {
         let ops = self.def.operators;
-        let stride = req.terms_per_input;
-        let slot_stride = req.implied_per_output;
+        let stride = self.req.terms_per_input;
+        let slot_stride = self.req.implied_per_output;
         if self.per_term {
             for (o, var) in self.def.outputs.iter().enumerate() {
                 if var.defuzzifier.is_sugeno() {
                     continue;
                 }
-                let slots = &mut b.implied[o * slot_stride..][..var.terms.len()];
+                let slots = &mut implied[o * slot_stride..][..var.terms.len()];
                 for (t, slot) in slots.iter_mut().enumerate() {
                     *slot = Implied {
                         level: T::ZERO,
@@ -314,10 +348,9 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
             }
         }
         // Conjunctive rule bases that fit fire from a flat table.
-        let fired = self
-            .tables
-            .fire(ops.conjunction, degrees, firing, b.implied);
-        let implied = &mut *b.implied;
+        if self.tables.fire(ops.conjunction, degrees, firing, implied) {
+            return;
+        }
         let per_term = self.per_term;
         let mut imply = |rule: &Rule<'a, T>, w: T| {
             if per_term && w > T::ZERO {
@@ -331,8 +364,7 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 }
             }
         };
-        if fired {
-        } else if self.conjunctive {
+        if self.conjunctive {
             // Every T-norm has T(0, x) = 0: the first zero degree decides the rule. The
             // propositions of a conjunctive antecedent sit at index 0 and every odd index.
             let degree = |node: &Node| match *node {
@@ -368,11 +400,28 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 imply(rule, w);
             }
         }
+    }
 
-        // 3. Per output: implication, aggregation, defuzzification.
+    /// Step 3: per output, implication, aggregation and defuzzification (or the Sugeno
+    /// weighted average); each value waits in its state's `pending`.
+    // One function in the compiled code, as before the split (measured: 2-3 % slower as
+    // separate calls).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn defuzzify_outputs(
+        &self,
+        firing: &[T],
+        effective: &[T],
+        implied: &mut [Implied<T>],
+        breakpoints: &mut [T],
+        pairs: &mut [(T, T)],
+        states: &mut [crate::scratch::OutputState<T>],
+    ) {
+        let ops = self.def.operators;
+        let per_output = self.req.implied_per_output;
         for (o, var) in self.def.outputs.iter().enumerate() {
-            let slots = &mut b.implied[o * req.implied_per_output..][..req.implied_per_output];
-            let state = &mut b.outputs[o];
+            let slots = &mut implied[o * per_output..][..per_output];
+            let state = &mut states[o];
             let (value, used) = if var.defuzzifier.is_sugeno() {
                 (self.sugeno(o, var, firing, effective), 0)
             } else {
@@ -405,7 +454,7 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                         var.defuzzifier,
                         self.def.resolution,
                         breakpoints,
-                        b.pairs,
+                        pairs,
                     )
                 });
                 (value, used)
@@ -416,8 +465,20 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
             // on a later output leaves all held values untouched.
             state.pending = value.unwrap_or(T::ZERO);
         }
-        // 4. Apply the no-rule policies, all or nothing.
-        for (var, state) in self.def.outputs.iter().zip(b.outputs.iter()) {
+    }
+
+    /// Step 4: the no-rule policies, all or nothing: an error for any output leaves every
+    /// held value and `outputs` as they were; else every output gets its value.
+    // One function in the compiled code, as before the split (measured: 2-3 % slower as
+    // separate calls).
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn apply_policies(
+        &self,
+        states: &mut [crate::scratch::OutputState<T>],
+        outputs: &mut [T],
+    ) -> Result<(), FuzzyError> {
+        for (var, state) in self.def.outputs.iter().zip(states.iter()) {
             if !state.fired && var.no_rule_fired == NoRuleFired::Error {
                 return Err(FuzzyError::NoRuleFired {
                     output: Name::new(&var.name),
@@ -429,7 +490,7 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
                 });
             }
         }
-        for (var, state) in self.def.outputs.iter().zip(b.outputs.iter_mut()) {
+        for (var, state) in self.def.outputs.iter().zip(states.iter_mut()) {
             let out = if state.fired {
                 state.pending
             } else {
@@ -442,7 +503,7 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
             state.value = out;
             state.has_value = true;
         }
-        for (dst, state) in outputs.iter_mut().zip(b.outputs.iter()) {
+        for (dst, state) in outputs.iter_mut().zip(states.iter()) {
             *dst = state.value;
         }
         Ok(())
@@ -661,10 +722,22 @@ pub(crate) fn eval_antecedent<T: Real>(
     stack[0]
 }
 
-/// Checks a definition and sizes its scratch.
+/// Checks a definition and sizes its scratch: the counts and resolution, the names, the
+/// inputs, the outputs, the rules, then the scratch the evaluation needs.
 fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
-    let ni = def.inputs.len();
-    let no = def.outputs.len();
+    check_counts(def)?;
+    check_variable_names(def)?;
+    let terms_per_input = check_inputs(def)?;
+    for var in def.outputs.iter() {
+        check_output(var, def.inputs.len())?;
+    }
+    let per_output = check_rules(def)?;
+    Ok(scratch_requirements(def, terms_per_input, &per_output))
+}
+
+/// At least one input and output, at most 255 of each, a resolution in 2..=10^7.
+fn check_counts<T: Real>(def: &Definition<'_, T>) -> Result<(), FuzzyError> {
+    let (ni, no) = (def.inputs.len(), def.outputs.len());
     if ni == 0 || no == 0 {
         return Err(FuzzyError::InvalidConfiguration {
             reason: "a system needs at least one input and one output",
@@ -681,6 +754,11 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
             reason: "resolution must be between 2 and 10 000 000 samples",
         });
     }
+    Ok(())
+}
+
+/// Every variable has a non-empty name that rule text can hold, unique across all of them.
+fn check_variable_names<T: Real>(def: &Definition<'_, T>) -> Result<(), FuzzyError> {
     // Names: unique across all variables, and per variable across its terms.
     let names = def
         .inputs
@@ -698,6 +776,11 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
             return Err(FuzzyError::DuplicateName { name: Name::new(a) });
         }
     }
+    Ok(())
+}
+
+/// Every input's terms (no Sugeno ones); returns the most terms of one input.
+fn check_inputs<T: Real>(def: &Definition<'_, T>) -> Result<usize, FuzzyError> {
     let mut terms_per_input = 0;
     for var in def.inputs.iter() {
         check_terms(&var.name, var.universe, &var.terms)?;
@@ -709,77 +792,95 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
         }
         terms_per_input = terms_per_input.max(var.terms.len());
     }
-    for var in def.outputs.iter() {
-        check_terms(&var.name, var.universe, &var.terms)?;
-        let vname = || Name::new(&var.name);
-        let sugeno_terms = var
+    Ok(terms_per_input)
+}
+
+/// One output: its terms, their kinds against its defuzzifier, its no-rule-fired value.
+fn check_output<T: Real>(var: &OutputVariable<'_, T>, ni: usize) -> Result<(), FuzzyError> {
+    check_terms(&var.name, var.universe, &var.terms)?;
+    let vname = || Name::new(&var.name);
+    let sugeno_terms = var
+        .terms
+        .iter()
+        .filter(|t| t.membership.is_sugeno())
+        .count();
+    if var.defuzzifier.is_sugeno() {
+        if sugeno_terms != var.terms.len() {
+            return Err(FuzzyError::InvalidVariable {
+                variable: vname(),
+                reason: "a Sugeno output (weighted average/sum) needs only Constant or Linear terms",
+            });
+        }
+        for t in var.terms.iter() {
+            if let MembershipFunction::Linear { coefficients } = &t.membership
+                && coefficients.len() != ni + 1
+            {
+                return Err(FuzzyError::InvalidMembership {
+                    variable: vname(),
+                    term: Name::new(&t.name),
+                    reason: "a Linear term needs one coefficient per input plus a constant",
+                });
+            }
+        }
+    } else {
+        if sugeno_terms > 0 {
+            return Err(FuzzyError::InvalidVariable {
+                variable: vname(),
+                reason: "Constant and Linear terms need a Sugeno defuzzifier (weighted average or weighted sum)",
+            });
+        }
+        let singletons = var
             .terms
             .iter()
-            .filter(|t| t.membership.is_sugeno())
+            .filter(|t| matches!(t.membership, MembershipFunction::Singleton { .. }))
             .count();
-        if var.defuzzifier.is_sugeno() {
-            if sugeno_terms != var.terms.len() {
-                return Err(FuzzyError::InvalidVariable {
-                    variable: vname(),
-                    reason: "a Sugeno output (weighted average/sum) needs only Constant or Linear terms",
-                });
-            }
-            for t in var.terms.iter() {
-                if let MembershipFunction::Linear { coefficients } = &t.membership
-                    && coefficients.len() != ni + 1
-                {
-                    return Err(FuzzyError::InvalidMembership {
-                        variable: vname(),
-                        term: Name::new(&t.name),
-                        reason: "a Linear term needs one coefficient per input plus a constant",
-                    });
-                }
-            }
-        } else {
-            if sugeno_terms > 0 {
-                return Err(FuzzyError::InvalidVariable {
-                    variable: vname(),
-                    reason: "Constant and Linear terms need a Sugeno defuzzifier (weighted average or weighted sum)",
-                });
-            }
-            let singletons = var
-                .terms
-                .iter()
-                .filter(|t| matches!(t.membership, MembershipFunction::Singleton { .. }))
-                .count();
-            if singletons != 0 && singletons != var.terms.len() {
-                return Err(FuzzyError::InvalidVariable {
-                    variable: vname(),
-                    reason: "an output mixes singletons with other shapes; make all terms singletons or none",
-                });
-            }
-            for t in var.terms.iter() {
-                if let MembershipFunction::Singleton { value } = t.membership
-                    && !var.universe.contains(value)
-                {
-                    return Err(FuzzyError::InvalidMembership {
-                        variable: vname(),
-                        term: Name::new(&t.name),
-                        reason: "a singleton output term must lie inside the universe",
-                    });
-                }
-            }
+        if singletons != 0 && singletons != var.terms.len() {
+            return Err(FuzzyError::InvalidVariable {
+                variable: vname(),
+                reason: "an output mixes singletons with other shapes; make all terms singletons or none",
+            });
         }
-        match var.no_rule_fired {
-            NoRuleFired::Default(v) | NoRuleFired::HoldPrevious(v) if !v.is_finite() => {
-                return Err(FuzzyError::InvalidVariable {
+        for t in var.terms.iter() {
+            if let MembershipFunction::Singleton { value } = t.membership
+                && !var.universe.contains(value)
+            {
+                return Err(FuzzyError::InvalidMembership {
                     variable: vname(),
-                    reason: "the no-rule-fired value must be finite",
+                    term: Name::new(&t.name),
+                    reason: "a singleton output term must lie inside the universe",
                 });
             }
-            _ => {}
         }
     }
-    // Rules.
-    let mut pairs_per_output = [0usize; 256];
-    let mut hedged_per_output = [0usize; 256];
-    let mut bps_pairs = [0usize; 256];
-    let mut bps_hedged = [0usize; 256];
+    match var.no_rule_fired {
+        NoRuleFired::Default(v) | NoRuleFired::HoldPrevious(v) if !v.is_finite() => {
+            return Err(FuzzyError::InvalidVariable {
+                variable: vname(),
+                reason: "the no-rule-fired value must be finite",
+            });
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Per output, what its rules need of the scratch (see [`scratch_requirements`]).
+struct OutputNeeds {
+    pairs: usize,
+    hedged: usize,
+    bps_pairs: usize,
+    bps_hedged: usize,
+}
+
+/// Every rule: weight, antecedent and consequents refer to what exists; returns what the
+/// rules need per output.
+fn check_rules<T: Real>(def: &Definition<'_, T>) -> Result<[OutputNeeds; 256], FuzzyError> {
+    let mut needs = core::array::from_fn::<_, 256, _>(|_| OutputNeeds {
+        pairs: 0,
+        hedged: 0,
+        bps_pairs: 0,
+        bps_hedged: 0,
+    });
     for (r, rule) in def.rules.iter().enumerate() {
         let bad = |reason| FuzzyError::InvalidRule { rule: r, reason };
         if rule.weight.is_nan() || rule.weight < T::ZERO || rule.weight > T::ONE {
@@ -829,11 +930,11 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
                 if matches!(term.membership, MembershipFunction::Singleton { .. }) {
                     return Err(bad("hedges cannot apply to a singleton consequent"));
                 }
-                hedged_per_output[o] += 1;
-                bps_hedged[o] += 2 * polyline_vertices(&term.membership);
+                needs[o].hedged += 1;
+                needs[o].bps_hedged += 2 * polyline_vertices(&term.membership);
             }
-            pairs_per_output[o] += 1;
-            bps_pairs[o] += 2 * polyline_vertices(&term.membership);
+            needs[o].pairs += 1;
+            needs[o].bps_pairs += 2 * polyline_vertices(&term.membership);
         }
     }
     if def.rules.len() > u32::MAX as usize - 1 {
@@ -842,6 +943,15 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
             limit: u32::MAX as usize - 1,
         });
     }
+    Ok(needs)
+}
+
+/// The scratch an evaluation needs: implied-set slots, cut points and pairs per output.
+fn scratch_requirements<T: Real>(
+    def: &Definition<'_, T>,
+    terms_per_input: usize,
+    needs: &[OutputNeeds; 256],
+) -> Requirements {
     let merge = def.operators.aggregation == SNorm::Maximum;
     let (mut implied_per_output, mut breakpoints, mut pairs) = (0usize, 2usize, 0usize);
     for (o, var) in def.outputs.iter().enumerate() {
@@ -855,26 +965,26 @@ fn check<T: Real>(def: &Definition<'_, T>) -> Result<Requirements, FuzzyError> {
             .sum();
         let (slots, bps) = if merge {
             (
-                var.terms.len() + hedged_per_output[o],
-                term_bps + bps_hedged[o],
+                var.terms.len() + needs[o].hedged,
+                term_bps + needs[o].bps_hedged,
             )
         } else {
-            (pairs_per_output[o], bps_pairs[o])
+            (needs[o].pairs, needs[o].bps_pairs)
         };
         implied_per_output = implied_per_output.max(slots);
         // Lines need one pair per slot; the cursor sweep stores the implied vertex lists.
         pairs = pairs.max(slots).max(bps);
         breakpoints = breakpoints.max(bps + 2);
     }
-    Ok(Requirements {
+    Requirements {
         rules: def.rules.len(),
-        inputs: ni,
-        outputs: no,
+        inputs: def.inputs.len(),
+        outputs: def.outputs.len(),
         terms_per_input,
         implied_per_output,
         breakpoints,
         pairs,
-    })
+    }
 }
 
 /// Names must be expressible in rule text (see [`parse_rule`](crate::parse_rule)).

@@ -39,8 +39,18 @@ use crate::{ChassisGeometry, RobotError, SteerLimits, WheelConfig};
 /// assert_eq!(braitenberg_robot::TorqueDistribution::default(),
 ///            braitenberg_robot::TorqueDistribution::EqualMagnitude);
 /// ```
+///
+/// With the `serde` feature a value is its `snake_case` name, `"equal_magnitude"` or
+/// `"minimum_norm"` (the names the Python bindings take):
+///
+/// ```
+/// # #[cfg(feature = "serde")]
+/// assert_eq!(serde_json::to_string(&braitenberg_robot::TorqueDistribution::MinimumNorm).unwrap(),
+///            "\"minimum_norm\"");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum TorqueDistribution {
     /// The thesis's even distribution (4.19-4.20): `tau_i = sign(a_i) L / sum |a_j|`.
     #[default]

@@ -8,8 +8,17 @@ use crate::{BodyTwist, Posture, RobotError, wrap_angle};
 /// ```
 /// assert_eq!(braitenberg_robot::Integrator::default(), braitenberg_robot::Integrator::ExactArc);
 /// ```
+///
+/// With the `serde` feature a value is its `snake_case` name, `"exact_arc"` or `"rk4"` (the
+/// names the Python bindings take):
+///
+/// ```
+/// # #[cfg(feature = "serde")]
+/// assert_eq!(serde_json::to_string(&braitenberg_robot::Integrator::Rk4).unwrap(), "\"rk4\"");
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Integrator {
     /// The exact solution for a twist constant over the step (an arc of a circle, or a line).
     #[default]

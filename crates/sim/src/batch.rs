@@ -56,12 +56,12 @@ pub fn run_scenario(scenario: &Scenario) -> Result<RunOutput, SimError> {
 /// ```
 /// use braitenberg_sim::batch::{self, BatchWatch};
 /// use braitenberg_sim::scenario::Scenario;
-/// use braitenberg_sim::WorldFormat;
+/// use braitenberg_sim::TextFormat;
 /// let s = Scenario::from_str(
 ///     "duration_s = 1.0\n[world]\narena = { width_m = 5.0, height_m = 5.0 }\n[robot]\n\
 ///      start = { x_m = 1.0, y_m = 1.0, heading_deg = 0.0 }\n\
 ///      [[behaviors]]\ntype = \"wander\"\n[coordinator]\ntype = \"adder\"\n",
-///     WorldFormat::Toml,
+///     TextFormat::Toml,
 /// )?;
 /// let watch = BatchWatch::new();
 /// let runs = batch::run_all_watched(None, &[s.clone(), s], &watch)?;
@@ -181,10 +181,7 @@ pub fn run_all_watched_with<T: Send>(
             })
             .collect()
     };
-    match threads {
-        None => Ok(work()),
-        Some(t) => on_pool(t, work),
-    }
+    on_threads(threads, work)
 }
 
 /// What a batch keeps of a finished run: the summary, the events, and all its signals or the
@@ -293,24 +290,80 @@ pub fn on_pool<R: Send>(threads: usize, work: impl FnOnce() -> R + Send) -> Resu
     Ok(pool.install(work))
 }
 
-/// A copy of `base` with the value at `path` replaced.
+/// Runs `work` on `threads` threads: a dedicated pool of that many ([`on_pool`]), or rayon's
+/// global pool (one thread per core) for `None`.
 ///
-/// `path` is a dotted path into the scenario's JSON form: `gains.wall_following`, `seed`,
-/// `duration_s`, `world.obstacles.0.at_m.1`, `behaviors.2.seed`. Keys that do not exist yet
-/// are created in tables (so a gain may be set for a behaviour that had the default 1).
+/// ```
+/// use braitenberg_sim::batch::on_threads;
+/// assert_eq!(on_threads(None, || 1 + 1)?, 2);
+/// assert_eq!(on_threads(Some(2), rayon::current_num_threads)?, 2);
+/// assert!(on_threads(Some(0), || ()).is_err());
+/// # Ok::<(), braitenberg_sim::SimError>(())
+/// ```
 ///
 /// # Errors
-/// [`SimError::InvalidField`] naming `path` when it runs through a non-table or past the end
-/// of a list, or the changed scenario no longer deserializes.
+/// [`SimError::InvalidField`] (`threads`) as [`on_pool`].
+pub fn on_threads<R: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> R + Send,
+) -> Result<R, SimError> {
+    match threads {
+        None => Ok(work()),
+        Some(t) => on_pool(t, work),
+    }
+}
+
+/// A copy of `base` with the value at `path` replaced.
+///
+/// `path` is a dotted path into the scenario's JSON form, list entries by index:
+/// `gains.wall_following`, `seed`, `duration_s`, `world.obstacles.0.at_m.1`,
+/// `behaviors.2.seed`. An index may also be written in brackets, `behaviors[2].seed`,
+/// `world.obstacles[0].at_m[1]` (the same path: every `[` reads as `.` and every `]` is
+/// dropped). Keys that do not exist yet are created in tables (so a gain may be set for a
+/// behaviour that had the default 1). A whole float (`3.0`, what numpy sweeps give) also
+/// fits an integer parameter (`seed`).
+///
+/// ```
+/// use braitenberg_sim::{batch, Scenario, TextFormat};
+/// let base = Scenario::from_str(
+///     "[world]\n[robot]\nstart = { x_m = 1.0, y_m = 1.0 }\n[[behaviors]]\ntype = \"wander\"\n",
+///     TextFormat::Toml,
+/// )?;
+/// let s = batch::with_param(&base, "seed", serde_json::json!(7.0))?;
+/// assert_eq!(s.seed, 7);
+/// let e = batch::with_param(&base, "behaviors[3].seed", 1.into()).unwrap_err();
+/// assert!(e.to_string().starts_with("behaviors[3].seed: index 3 past the end"), "{e}");
+/// # Ok::<(), braitenberg_sim::SimError>(())
+/// ```
+///
+/// # Errors
+/// [`SimError::InvalidField`] naming `path` (as given) when it runs through a non-table or
+/// past the end of a list, or the changed scenario no longer deserializes (with a whole
+/// float, the error of the float).
 pub fn with_param(
     base: &Scenario,
     path: &str,
     value: serde_json::Value,
 ) -> Result<Scenario, SimError> {
+    let whole = value
+        .as_f64()
+        .filter(|x| value.is_f64() && x.fract() == 0.0 && x.abs() < 9.0e15);
+    match set_param(base, path, value) {
+        // An integer parameter (`seed`, `behaviors.2.seed`) given as a whole float.
+        Err(e) if whole.is_some() => {
+            let as_int = serde_json::Value::from(whole.unwrap_or_default() as i64);
+            set_param(base, path, as_int).map_err(|_| e)
+        }
+        other => other,
+    }
+}
+
+fn set_param(base: &Scenario, path: &str, value: serde_json::Value) -> Result<Scenario, SimError> {
     let bad = |why: String| SimError::field(path, why);
     let mut doc = serde_json::to_value(base).map_err(|e| bad(e.to_string()))?;
     let mut node = &mut doc;
-    let keys: Vec<&str> = path.split('.').collect();
+    let dotted = path.replace('[', ".").replace(']', "");
+    let keys: Vec<&str> = dotted.split('.').collect();
     for (i, key) in keys.iter().enumerate() {
         let last = i + 1 == keys.len();
         node = match node {
@@ -343,7 +396,7 @@ pub fn with_param(
 }
 
 /// The scenarios of a sweep: `base` with `path` set to each value; names get `path=value`.
-/// Whole values also fit integer parameters (`seed`).
+/// Whole values also fit integer parameters (`seed`), as in [`with_param`].
 ///
 /// # Errors
 /// As [`with_param`].
@@ -355,13 +408,7 @@ pub fn sweep_scenarios(
     values
         .iter()
         .map(|&v| {
-            let mut s = match with_param(base, path, serde_json::Value::from(v)) {
-                // An integer parameter (`seed`, `behaviors.2.seed`) given as a whole float.
-                Err(e) if v.fract() == 0.0 && v.abs() < 9.0e15 => {
-                    with_param(base, path, serde_json::Value::from(v as i64)).map_err(|_| e)?
-                }
-                other => other?,
-            };
+            let mut s = with_param(base, path, serde_json::Value::from(v))?;
             s.name = format!("{} [{path}={v}]", base.name);
             Ok(s)
         })
@@ -387,10 +434,10 @@ pub fn sweep(
 /// ```
 /// use braitenberg_sim::batch;
 /// use braitenberg_sim::scenario::Scenario;
-/// use braitenberg_sim::WorldFormat;
+/// use braitenberg_sim::TextFormat;
 /// let base = Scenario::from_str(
 ///     "[world]\n[robot]\nstart = { x_m = 1.0, y_m = 1.0 }\n[[behaviors]]\ntype = \"wander\"\n",
-///     WorldFormat::Toml,
+///     TextFormat::Toml,
 /// )?;
 /// let grid = batch::grid_scenarios(&base, &[("gains.wander", &[0.2, 0.4]), ("seed", &[1.0, 2.0, 3.0])])?;
 /// assert_eq!(grid.len(), 6);
@@ -438,4 +485,63 @@ pub fn seeds(base: &Scenario, seeds: &[u64]) -> Vec<Result<RunOutput, SimError>>
         })
         .collect();
     run_all(&scenarios)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::format::TextFormat;
+
+    fn base() -> Scenario {
+        Scenario::from_str(
+            "[world]\n[robot]\nstart = { x_m = 1.0, y_m = 1.0 }\n\
+             [[behaviors]]\ntype = \"wander\"\n[[behaviors]]\ntype = \"wander\"\n",
+            TextFormat::Toml,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn bracket_and_dotted_indexes_are_one_path() {
+        let b = base();
+        let dotted = with_param(&b, "behaviors.1.seed", 5.into()).unwrap();
+        let bracketed = with_param(&b, "behaviors[1].seed", 5.into()).unwrap();
+        assert_eq!(dotted, bracketed);
+        let e = with_param(&b, "behaviors[9].seed", 5.into()).unwrap_err();
+        assert!(
+            matches!(&e, SimError::InvalidField { field, reason }
+                if field == "behaviors[9].seed" && reason.contains("past the end")),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn whole_floats_fit_integers_and_fractions_keep_their_error() {
+        let b = base();
+        assert_eq!(
+            with_param(&b, "seed", serde_json::json!(3.0)).unwrap().seed,
+            3
+        );
+        let e = with_param(&b, "seed", serde_json::json!(3.5)).unwrap_err();
+        assert!(
+            matches!(&e, SimError::InvalidField { field, reason }
+                if field == "seed" && reason.contains("invalid type")),
+            "{e}"
+        );
+        // a whole float that fits no integer either keeps the float's error
+        let e = with_param(&b, "name", serde_json::json!(2.0)).unwrap_err();
+        assert!(e.to_string().contains("floating point `2.0`"), "{e}");
+        let names: Vec<u64> = sweep_scenarios(&b, "seed", &[1.0, 2.0])
+            .unwrap()
+            .iter()
+            .map(|s| s.seed)
+            .collect();
+        assert_eq!(names, [1, 2]);
+    }
+
+    #[test]
+    fn on_threads_sizes_the_pool() {
+        assert_eq!(on_threads(Some(3), rayon::current_num_threads).unwrap(), 3);
+        assert!(on_threads(Some(0), || ()).is_err());
+    }
 }

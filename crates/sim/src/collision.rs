@@ -61,6 +61,33 @@ pub enum FootprintSpec {
     },
 }
 
+impl FootprintSpec {
+    /// The radius \[m\] of the smallest disc around the body origin that holds the
+    /// footprint: a circle's radius, a rectangle's farthest corner, a polygon's farthest
+    /// vertex.
+    ///
+    /// ```
+    /// use braitenberg_sim::collision::FootprintSpec;
+    /// let r = FootprintSpec::Rectangle { length_m: 0.6, width_m: 0.8, offset_x_m: 0.1 };
+    /// assert!((r.bounding_radius_m() - 0.5657).abs() < 1e-4); // corner (0.4, 0.4)
+    /// assert_eq!(FootprintSpec::Circle { radius_m: 0.35 }.bounding_radius_m(), 0.35);
+    /// ```
+    pub fn bounding_radius_m(&self) -> f64 {
+        match self {
+            FootprintSpec::Circle { radius_m } => *radius_m,
+            FootprintSpec::Rectangle {
+                length_m,
+                width_m,
+                offset_x_m,
+            } => (offset_x_m.abs() + length_m / 2.0).hypot(width_m / 2.0),
+            FootprintSpec::Polygon { points_m } => points_m
+                .iter()
+                .map(|p| p[0].hypot(p[1]))
+                .fold(0.0, f64::max),
+        }
+    }
+}
+
 #[derive(Debug, Clone)]
 enum FootprintShape {
     Ball(Ball),
@@ -338,5 +365,28 @@ impl World {
                 contact_y_m: c.point.y,
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    #[allow(clippy::float_cmp)]
+    fn bounding_radius_holds_every_point_of_the_footprint() {
+        let rect = FootprintSpec::Rectangle {
+            length_m: 1.0,
+            width_m: 0.5,
+            offset_x_m: -0.25,
+        };
+        // the far corners are 0.75 behind and 0.25 to the side
+        assert_eq!(rect.bounding_radius_m(), 0.75f64.hypot(0.25));
+        let poly = FootprintSpec::Polygon {
+            points_m: vec![[0.3, 0.0], [-0.1, 0.4], [-0.1, -0.2]],
+        };
+        assert_eq!(poly.bounding_radius_m(), 0.1f64.hypot(0.4));
+        let c = FootprintSpec::Circle { radius_m: 0.2 };
+        assert_eq!(c.bounding_radius_m(), 0.2);
     }
 }

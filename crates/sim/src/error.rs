@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use crate::world::{ObjectId, WorldFormat};
+use crate::format::TextFormat;
+use crate::object::ObjectId;
 
 /// Everything that can go wrong while building or querying a simulated world.
 ///
@@ -26,7 +27,7 @@ pub enum SimError {
     #[error("cannot parse {format} text: {message}")]
     Parse {
         /// The format that was being parsed.
-        format: WorldFormat,
+        format: TextFormat,
         /// The parser's message (TOML and YAML name the key, JSON gives line and column).
         message: String,
     },
@@ -34,7 +35,7 @@ pub enum SimError {
     #[error("cannot write {format} text: {message}")]
     Serialize {
         /// The format that was being written.
-        format: WorldFormat,
+        format: TextFormat,
         /// The serializer's message.
         message: String,
     },

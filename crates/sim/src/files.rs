@@ -7,7 +7,7 @@ use braitenberg_control::{BehaviorSpec, MotivationSpec};
 use braitenberg_fuzzy::FuzzySystem;
 
 use crate::error::SimError;
-use crate::world::WorldFormat;
+use crate::format::TextFormat;
 
 /// Largest scenario, world or fuzzy-system text file the simulator reads \[bytes\].
 pub(crate) const MAX_FILE_BYTES: usize = 16 << 20;
@@ -83,7 +83,7 @@ pub fn load_fuzzy_system(
     field: &str,
 ) -> Result<FuzzySystem<'static, f64>, SimError> {
     let path = path.as_ref();
-    let format = WorldFormat::from_path(path)?;
+    let format = TextFormat::from_path(path)?;
     let text = read_text(path)?;
     format
         .parse::<FuzzySystem<'static, f64>>(&text)

@@ -11,6 +11,7 @@
 //! - [`collision`]: footprint collision, clearance and start-posture checks.
 //! - [`rng`]: the deterministic generator behind the noise (braitenberg-control's).
 //! - [`geometry`]: vectors, poses and the libm trigonometry shim.
+//! - [`names`]: enum values by their serde names (for bindings and command lines).
 //!
 //! Queries never allocate after set-up.
 //!
@@ -41,8 +42,11 @@ pub mod control {
 }
 pub mod error;
 mod files;
+pub mod format;
 pub mod geometry;
+pub mod names;
 pub mod nav;
+pub mod object;
 mod parse;
 pub mod recording;
 pub mod scenario;
@@ -61,9 +65,11 @@ pub use coordination::CoordinatorSpec;
 pub use emotions::{EmotionGainer, FuzzyEmotions, MotivationSpec};
 pub use error::SimError;
 pub use files::{build_behavior, load_fuzzy_system};
+pub use format::TextFormat;
 pub use motivation::{FixedGains, Motivation, MotivationInput};
+pub use object::ObjectId;
 pub use recording::{EndReason, Event, EventKind, Recording, RunSummary};
 pub use scenario::Scenario;
 pub use simulation::{AfterGoal, SimConfig, SimSetup, Simulation, StepOutcome};
 pub use sonar::{Mount, PointEcho, Sonar, SonarEcho, SonarRing, SonarRingSpec};
-pub use world::{Goal, ObjectId, Obstacle, RayHit, Target, Wall, World, WorldFormat, WorldSpec};
+pub use world::{Goal, Obstacle, RayHit, Target, Wall, World, WorldSpec};

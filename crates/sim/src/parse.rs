@@ -19,7 +19,7 @@ use serde::de::DeserializeOwned;
 use serde_json::Value;
 
 use crate::error::SimError;
-use crate::world::WorldFormat;
+use crate::format::TextFormat;
 
 /// One segment of a field path.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -117,9 +117,9 @@ fn strip_suffix_at(message: &str, line: usize, col: usize) -> String {
 /// Runs the format's deserialiser under path tracking. `Err(None)` would be a success, so the
 /// result is `Ok(value)` or the failure; a syntax error (no document) gives an empty path and
 /// `syntax = true`.
-fn attempt<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, (Failure, bool)> {
+fn attempt<T: DeserializeOwned>(format: TextFormat, text: &str) -> Result<T, (Failure, bool)> {
     match format {
-        WorldFormat::Toml => {
+        TextFormat::Toml => {
             let de = toml::Deserializer::parse(text).map_err(|e| {
                 let lc = e.span().map(|s| line_col_of(text, s.start));
                 (
@@ -145,7 +145,7 @@ fn attempt<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, (F
                 )
             })
         }
-        WorldFormat::Json => {
+        TextFormat::Json => {
             let mut de = serde_json::Deserializer::from_str(text);
             let out: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
                 let path = segments(e.path());
@@ -174,7 +174,7 @@ fn attempt<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, (F
             })?;
             Ok(out)
         }
-        WorldFormat::Yaml => {
+        TextFormat::Yaml => {
             let de = serde_yaml_ng::Deserializer::from_str(text);
             serde_path_to_error::deserialize(de).map_err(|e| {
                 let path = segments(e.path());
@@ -200,14 +200,14 @@ fn attempt<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, (F
 }
 
 /// The document as a JSON value, to probe (`None` when the format's value type cannot hold it).
-fn as_json(format: WorldFormat, text: &str) -> Option<Value> {
+fn as_json(format: TextFormat, text: &str) -> Option<Value> {
     match format {
-        WorldFormat::Toml => {
+        TextFormat::Toml => {
             let v: toml::Value = toml::from_str(text).ok()?;
             serde_json::to_value(v).ok()
         }
-        WorldFormat::Json => serde_json::from_str(text).ok(),
-        WorldFormat::Yaml => {
+        TextFormat::Json => serde_json::from_str(text).ok(),
+        TextFormat::Yaml => {
             let v: serde_yaml_ng::Value = serde_yaml_ng::from_str(text).ok()?;
             serde_json::to_value(v).ok()
         }
@@ -350,7 +350,7 @@ fn check_yaml_nesting(text: &str) -> Result<(), SimError> {
                     depth += 1;
                     if depth > MAX_YAML_NESTING {
                         return Err(SimError::Parse {
-                            format: WorldFormat::Yaml,
+                            format: TextFormat::Yaml,
                             message: format!(
                                 "collections nested more than {MAX_YAML_NESTING} deep (yaml \
                                  line {line}, column {column}): no scenario needs that; \
@@ -368,10 +368,10 @@ fn check_yaml_nesting(text: &str) -> Result<(), SimError> {
     Ok(())
 }
 
-pub(crate) fn parse<T: DeserializeOwned>(format: WorldFormat, text: &str) -> Result<T, SimError> {
+pub(crate) fn parse<T: DeserializeOwned>(format: TextFormat, text: &str) -> Result<T, SimError> {
     // A UTF-8 byte-order mark (Excel's and Notepad's "UTF-8") is not part of any format.
     let text = text.strip_prefix('\u{FEFF}').unwrap_or(text);
-    if format == WorldFormat::Yaml {
+    if format == TextFormat::Yaml {
         check_yaml_nesting(text)?;
     }
     let (failure, syntax) = match attempt::<T>(format, text) {
@@ -419,7 +419,7 @@ fn refine<T: DeserializeOwned>(
     mut path: Vec<Segment>,
     mut message: String,
     doc: Option<&Value>,
-    format: Option<WorldFormat>,
+    format: Option<TextFormat>,
     at: &str,
 ) -> SimError {
     // Inside a tagged or untagged enum the tracked path stops at the enum: probe deeper.
@@ -438,7 +438,7 @@ fn refine<T: DeserializeOwned>(
     }
     // YAML prefixes the path it saw itself (`behaviors[0]: ...`) unless at the root; the full
     // path leads anyway.
-    let yaml_prefixed = format == Some(WorldFormat::Yaml) && !path.is_empty();
+    let yaml_prefixed = format == Some(TextFormat::Yaml) && !path.is_empty();
     if let Some((head, rest)) = message.split_once(": ").filter(|_| yaml_prefixed) {
         let path_like = !head.is_empty()
             && head
@@ -457,7 +457,7 @@ fn refine<T: DeserializeOwned>(
     }
     if path.is_empty() {
         return SimError::Parse {
-            format: format.unwrap_or(WorldFormat::Json),
+            format: format.unwrap_or(TextFormat::Json),
             message: format!("{message}{at}"),
         };
     }

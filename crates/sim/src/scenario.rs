@@ -63,10 +63,11 @@ use crate::control::{ControlStack, Steering};
 use crate::coordination::CoordinatorSpec;
 use crate::emotions::MotivationSpec;
 use crate::error::SimError;
+use crate::format::TextFormat;
 use crate::motivation::FixedGains;
 use crate::simulation::{AfterGoal, SimConfig, SimSetup, Simulation};
 use crate::sonar::{Sonar, SonarRing, SonarRingSpec, THESIS_MAX_RANGE_M};
-use crate::world::{Goal, Obstacle, Target, Wall, World, WorldFormat, WorldSpec};
+use crate::world::{Goal, Obstacle, Target, Wall, World, WorldSpec};
 use braitenberg_control::CommandFilter;
 
 /// The four walls of an axis-aligned arena.
@@ -827,18 +828,18 @@ impl Scenario {
     /// [`SimError::Parse`] for malformed text or unknown keys, [`SimError::InvalidField`]
     /// for a non-finite number.
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
-    pub fn from_str(text: &str, format: WorldFormat) -> Result<Self, SimError> {
+    pub fn from_str(text: &str, format: TextFormat) -> Result<Self, SimError> {
         let bad = match format {
-            WorldFormat::Toml => {
+            TextFormat::Toml => {
                 let v: toml::Value = format.parse(text)?;
                 find_non_finite_toml(&v, "")
             }
-            WorldFormat::Yaml => {
+            TextFormat::Yaml => {
                 let v: serde_yaml_ng::Value = format.parse(text)?;
                 find_non_finite_yaml(&v, "")
             }
             // JSON has no NaN or infinity literals.
-            WorldFormat::Json => None,
+            TextFormat::Json => None,
         };
         if let Some((path, x)) = bad {
             return Err(SimError::field(path, format!("must be finite (got {x})")));
@@ -872,7 +873,7 @@ impl Scenario {
     /// [`SimError::Io`], [`SimError::UnknownFormat`], and those of [`Scenario::from_str`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
         let path = path.as_ref();
-        let format = WorldFormat::from_path(path)?;
+        let format = TextFormat::from_path(path)?;
         let text = crate::files::read_text(path)?;
         Self::from_str(&text, format)
     }
@@ -881,7 +882,7 @@ impl Scenario {
     ///
     /// # Errors
     /// [`SimError::Serialize`].
-    pub fn to_string(&self, format: WorldFormat) -> Result<String, SimError> {
+    pub fn to_string(&self, format: TextFormat) -> Result<String, SimError> {
         format.write(self)
     }
 
@@ -1093,12 +1094,12 @@ gains:
 
     #[test]
     fn yaml_json_round_trip_and_nan_paths() {
-        let s = Scenario::from_str(YAML, WorldFormat::Yaml).unwrap();
+        let s = Scenario::from_str(YAML, TextFormat::Yaml).unwrap();
         s.validate().unwrap();
-        let json = s.to_string(WorldFormat::Json).unwrap();
-        assert_eq!(Scenario::from_str(&json, WorldFormat::Json).unwrap(), s);
+        let json = s.to_string(TextFormat::Json).unwrap();
+        assert_eq!(Scenario::from_str(&json, TextFormat::Json).unwrap(), s);
         let nan = YAML.replace("y_m: 2.0", "y_m: .nan");
-        let e = Scenario::from_str(&nan, WorldFormat::Yaml).unwrap_err();
+        let e = Scenario::from_str(&nan, TextFormat::Yaml).unwrap_err();
         assert!(
             matches!(&e, SimError::InvalidField { field, .. } if field == "robot.start.y_m"),
             "{e}"

@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use braitenberg_sim::scenario::Scenario;
-//! use braitenberg_sim::{EndReason, WorldFormat};
+//! use braitenberg_sim::{EndReason, TextFormat};
 //! let text = r#"
 //! duration_s = 20.0
 //! stop_on_collision = true
@@ -31,7 +31,7 @@
 //! [[behaviors]]
 //! type = "move_to_goal"
 //! "#;
-//! let mut sim = Scenario::from_str(text, WorldFormat::Toml)?.build()?;
+//! let mut sim = Scenario::from_str(text, TextFormat::Toml)?.build()?;
 //! assert_eq!(sim.run()?, EndReason::GoalsReached);
 //! let rec = sim.recording();
 //! let clearance = rec.signal("obstacle_clearance_m").unwrap();
@@ -461,7 +461,7 @@ impl Simulation {
     /// ```
     /// use braitenberg_sim::behavior::Coordinated;
     /// use braitenberg_sim::scenario::Scenario;
-    /// use braitenberg_sim::WorldFormat;
+    /// use braitenberg_sim::TextFormat;
     /// let text = r#"
     /// [world]
     /// arena = { width_m = 10.0, height_m = 10.0 }
@@ -470,7 +470,7 @@ impl Simulation {
     /// [[behaviors]]
     /// type = "move_to_goal"
     /// "#;
-    /// let mut sim = Scenario::from_str(text, WorldFormat::Toml)?.build()?;
+    /// let mut sim = Scenario::from_str(text, TextFormat::Toml)?.build()?;
     /// let cmd = Coordinated { speed_mps: 0.5, steer_rad: 0.0, yaw_rate_radps: 0.0 };
     /// sim.step_command(cmd)?;
     /// // The physical drive ramps: 1 m/s² for one 10 ms tick gives 0.01 m/s, 0.1 mm.
@@ -1421,7 +1421,7 @@ type = "move_to_goal"
 type = "adder"
 head_on_gain_per_s = 1.0
 "#;
-        crate::scenario::Scenario::from_str(text, crate::world::WorldFormat::Toml)
+        crate::scenario::Scenario::from_str(text, crate::format::TextFormat::Toml)
             .unwrap()
             .build()
             .unwrap()

@@ -32,8 +32,9 @@ use braitenberg_robot::Posture;
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
+use crate::format::TextFormat;
 use crate::geometry::{self, Vec2};
-use crate::world::{MAX_CANDIDATES, ObjectId, World, WorldFormat};
+use crate::world::{MAX_CANDIDATES, ObjectId, World};
 use braitenberg_control::rng::SimRng;
 use parry2d_f64::bounding_volume::Aabb;
 
@@ -50,6 +51,27 @@ pub struct Mount {
     /// Direction of the beam axis, counter-clockwise from body x \[rad\].
     #[serde(default)]
     pub yaw_rad: f64,
+}
+
+impl Mount {
+    /// Where the sensor is when the body is at `posture`: its world position (the origin its
+    /// rays are cast from) and the world direction of its beam axis, `heading + yaw_rad`
+    /// (not wrapped), as a posture.
+    ///
+    /// ```
+    /// use braitenberg_sim::robot::Posture;
+    /// use braitenberg_sim::sonar::Mount;
+    /// let m = Mount { x_m: 0.2, y_m: 0.0, yaw_rad: 0.5 };
+    /// let p = m.in_world(&Posture::new(1.0, 2.0, std::f64::consts::FRAC_PI_2));
+    /// assert!((p.x_m - 1.0).abs() < 1e-12 && (p.y_m - 2.2).abs() < 1e-12);
+    /// assert_eq!(p.heading_rad, std::f64::consts::FRAC_PI_2 + 0.5);
+    /// ```
+    pub fn in_world(&self, posture: &Posture) -> Posture {
+        let (s, c) = geometry::sin_cos(posture.heading_rad);
+        let at = Vec2::new(posture.x_m, posture.y_m)
+            + geometry::rotate(Vec2::new(self.x_m, self.y_m), c, s);
+        Posture::new(at.x, at.y, posture.heading_rad + self.yaw_rad)
+    }
 }
 
 /// How a sonar detects point obstacles ([`crate::world::Obstacle::Point`]).
@@ -481,7 +503,7 @@ impl SonarRing {
     ///
     /// [`SimError::Parse`] or [`SimError::InvalidField`].
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
-    pub fn from_str(text: &str, format: WorldFormat) -> Result<Self, SimError> {
+    pub fn from_str(text: &str, format: TextFormat) -> Result<Self, SimError> {
         Self::new(format.parse(text)?)
     }
 
@@ -651,6 +673,29 @@ impl SonarRing {
             no_echo: object.is_none(),
             true_range_m: best,
             object,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    #[allow(clippy::float_cmp)] // the same arithmetic, so the same bits
+    fn a_mount_in_the_world_is_where_its_rays_start() {
+        let ring = SonarRing::thesis_front();
+        let posture = Posture::new(3.0, -1.0, 2.5);
+        let world = World::new(crate::world::WorldSpec::default()).unwrap();
+        let mut out = vec![SonarEcho::default(); ring.len()];
+        ring.read_exact(&world, &posture, &mut out).unwrap();
+        let (s, c) = geometry::sin_cos(posture.heading_rad);
+        for (sonar, beam) in ring.spec().sonars.iter().zip(&ring.beams) {
+            let p = sonar.mount_in_body.in_world(&posture);
+            let origin =
+                Vec2::new(posture.x_m, posture.y_m) + geometry::rotate(beam.origin_body, c, s);
+            assert_eq!((p.x_m, p.y_m), (origin.x, origin.y));
+            assert_eq!(p.heading_rad, 2.5 + sonar.mount_in_body.yaw_rad);
         }
     }
 }

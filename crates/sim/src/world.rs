@@ -18,7 +18,6 @@
 //! # Ok::<(), braitenberg_sim::SimError>(())
 //! ```
 
-use core::fmt;
 use std::path::Path;
 
 use parry2d_f64::bounding_volume::Aabb;
@@ -28,7 +27,9 @@ use parry2d_f64::shape::{Ball, ConvexPolygon, Segment, Shape};
 use serde::{Deserialize, Serialize};
 
 use crate::error::SimError;
+use crate::format::TextFormat;
 use crate::geometry::{self, Pose, Vec2, v2};
+pub use crate::object::ObjectId;
 
 /// Default collision radius of a point obstacle \[m\].
 pub const DEFAULT_POINT_RADIUS_M: f64 = 0.05;
@@ -190,6 +191,31 @@ impl Obstacle {
             }
         }
         o
+    }
+
+    /// The radius \[m\] of the disc around [`Obstacle::reference_point_m`] that holds the
+    /// obstacle: a point's collision radius, a circle's radius, a polygon's farthest vertex.
+    ///
+    /// ```
+    /// use braitenberg_sim::world::Obstacle;
+    /// let o = Obstacle::Polygon { points_m: vec![[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]] };
+    /// assert_eq!(o.extent_radius_m(), 2f64.sqrt());
+    /// assert_eq!(Obstacle::point([3.0, 4.0]).extent_radius_m(), 0.05);
+    /// ```
+    pub fn extent_radius_m(&self) -> f64 {
+        match self {
+            Obstacle::Point {
+                collision_radius_m, ..
+            } => *collision_radius_m,
+            Obstacle::Circle { radius_m, .. } => *radius_m,
+            Obstacle::Polygon { points_m } => {
+                let c = self.reference_point_m();
+                points_m
+                    .iter()
+                    .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+                    .fold(0.0, f64::max)
+            }
+        }
     }
 
     /// Moves the obstacle by `delta_m`.
@@ -609,33 +635,6 @@ fn validate_target(path: &str, target: &Target) -> Result<(), SimError> {
     Ok(())
 }
 
-/// Which world object a query found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-pub enum ObjectId {
-    /// Segment `segment` of `walls[index]`.
-    Wall {
-        /// Index into [`WorldSpec::walls`].
-        index: u32,
-        /// Which segment of that wall (0 for a plain segment).
-        segment: u32,
-    },
-    /// `obstacles[index]`.
-    Obstacle {
-        /// Index into [`WorldSpec::obstacles`].
-        index: u32,
-    },
-}
-
-impl fmt::Display for ObjectId {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ObjectId::Wall { index, segment } => write!(f, "walls[{index}] (segment {segment})"),
-            ObjectId::Obstacle { index } => write!(f, "obstacles[{index}]"),
-        }
-    }
-}
-
 /// The nearest hit of a ray.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RayHit {
@@ -787,13 +786,14 @@ impl World {
     /// [`SimError::InvalidField`] for bad values.
     ///
     /// ```
-    /// use braitenberg_sim::world::{World, WorldFormat};
+    /// use braitenberg_sim::world::World;
+    /// use braitenberg_sim::TextFormat;
     /// let text = r#"{"obstacles": [{"kind": "circle", "center_m": [1, 1], "radius_m": 0}]}"#;
-    /// let err = World::from_str(text, WorldFormat::Json).unwrap_err();
+    /// let err = World::from_str(text, TextFormat::Json).unwrap_err();
     /// assert_eq!(err.to_string(), "obstacles[0].radius_m: must be > 0 (got 0)");
     /// ```
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
-    pub fn from_str(text: &str, format: WorldFormat) -> Result<Self, SimError> {
+    pub fn from_str(text: &str, format: TextFormat) -> Result<Self, SimError> {
         Self::new(format.parse(text)?)
     }
 
@@ -805,7 +805,7 @@ impl World {
     /// [`SimError::InvalidField`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
         let path = path.as_ref();
-        let format = WorldFormat::from_path(path)?;
+        let format = TextFormat::from_path(path)?;
         let text = crate::files::read_text(path)?;
         Self::from_str(&text, format)
     }
@@ -815,7 +815,7 @@ impl World {
     /// # Errors
     ///
     /// [`SimError::Serialize`] if the format cannot represent a value.
-    pub fn to_string(&self, format: WorldFormat) -> Result<String, SimError> {
+    pub fn to_string(&self, format: TextFormat) -> Result<String, SimError> {
         format.write(&self.spec)
     }
 
@@ -1078,93 +1078,172 @@ impl World {
     }
 }
 
-/// A text format for world, sonar-ring and footprint files.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum WorldFormat {
-    /// TOML (`.toml`).
-    Toml,
-    /// JSON (`.json`).
-    Json,
-    /// YAML (`.yaml`, `.yml`).
-    Yaml,
+/// Margin \[m\] the bounds of a [`Drawing`] keep around the robot at least (its footprint
+/// radius when larger), so that a robot in an empty world still has room on the picture.
+pub const DRAWING_ROBOT_MARGIN_M: f64 = 1.0;
+
+/// A world in the plain form a viewer draws (see [`WorldSpec::drawing`]); serde gives the
+/// dict of `braitenberg.sim.Scenario.world_geometry`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Drawing<'a> {
+    /// Every wall as its segments `[[x0, y0], [x1, y1]]` \[m\].
+    pub walls: Vec<[[f64; 2]; 2]>,
+    /// The obstacles, in world order.
+    pub obstacles: Vec<DrawnObstacle>,
+    /// The goals, in world order.
+    pub goals: Vec<DrawnGoal>,
+    /// The targets, in world order, each at the drawing's time.
+    pub targets: Vec<DrawnTarget<'a>>,
+    /// `[xmin, ymin, xmax, ymax]` \[m\] of everything above and the robot.
+    pub bounds: [f64; 4],
 }
 
-impl fmt::Display for WorldFormat {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            WorldFormat::Toml => "TOML",
-            WorldFormat::Json => "JSON",
-            WorldFormat::Yaml => "YAML",
-        })
+/// An obstacle of a [`Drawing`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DrawnObstacle {
+    /// Its serde kind: `"point"`, `"circle"` or `"polygon"`.
+    pub kind: String,
+    /// [`Obstacle::reference_point_m`] \[m\].
+    pub center: [f64; 2],
+    /// [`Obstacle::extent_radius_m`] \[m\].
+    pub radius: f64,
+    /// A polygon's vertices \[m\]; empty for the other kinds.
+    pub points: Vec<[f64; 2]>,
+}
+
+/// A goal of a [`Drawing`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DrawnGoal {
+    /// Position \[m\].
+    pub at: [f64; 2],
+    /// Reach radius \[m\].
+    pub radius: f64,
+}
+
+/// A target of a [`Drawing`]: its description (serde fields flattened in) and position.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DrawnTarget<'a> {
+    /// The target.
+    #[serde(flatten)]
+    pub target: &'a Target,
+    /// [`Target::position_at`] the drawing's time \[m\].
+    pub position: [f64; 2],
+}
+
+/// Running `[xmin, ymin, xmax, ymax]` of discs.
+struct Bounds([f64; 4]);
+
+impl Bounds {
+    fn add(&mut self, p: [f64; 2], r: f64) {
+        let b = &mut self.0;
+        b[0] = b[0].min(p[0] - r);
+        b[1] = b[1].min(p[1] - r);
+        b[2] = b[2].max(p[0] + r);
+        b[3] = b[3].max(p[1] + r);
     }
 }
 
-impl WorldFormat {
-    /// The format named by a file's extension.
-    ///
-    /// # Errors
-    ///
-    /// [`SimError::UnknownFormat`] for any other extension.
+impl WorldSpec {
+    /// The world as a viewer draws it at time `t_s` \[s\] with the robot at `robot_m`
+    /// (footprint radius `robot_radius_m`): walls as segments, obstacles as kind, centre,
+    /// radius and vertices, goals, targets at `t_s`, and the bounds of all of it. The bounds
+    /// hold every wall end, obstacle disc, goal disc and target position, and a disc around
+    /// the robot of its radius or [`DRAWING_ROBOT_MARGIN_M`], whichever is larger.
     ///
     /// ```
-    /// use braitenberg_sim::world::WorldFormat;
-    /// assert_eq!(WorldFormat::from_path("arena.yml")?, WorldFormat::Yaml);
-    /// assert!(WorldFormat::from_path("arena.txt").is_err());
-    /// # Ok::<(), braitenberg_sim::SimError>(())
+    /// use braitenberg_sim::world::{Obstacle, WorldSpec};
+    /// let spec = WorldSpec::rectangular_arena(10.0, 5.0, [0.0, 0.0])
+    ///     .with_obstacle(Obstacle::Circle { center_m: [12.0, 2.0], radius_m: 0.5 });
+    /// let d = spec.drawing(0.0, [1.0, 1.0], 0.3);
+    /// assert_eq!(d.walls.len(), 4);
+    /// assert_eq!(d.obstacles[0].kind, "circle");
+    /// assert_eq!(d.bounds, [0.0, 0.0, 12.5, 5.0]);
     /// ```
-    pub fn from_path(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let path = path.as_ref();
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("toml") => Ok(WorldFormat::Toml),
-            Some("json") => Ok(WorldFormat::Json),
-            Some("yaml" | "yml") => Ok(WorldFormat::Yaml),
-            _ => Err(SimError::UnknownFormat {
-                path: path.to_path_buf(),
-            }),
+    pub fn drawing(&self, t_s: f64, robot_m: [f64; 2], robot_radius_m: f64) -> Drawing<'_> {
+        let mut bounds = Bounds([
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ]);
+        let mut walls = Vec::new();
+        for w in &self.walls {
+            for (a, b) in w.segments() {
+                let (a, b) = ([a.x, a.y], [b.x, b.y]);
+                bounds.add(a, 0.0);
+                bounds.add(b, 0.0);
+                walls.push([a, b]);
+            }
+        }
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|o| {
+                let center = o.reference_point_m();
+                let radius = o.extent_radius_m();
+                bounds.add(center, radius);
+                DrawnObstacle {
+                    kind: crate::names::name_of(o).unwrap_or_default(),
+                    center,
+                    radius,
+                    points: match o {
+                        Obstacle::Polygon { points_m } => points_m.clone(),
+                        _ => Vec::new(),
+                    },
+                }
+            })
+            .collect();
+        let goals = self
+            .goals
+            .iter()
+            .map(|g| {
+                bounds.add(g.at_m, g.reach_radius_m);
+                DrawnGoal {
+                    at: g.at_m,
+                    radius: g.reach_radius_m,
+                }
+            })
+            .collect();
+        let targets = self
+            .targets
+            .iter()
+            .map(|target| {
+                let position = target.position_at(t_s);
+                bounds.add(position, 0.0);
+                DrawnTarget { target, position }
+            })
+            .collect();
+        bounds.add(robot_m, robot_radius_m.max(DRAWING_ROBOT_MARGIN_M));
+        Drawing {
+            walls,
+            obstacles,
+            goals,
+            targets,
+            bounds: bounds.0,
         }
     }
 
-    /// Deserialises any serde type from text in this format (no validation).
-    ///
-    /// # Errors
-    ///
-    /// [`SimError::InvalidField`] naming the full path of the offending field
-    /// (`behaviors[2].gain_per_s`, `world.obstacles[0].at_m[1]`, an unknown key's own path)
-    /// with the parser's message and, where the format gives it, the line and column;
-    /// [`SimError::Parse`] for malformed text (no field to name), with line and column.
+    /// What the robot heads for at `t_s` \[s\]: with `track_target`, that target (its index
+    /// and position at `t_s`), else goal `goal_index`; `None` when there is no such target or
+    /// goal (all goals done, or none in the world). This is the simulator's choice of
+    /// `Simulation::goal_index` and `SimConfig::track_target`, for displays.
     ///
     /// ```
-    /// use braitenberg_sim::{SimError, WorldFormat, WorldSpec};
-    /// let e = WorldFormat::Toml
-    ///     .parse::<WorldSpec>("[[obstacles]]\nkind = \"point\"\nat_m = [1.0, \"x\"]\n")
-    ///     .unwrap_err();
-    /// assert!(matches!(&e, SimError::InvalidField { field, .. } if field == "obstacles[0].at_m[1]"), "{e}");
+    /// use braitenberg_sim::world::{Goal, WorldSpec};
+    /// let spec = WorldSpec::default().with_goal(Goal { at_m: [3.0, 4.0], reach_radius_m: 0.5 });
+    /// assert_eq!(spec.current_goal(None, 0, 0.0), Some((0, [3.0, 4.0])));
+    /// assert_eq!(spec.current_goal(None, 1, 0.0), None);
+    /// assert_eq!(spec.current_goal(Some(0), 0, 0.0), None); // no targets
     /// ```
-    pub fn parse<T: serde::de::DeserializeOwned>(self, text: &str) -> Result<T, SimError> {
-        crate::parse::parse(self, text)
-    }
-
-    /// Serialises any serde type as text in this format.
-    ///
-    /// # Errors
-    ///
-    /// [`SimError::Serialize`] with the serializer's message.
-    pub fn write<T: Serialize>(self, value: &T) -> Result<String, SimError> {
-        let err = |message: String| SimError::Serialize {
-            format: self,
-            message,
-        };
-        match self {
-            WorldFormat::Toml => toml::to_string_pretty(value).map_err(|e| err(e.to_string())),
-            WorldFormat::Json => {
-                serde_json::to_string_pretty(value).map_err(|e| err(e.to_string()))
-            }
-            WorldFormat::Yaml => serde_yaml_ng::to_string(value).map_err(|e| err(e.to_string())),
+    pub fn current_goal(
+        &self,
+        track_target: Option<usize>,
+        goal_index: usize,
+        t_s: f64,
+    ) -> Option<(usize, [f64; 2])> {
+        match track_target {
+            Some(i) => self.targets.get(i).map(|t| (i, t.position_at(t_s))),
+            None => self.goals.get(goal_index).map(|g| (goal_index, g.at_m)),
         }
     }
 }
@@ -1199,6 +1278,73 @@ mod tests {
             .cast_ray(Vec2::new(5.0, 1.5), Vec2::new(-1.0, 0.0), 10.0)
             .unwrap();
         assert!((hit.distance_m - 4.0).abs() < 1e-9, "{hit:?}");
+    }
+
+    #[test]
+    fn drawing_bounds_hold_every_object_and_the_robot() {
+        let spec = WorldSpec::default()
+            .with_obstacle(Obstacle::Circle {
+                center_m: [5.0, 5.0],
+                radius_m: 2.0,
+            })
+            .with_obstacle(Obstacle::Polygon {
+                points_m: vec![[4.0, 4.0], [6.0, 4.0], [5.0, 5.0]],
+            })
+            .with_goal(Goal {
+                at_m: [10.0, 0.0],
+                reach_radius_m: 0.5,
+            })
+            .with_target(Target::Linear {
+                start_m: [0.0, -3.0],
+                velocity_mps: [1.0, 0.0],
+            });
+        let d = spec.drawing(2.0, [0.0, 0.0], 0.2);
+        assert!(d.walls.is_empty());
+        let kinds: Vec<&str> = d.obstacles.iter().map(|o| o.kind.as_str()).collect();
+        assert_eq!(kinds, ["circle", "polygon"]);
+        assert!(d.obstacles[0].points.is_empty());
+        assert_eq!(d.obstacles[1].points.len(), 3);
+        assert_eq!(d.targets[0].position, [2.0, -3.0]);
+        // x: robot margin 1 on the left, goal disc on the right; y: target below, circle above
+        assert_eq!(d.bounds, [-1.0, -3.0, 10.5, 7.0]);
+        // a large footprint beats the margin
+        assert_eq!(spec.drawing(2.0, [0.0, 0.0], 4.0).bounds[0], -4.0);
+        let json = serde_json::to_value(&d).unwrap();
+        assert_eq!(json["targets"][0]["kind"], "linear");
+        assert_eq!(json["targets"][0]["position"][0], 2.0);
+    }
+
+    #[test]
+    fn current_goal_follows_the_target_when_tracking() {
+        let spec = WorldSpec::default()
+            .with_goal(Goal {
+                at_m: [1.0, 1.0],
+                reach_radius_m: 0.5,
+            })
+            .with_target(Target::Linear {
+                start_m: [0.0, 0.0],
+                velocity_mps: [0.5, 0.0],
+            });
+        assert_eq!(spec.current_goal(None, 0, 4.0), Some((0, [1.0, 1.0])));
+        assert_eq!(spec.current_goal(Some(0), 0, 4.0), Some((0, [2.0, 0.0])));
+        assert_eq!(spec.current_goal(Some(1), 0, 4.0), None);
+    }
+
+    #[test]
+    fn format_names_are_the_serde_names() {
+        assert_eq!(
+            crate::names::names_of::<TextFormat>(),
+            ["toml", "json", "yaml", "yml"]
+        );
+        for (name, f) in [
+            ("TOML", TextFormat::Toml),
+            ("json", TextFormat::Json),
+            ("Yml", TextFormat::Yaml),
+        ] {
+            assert_eq!(TextFormat::from_name(name), Some(f));
+        }
+        assert_eq!(TextFormat::from_path("a/b.YAML").unwrap(), TextFormat::Yaml);
+        assert!(TextFormat::from_path("noext").is_err());
     }
 
     #[test]

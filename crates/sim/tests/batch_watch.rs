@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use braitenberg_sim::WorldFormat;
+use braitenberg_sim::TextFormat;
 use braitenberg_sim::batch::{self, BatchWatch};
 use braitenberg_sim::scenario::Scenario;
 
@@ -16,7 +16,7 @@ fn scenario(duration_s: f64) -> Scenario {
          [[behaviors]]\ntype = \"avoid_obstacle\"\n[[behaviors]]\ntype = \"move_to_goal\"\n\
          [coordinator]\ntype = \"adder\"\n"
     );
-    Scenario::from_str(&text, WorldFormat::Toml).unwrap()
+    Scenario::from_str(&text, TextFormat::Toml).unwrap()
 }
 
 #[test]

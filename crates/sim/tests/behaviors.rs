@@ -3,6 +3,7 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
+use braitenberg_sim::TextFormat;
 use braitenberg_sim::behavior::{Behavior, Coordinator, GoalView, MotionCommand, Perception};
 use braitenberg_sim::behaviors::{
     AvoidObstacle, BackUp, BehaviorSpec, HeadOn, MoveToGoal, ObstacleSource,
@@ -18,7 +19,7 @@ use braitenberg_sim::emotions::{
 use braitenberg_sim::motivation::{Motivation, MotivationInput};
 use braitenberg_sim::robot::Posture;
 use braitenberg_sim::sonar::SonarRing;
-use braitenberg_sim::world::{Obstacle, World, WorldFormat, WorldSpec};
+use braitenberg_sim::world::{Obstacle, World, WorldSpec};
 use braitenberg_sim::{ControlError, SonarReading};
 use braitenberg_sim::{Footprint, SonarEcho};
 use braitenberg_test_support::{CountingAllocator, allocations};
@@ -1155,7 +1156,7 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
     for s in &file.behaviors {
         assert_eq!(s.build().unwrap().name(), s.name());
     }
-    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         let again: File = format.parse(&format.write(&file).unwrap()).unwrap();
         assert_eq!(again.behaviors, file.behaviors, "{format}");
     }
@@ -1206,7 +1207,7 @@ fn fuzzy_behaviours_load_user_systems_from_files() {
     std::fs::create_dir_all(&dir).unwrap();
     let system = braitenberg_sim::fuzzy::thesis::obstacle_avoidance::<f64>().unwrap();
     let path = dir.join("avoid.json");
-    std::fs::write(&path, WorldFormat::Json.write(&system).unwrap()).unwrap();
+    std::fs::write(&path, TextFormat::Json.write(&system).unwrap()).unwrap();
     let spec: BehaviorSpec = toml::from_str(&format!(
         "type = \"avoid_obstacle\"\nsystem_file = {:?}",
         path.to_str().unwrap()
@@ -1221,7 +1222,7 @@ fn fuzzy_behaviours_load_user_systems_from_files() {
     // A goal system where an avoid system is expected: the error names the behaviour.
     let goal_path = dir.join("goal.json");
     let goal = braitenberg_sim::fuzzy::thesis::move_to_goal::<f64>().unwrap();
-    std::fs::write(&goal_path, WorldFormat::Json.write(&goal).unwrap()).unwrap();
+    std::fs::write(&goal_path, TextFormat::Json.write(&goal).unwrap()).unwrap();
     let spec: BehaviorSpec = toml::from_str(&format!(
         "type = \"avoid_obstacle\"\nsystem_file = {:?}",
         goal_path.to_str().unwrap()
@@ -1276,9 +1277,9 @@ fn coordinator_specs_build_every_method_and_name_bad_fields() {
         let spec: CoordinatorSpec = toml::from_str(text).unwrap();
         assert_eq!(spec.type_name(), name);
         assert_eq!(spec.build(&names).unwrap().name(), name);
-        let json = WorldFormat::Json.write(&spec).unwrap();
+        let json = TextFormat::Json.write(&spec).unwrap();
         assert_eq!(
-            WorldFormat::Json.parse::<CoordinatorSpec>(&json).unwrap(),
+            TextFormat::Json.parse::<CoordinatorSpec>(&json).unwrap(),
             spec
         );
     }
@@ -1363,9 +1364,9 @@ fn motivation_specs_build_and_name_bad_fields() {
         if name == "fixed" {
             assert_eq!(gains, [1.0, 2.0, 1.0, 1.0, 1.0]);
         }
-        let yaml = WorldFormat::Yaml.write(&spec).unwrap();
+        let yaml = TextFormat::Yaml.write(&spec).unwrap();
         assert_eq!(
-            WorldFormat::Yaml.parse::<MotivationSpec>(&yaml).unwrap(),
+            TextFormat::Yaml.parse::<MotivationSpec>(&yaml).unwrap(),
             spec
         );
     }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use braitenberg_robot::ChassisConfig;
 use braitenberg_sim::CommandFilter;
-use braitenberg_sim::WorldFormat;
+use braitenberg_sim::TextFormat;
 use braitenberg_sim::recording::{EndReason, Recording};
 use braitenberg_sim::scenario::{Actuators, DriveSpec, Scenario};
 
@@ -139,7 +139,7 @@ fn a_custom_chassis_round_trips_through_every_format() {
     c.frame_mass_kg = 40.0;
     c.wheels[0].steer.max_rate_radps = Some(2.0);
     let s = with_chassis(&c);
-    for f in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for f in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         let text = s.to_string(f).unwrap();
         let back = Scenario::from_str(&text, f).unwrap_or_else(|e| panic!("{f}: {e}\n{text}"));
         assert_eq!(back.robot.drive, s.robot.drive, "{f}");

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use braitenberg_sim::control::Steering;
 use braitenberg_sim::recording::{EndReason, RunSummary};
 use braitenberg_sim::scenario::{Actuators, DriveSpec, Scenario};
-use braitenberg_sim::{SimError, WorldFormat};
+use braitenberg_sim::{SimError, TextFormat};
 
 fn goal_around_obstacle() -> Scenario {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -69,7 +69,7 @@ fn default_steering_follows_the_drive() {
     // back, so the thesis scenarios read and write exactly as before.
     let s = goal_around_obstacle();
     assert_eq!(s.steering, None);
-    assert!(!s.to_string(WorldFormat::Toml).unwrap().contains("steering"));
+    assert!(!s.to_string(TextFormat::Toml).unwrap().contains("steering"));
     let sim = s.build().unwrap();
     assert_eq!(sim.control().steering(), Steering::BodyTwist);
     let sim = with_drive(differential()).build().unwrap();
@@ -147,18 +147,18 @@ fn explicit_turn_rate_is_used_and_a_bad_one_is_refused() {
         assert!(e.to_string().contains("> 0"), "{e}");
     }
     // From text: a zero rate names the field; a NaN is caught by the parser, same path.
-    let base = goal_around_obstacle().to_string(WorldFormat::Toml).unwrap();
+    let base = goal_around_obstacle().to_string(TextFormat::Toml).unwrap();
     let text = format!(
         "steering = {{ turn_toward = {{ turn_rate_per_s = 0.0 }} }}\n{}",
         base.replace("kind = \"four_wheel_steer\"", "kind = \"differential\"")
     );
-    let e = Scenario::from_str(&text, WorldFormat::Toml)
+    let e = Scenario::from_str(&text, TextFormat::Toml)
         .unwrap()
         .build()
         .map(drop)
         .unwrap_err();
     assert_eq!(field_of(&e), "steering.turn_toward.turn_rate_per_s", "{e}");
-    let e = Scenario::from_str(&text.replace("= 0.0 }", "= nan }"), WorldFormat::Toml)
+    let e = Scenario::from_str(&text.replace("= 0.0 }", "= nan }"), TextFormat::Toml)
         .map(drop)
         .unwrap_err();
     assert_eq!(field_of(&e), "steering.turn_toward.turn_rate_per_s", "{e}");
@@ -190,12 +190,12 @@ fn sideways_steering_with_a_non_holonomic_drive_is_refused_naming_steering() {
     s.steering = Some(Steering::TURN_TOWARD);
     assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "steering");
     // The same from a file: the refusal comes at build time, naming `steering`.
-    let base = goal_around_obstacle().to_string(WorldFormat::Toml).unwrap();
+    let base = goal_around_obstacle().to_string(TextFormat::Toml).unwrap();
     let text = format!(
         "steering = \"body_twist\"\n{}",
         base.replace("kind = \"four_wheel_steer\"", "kind = \"differential\"")
     );
-    let s = Scenario::from_str(&text, WorldFormat::Toml).unwrap();
+    let s = Scenario::from_str(&text, TextFormat::Toml).unwrap();
     assert_eq!(s.robot.drive, differential());
     assert_eq!(s.steering, Some(Steering::BodyTwist));
     assert_eq!(field_of(&s.validate().unwrap_err()), "steering");

@@ -3,7 +3,7 @@
 #![allow(missing_docs, clippy::print_stderr)]
 
 use braitenberg_sim::scenario::Scenario;
-use braitenberg_sim::{SimError, WorldFormat};
+use braitenberg_sim::{SimError, TextFormat};
 
 /// A valid scenario: avoid, move to goal and head-on round a point obstacle.
 const TOML: &str = r#"
@@ -34,12 +34,12 @@ gain_per_s = 1.5
 type = "adder"
 "#;
 
-fn formats() -> Vec<(WorldFormat, String)> {
-    let s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+fn formats() -> Vec<(TextFormat, String)> {
+    let s = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     vec![
-        (WorldFormat::Toml, TOML.to_string()),
-        (WorldFormat::Json, s.to_string(WorldFormat::Json).unwrap()),
-        (WorldFormat::Yaml, s.to_string(WorldFormat::Yaml).unwrap()),
+        (TextFormat::Toml, TOML.to_string()),
+        (TextFormat::Json, s.to_string(TextFormat::Json).unwrap()),
+        (TextFormat::Yaml, s.to_string(TextFormat::Yaml).unwrap()),
     ]
 }
 
@@ -52,7 +52,7 @@ fn field_of(e: &SimError) -> String {
 }
 
 /// Parses `text`, which must fail, and returns the error.
-fn refused(format: WorldFormat, text: &str) -> SimError {
+fn refused(format: TextFormat, text: &str) -> SimError {
     match Scenario::from_str(text, format) {
         Ok(s) => s.build().map(drop).expect_err("should be refused"),
         Err(e) => e,
@@ -60,14 +60,14 @@ fn refused(format: WorldFormat, text: &str) -> SimError {
 }
 
 /// Edits a scenario as a JSON document, then writes it back in `format`.
-fn edited(format: WorldFormat, edit: impl Fn(&mut serde_json::Value)) -> String {
-    let s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+fn edited(format: TextFormat, edit: impl Fn(&mut serde_json::Value)) -> String {
+    let s = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     let mut doc = serde_json::to_value(&s).unwrap();
     edit(&mut doc);
     match format {
-        WorldFormat::Toml => toml::to_string(&doc).unwrap(),
-        WorldFormat::Json => serde_json::to_string_pretty(&doc).unwrap(),
-        WorldFormat::Yaml => serde_yaml_ng::to_string(&doc).unwrap(),
+        TextFormat::Toml => toml::to_string(&doc).unwrap(),
+        TextFormat::Json => serde_json::to_string_pretty(&doc).unwrap(),
+        TextFormat::Yaml => serde_yaml_ng::to_string(&doc).unwrap(),
     }
 }
 
@@ -181,7 +181,7 @@ const CASES: [(&str, Edit, &str); 18] = [
 
 #[test]
 fn every_bad_input_names_its_field_in_every_format() {
-    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         for (what, edit, field) in CASES {
             let text = edited(format, edit);
             let e = refused(format, &text);
@@ -193,7 +193,7 @@ fn every_bad_input_names_its_field_in_every_format() {
 
 #[test]
 fn parse_errors_give_line_and_column() {
-    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         let text = edited(format, |d| d["behaviors"][2]["gain_per_s"] = "fast".into());
         let e = refused(format, &text);
         let SimError::InvalidField { reason, .. } = &e else {
@@ -204,7 +204,7 @@ fn parse_errors_give_line_and_column() {
     }
     // The TOML type error of `dt_s` sits on line 3 of this text, its value at column 8.
     let e = refused(
-        WorldFormat::Toml,
+        TextFormat::Toml,
         &TOML.replace("dt_s = 0.01", "dt_s = \"x\""),
     );
     assert_eq!(
@@ -212,17 +212,17 @@ fn parse_errors_give_line_and_column() {
         "dt_s: invalid type: string \"x\", expected f64 (TOML line 3, column 8)"
     );
     // Malformed text has no field: a parse error with the place.
-    let e = refused(WorldFormat::Toml, "name = \n");
+    let e = refused(TextFormat::Toml, "name = \n");
     assert!(
         matches!(&e, SimError::Parse { message, .. } if message.contains("line 1")),
         "{e}"
     );
-    let e = refused(WorldFormat::Json, "{\"name\": }");
+    let e = refused(TextFormat::Json, "{\"name\": }");
     assert!(
         matches!(&e, SimError::Parse { message, .. } if message.contains("(JSON line 1, column 10)")),
         "{e}"
     );
-    let e = refused(WorldFormat::Yaml, "name: [\n");
+    let e = refused(TextFormat::Yaml, "name: [\n");
     assert!(
         matches!(&e, SimError::Parse { message, .. } if message.contains("(YAML line 2, column 1)")),
         "{e}"
@@ -233,25 +233,25 @@ fn parse_errors_give_line_and_column() {
 fn nan_anywhere_is_refused() {
     // In the text: TOML and YAML have NaN literals; JSON has none, so "NaN" is malformed.
     let e = refused(
-        WorldFormat::Toml,
+        TextFormat::Toml,
         &TOML.replace("gain_per_s = 1.5", "gain_per_s = nan"),
     );
     assert_eq!(field_of(&e), "behaviors[2].gain_per_s", "{e}");
     let e = refused(
-        WorldFormat::Toml,
+        TextFormat::Toml,
         &TOML.replace("[10.0, 10.2]", "[10.0, -inf]"),
     );
     assert_eq!(field_of(&e), "world.obstacles[0].at_m[1]", "{e}");
-    let yaml = edited(WorldFormat::Yaml, |d| {
+    let yaml = edited(TextFormat::Yaml, |d| {
         d["robot"]["start"]["y_m"] = 1234.5.into();
     });
-    let e = refused(WorldFormat::Yaml, &yaml.replace("1234.5", ".nan"));
+    let e = refused(TextFormat::Yaml, &yaml.replace("1234.5", ".nan"));
     assert_eq!(field_of(&e), "robot.start.y_m", "{e}");
-    let json = edited(WorldFormat::Json, |d| d["duration_s"] = 1234.5.into());
-    let e = refused(WorldFormat::Json, &json.replace("1234.5", "NaN"));
+    let json = edited(TextFormat::Json, |d| d["duration_s"] = 1234.5.into());
+    let e = refused(TextFormat::Json, &json.replace("1234.5", "NaN"));
     assert!(matches!(e, SimError::Parse { .. }), "{e}");
     // Built in code: every number is checked before anything is built.
-    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let base = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     let mut s = base.clone();
     s.gains.insert("head_on".into(), f64::NAN);
     assert_eq!(field_of(&s.build().unwrap_err()), "gains.head_on");
@@ -269,7 +269,7 @@ fn nan_anywhere_is_refused() {
 #[test]
 fn a_robot_starting_inside_an_obstacle_is_refused() {
     let text = TOML.replace("x_m = 3.0, y_m = 10.0", "x_m = 10.0, y_m = 10.1");
-    let e = refused(WorldFormat::Toml, &text);
+    let e = refused(TextFormat::Toml, &text);
     assert!(
         matches!(
             e,
@@ -292,7 +292,7 @@ fn a_robot_starting_inside_an_obstacle_is_refused() {
 /// panic), and a tick long enough to tunnel through obstacles is refused.
 #[test]
 fn run_lengths_and_ticks_beyond_the_limits_are_refused_before_allocating() {
-    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let base = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     for (duration_s, dt_s, field, words) in [
         (1e9, 0.01, "duration_s", "more than max_ticks = 10000000"),
         (1e30, 0.01, "duration_s", "raise max_ticks"),
@@ -323,7 +323,7 @@ fn run_lengths_and_ticks_beyond_the_limits_are_refused_before_allocating() {
     assert_eq!(field_of(&s.build().map(drop).unwrap_err()), "max_ticks");
     // The limits are scenario keys.
     let text = TOML.replace("duration_s = 5.0", "duration_s = 5.0\nmax_ticks = 400");
-    let e = Scenario::from_str(&text, WorldFormat::Toml)
+    let e = Scenario::from_str(&text, TextFormat::Toml)
         .unwrap()
         .build()
         .map(drop)
@@ -339,7 +339,7 @@ fn run_lengths_and_ticks_beyond_the_limits_are_refused_before_allocating() {
 fn stepping_ends_at_the_time_limit_as_run_does() {
     use braitenberg_sim::recording::EndReason;
     use braitenberg_sim::simulation::StepOutcome;
-    let mut s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let mut s = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     s.world.goals.clear();
     s.duration_s = 1.0;
     let mut stepped = s.build().unwrap();
@@ -384,7 +384,7 @@ fn a_byte_order_mark_is_skipped_in_every_format() {
 #[test]
 fn deeply_nested_yaml_is_refused_quickly() {
     let deep = format!("name: {}", "[".repeat(100_000));
-    let e = Scenario::from_str(&deep, WorldFormat::Yaml).unwrap_err();
+    let e = Scenario::from_str(&deep, TextFormat::Yaml).unwrap_err();
     let msg = e.to_string();
     assert!(
         msg.contains("nested more than 64 deep (yaml line 1, column 71)"),
@@ -393,14 +393,14 @@ fn deeply_nested_yaml_is_refused_quickly() {
     // Quoted and commented brackets are text.
     let text = format!(
         "{}\nnotes: \"{}\" # {}\n",
-        Scenario::from_str(TOML, WorldFormat::Toml)
+        Scenario::from_str(TOML, TextFormat::Toml)
             .unwrap()
-            .to_string(WorldFormat::Yaml)
+            .to_string(TextFormat::Yaml)
             .unwrap(),
         "[".repeat(100),
         "{".repeat(100)
     );
-    let e = Scenario::from_str(&text, WorldFormat::Yaml).unwrap_err();
+    let e = Scenario::from_str(&text, TextFormat::Yaml).unwrap_err();
     // The stray key is the error now, not the nesting.
     assert!(!e.to_string().contains("nested"), "{e}");
     assert!(e.to_string().contains("notes"), "{e}");
@@ -411,7 +411,7 @@ fn deeply_nested_yaml_is_refused_quickly() {
 /// and a gain that turns every response into infinity.
 #[test]
 fn a_start_outside_the_arena_and_absurd_gains_are_refused() {
-    let base = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let base = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     let mut s = base.clone();
     s.robot.start.x_m = 25.0;
     let e = s.build().map(drop).unwrap_err();
@@ -438,7 +438,7 @@ fn a_start_outside_the_arena_and_absurd_gains_are_refused() {
 /// and the behaviour, in every format; with the key and a target it builds and tracks.
 #[test]
 fn a_track_behaviour_without_track_target_is_refused_naming_the_key() {
-    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         let text = edited(format, |doc| {
             doc["behaviors"][2] = serde_json::json!({"type": "track", "name": "follow"});
         });
@@ -455,7 +455,7 @@ fn a_track_behaviour_without_track_target_is_refused_naming_the_key() {
             assert!(msg.contains(part), "{format}: {part:?} not in {msg}");
         }
     }
-    let mut s = Scenario::from_str(TOML, WorldFormat::Toml).unwrap();
+    let mut s = Scenario::from_str(TOML, TextFormat::Toml).unwrap();
     s.behaviors[2] = serde_json::from_value(serde_json::json!({"type": "track"})).unwrap();
     s.world.targets = vec![braitenberg_sim::Target::Linear {
         start_m: [10.0, 5.0],

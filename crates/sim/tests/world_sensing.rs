@@ -4,12 +4,11 @@
 use approx::assert_relative_eq;
 use braitenberg_robot::Posture;
 use braitenberg_sim::SimError;
+use braitenberg_sim::TextFormat;
 use braitenberg_sim::collision::{Footprint, FootprintSpec};
 use braitenberg_sim::geometry::{Vec2, unit};
 use braitenberg_sim::sonar::{PointEcho, Sonar, SonarEcho, SonarRing, SonarRingSpec};
-use braitenberg_sim::world::{
-    Goal, ObjectId, Obstacle, Target, Wall, World, WorldFormat, WorldSpec,
-};
+use braitenberg_sim::world::{Goal, ObjectId, Obstacle, Target, Wall, World, WorldSpec};
 use braitenberg_test_support::{CountingAllocator, allocations_during};
 
 /// Counts heap allocations per thread, so that tests running in parallel do not disturb each
@@ -342,7 +341,7 @@ fn hand_written_sonar_ring() {
         beam_width_rad = 0.1
         max_range_m = 5.0
     "#;
-    let mut r = SonarRing::from_str(text, WorldFormat::Toml).unwrap();
+    let mut r = SonarRing::from_str(text, TextFormat::Toml).unwrap();
     assert_eq!(r.len(), 2);
     assert_eq!(r.ray_count(), 5 + 8);
     assert_eq!(r.spec().sonars[1].point_echo, PointEcho::Cone);
@@ -354,7 +353,7 @@ fn hand_written_sonar_ring() {
     // Unknown keys are refused.
     let err = SonarRing::from_str(
         "[[sonars]]\nname = \"a\"\nbeam_width_rad = 0.1\nmax_range_m = 1.0\nrange = 2.0\n",
-        WorldFormat::Toml,
+        TextFormat::Toml,
     )
     .unwrap_err();
     assert!(err.to_string().contains("range"), "{err}");
@@ -735,9 +734,9 @@ fn world_file_round_trips() {
     let dir = std::env::temp_dir().join(format!("braitenberg-sim-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (format, ext) in [
-        (WorldFormat::Toml, "toml"),
-        (WorldFormat::Json, "json"),
-        (WorldFormat::Yaml, "yaml"),
+        (TextFormat::Toml, "toml"),
+        (TextFormat::Json, "json"),
+        (TextFormat::Yaml, "yaml"),
     ] {
         let text = world.to_string(format).unwrap();
         let back = World::from_str(&text, format).unwrap();
@@ -766,7 +765,7 @@ fn hand_written_toml_world() {
         at_m = [18.0, 8.0]
         reach_radius_m = 0.5
     "#;
-    let world = World::from_str(text, WorldFormat::Toml).unwrap();
+    let world = World::from_str(text, TextFormat::Toml).unwrap();
     assert_eq!(
         world.spec().obstacles[0],
         Obstacle::Point {
@@ -784,7 +783,7 @@ fn sonar_ring_and_footprint_files_round_trip() {
     spec.sonars[1].noise_sigma_per_m = 0.01;
     spec.sonars[2].point_echo = PointEcho::RaysOnly;
     spec.noise_seed = 77;
-    for format in [WorldFormat::Toml, WorldFormat::Json, WorldFormat::Yaml] {
+    for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
         let text = format.write(&spec).unwrap();
         let back: SonarRingSpec = format.parse(&text).unwrap();
         assert_eq!(back, spec, "{format}:\n{text}");
@@ -800,7 +799,7 @@ fn sonar_ring_and_footprint_files_round_trip() {
         assert_eq!(back, fp);
     }
     // A bad footprint in a file is refused with its field.
-    let err = WorldFormat::Json
+    let err = TextFormat::Json
         .parse::<Footprint>(r#"{"kind": "circle", "radius_m": 0}"#)
         .unwrap_err();
     assert!(
@@ -811,14 +810,14 @@ fn sonar_ring_and_footprint_files_round_trip() {
 
 // ---------------------------------------------------------------- bad input
 
-fn world_err(text: &str, format: WorldFormat) -> String {
+fn world_err(text: &str, format: TextFormat) -> String {
     World::from_str(text, format).unwrap_err().to_string()
 }
 
 #[test]
 fn bad_world_values_name_the_field() {
-    use WorldFormat::{Json, Toml, Yaml};
-    let cases: &[(&str, WorldFormat, &str)] = &[
+    use TextFormat::{Json, Toml, Yaml};
+    let cases: &[(&str, TextFormat, &str)] = &[
         (
             r#"{"obstacles": [{"kind": "point", "at_m": [1, 1]}, {"kind": "point", "at_m": [2, 2]},
                 {"kind": "circle", "center_m": [3, 3], "radius_m": -0.5}]}"#,
@@ -905,7 +904,7 @@ fn malformed_files_are_parse_errors_naming_the_key() {
     // Unknown field: the full path of the unknown key, with the place.
     let e = world_err(
         "[[obstacles]]\nkind = \"circle\"\ncenter_m = [1.0, 1.0]\nradius = 1.0\n",
-        WorldFormat::Toml,
+        TextFormat::Toml,
     );
     assert!(
         e.starts_with("obstacles[0].radius: unknown field `radius`"),
@@ -915,18 +914,18 @@ fn malformed_files_are_parse_errors_naming_the_key() {
     // Missing field.
     let e = world_err(
         "obstacles:\n  - kind: circle\n    center_m: [1.0, 1.0]\n",
-        WorldFormat::Yaml,
+        TextFormat::Yaml,
     );
     assert!(
         e.starts_with("obstacles[0].radius_m: missing field `radius_m`"),
         "{e}"
     );
     // Unknown kind.
-    let e = world_err(r#"{"walls": [{"kind": "arc"}]}"#, WorldFormat::Json);
+    let e = world_err(r#"{"walls": [{"kind": "arc"}]}"#, TextFormat::Json);
     assert!(e.starts_with("walls[0].kind: unknown variant `arc`"), "{e}");
     assert!(e.ends_with("(JSON line 1, column 25)"), "{e}");
     // Malformed text: a parse error with the place.
-    let e = world_err("obstacles = [", WorldFormat::Toml);
+    let e = world_err("obstacles = [", TextFormat::Toml);
     assert!(e.starts_with("cannot parse TOML text"), "{e}");
     assert!(e.contains("line 1, column"), "{e}");
     // Unknown extension.

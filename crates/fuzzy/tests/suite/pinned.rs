@@ -119,7 +119,7 @@ fn outputs_are_pinned_to_the_bit() {
     got.push((
         "obstacle_avoidance product",
         hash(&variant(|d| {
-            d.operators.implication = TNorm::AlgebraicProduct
+            d.operators.implication = TNorm::AlgebraicProduct;
         })),
     ));
     got.push((

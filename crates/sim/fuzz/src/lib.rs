@@ -14,10 +14,10 @@
 
 use braitenberg_sim::scenario::Scenario;
 use braitenberg_sim::simulation::StepOutcome;
-use braitenberg_sim::{SimError, WorldFormat};
+use braitenberg_sim::{SimError, TextFormat};
 
 /// The three scenario formats, in a fixed order.
-pub const FORMATS: [WorldFormat; 3] = [WorldFormat::Toml, WorldFormat::Yaml, WorldFormat::Json];
+pub const FORMATS: [TextFormat; 3] = [TextFormat::Toml, TextFormat::Yaml, TextFormat::Json];
 
 /// Ticks a built simulation runs per input.
 pub const STEPS: usize = 64;
@@ -31,7 +31,7 @@ pub fn check(data: &[u8]) {
 }
 
 /// The checks for one format; returns whether the text read as a scenario.
-pub fn check_format(text: &str, format: WorldFormat) -> bool {
+pub fn check_format(text: &str, format: TextFormat) -> bool {
     let scenario = match Scenario::from_str(text, format) {
         Ok(s) => s,
         Err(e) => {
@@ -42,7 +42,7 @@ pub fn check_format(text: &str, format: WorldFormat) -> bool {
             return false;
         }
     };
-    for target in [format, WorldFormat::Json] {
+    for target in [format, TextFormat::Json] {
         match scenario.to_string(target) {
             Ok(written) => match Scenario::from_str(&written, target) {
                 Ok(back) => assert!(
