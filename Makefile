@@ -87,7 +87,10 @@ package-check: sdist wheel
 	$(VPY) ci/readme_python_block.py README.md > $(PKG_DIR)/readme.py
 	$(PYTHON) -m venv $(PKG_DIR)/sdist-venv
 	@echo "pip install $$(ls $(DIST)/braitenberg-*.tar.gz) (compiles the extension)"
-	CARGO_TARGET_DIR=$(PKG_TARGET) $(PKG_DIR)/sdist-venv/bin/pip install --quiet \
+	@# A target folder of its own, emptied first: the sdist's files all carry one fixed mtime,
+	@# so cargo would take an older build of the same crates in a shared folder as fresh.
+	rm -rf $(PKG_TARGET)-sdist
+	CARGO_TARGET_DIR=$(PKG_TARGET)-sdist $(PKG_DIR)/sdist-venv/bin/pip install --quiet \
 		"$$(ls $(DIST)/braitenberg-*.tar.gz)[plot,data,gym]"
 	cd $(PKG_DIR)/sdist-run && $(PKG_DIR)/sdist-venv/bin/python ../readme.py
 	cd $(PKG_DIR)/sdist-run && $(PKG_DIR)/sdist-venv/bin/python $(CURDIR)/ci/gym_make_check.py

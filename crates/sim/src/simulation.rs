@@ -959,15 +959,14 @@ fn goal_position(
     t_s: f64,
 ) -> Option<([f64; 2], f64)> {
     let spec = world.spec();
-    if let Some(i) = config.track_target {
-        return Some((
-            spec.targets[i].position_at(t_s),
-            config.target_reach_radius_m,
-        ));
-    }
-    spec.goals
-        .get(goal_index)
-        .map(|g| (g.at_m, g.reach_radius_m))
+    // The choice is the world's (`WorldSpec::current_goal`, which displays use too); the reach
+    // radius is the tracked target's setting or the goal's own.
+    let (i, at) = spec.current_goal(config.track_target, goal_index, t_s)?;
+    let radius = match config.track_target {
+        Some(_) => config.target_reach_radius_m,
+        None => spec.goals.get(i)?.reach_radius_m,
+    };
+    Some((at, radius))
 }
 
 /// The nearest point of any obstacle to the body origin, in the body frame (the "relative
