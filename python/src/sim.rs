@@ -497,11 +497,9 @@ fn run_batch_raw<'py>(
     Ok(out)
 }
 
-fn outcome_name(o: StepOutcome) -> &'static str {
-    match o {
-        StepOutcome::Running => "running",
-        StepOutcome::Ended(_) => "ended",
-    }
+/// `"running"` or `"ended"`: the outcome's serde name.
+fn outcome_name(o: StepOutcome) -> String {
+    braitenberg_sim::names::name_of(&o).unwrap_or_default()
 }
 
 fn reading_dicts<'py>(
@@ -640,7 +638,7 @@ impl PySimulation {
         n: i64,
         command: Option<&Bound<'_, PyAny>>,
         until_contact: bool,
-    ) -> PyResult<&'static str> {
+    ) -> PyResult<String> {
         let n = u64::try_from(n).map_err(|_| {
             sim_argument_err(
                 py,
@@ -696,17 +694,11 @@ impl PySimulation {
     /// Raises:
     ///     ScenarioError: ``seconds`` is negative, NaN or infinite.
     ///     SimulationError: the drive refused a command.
-    fn run_for(&mut self, py: Python<'_>, seconds: f64) -> PyResult<&'static str> {
-        if !(seconds.is_finite() && seconds >= 0.0) {
-            return Err(sim_argument_err(
-                py,
-                Some("seconds"),
-                format!("seconds: must be finite and >= 0 (got {seconds})"),
-            ));
-        }
-        let dt = self.scenario.dt_s;
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        let ticks = (seconds / dt).round() as u64;
+    fn run_for(&mut self, py: Python<'_>, seconds: f64) -> PyResult<String> {
+        let ticks = self
+            .sim_ref()
+            .ticks_for(seconds)
+            .map_err(|e| sim_err(py, &e))?;
         self.steps(py, ticks, None, false).map(outcome_name)
     }
 

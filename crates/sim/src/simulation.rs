@@ -250,8 +250,10 @@ impl SimSetup {
     }
 }
 
-/// Whether a [`Simulation::step`] left the run going.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Whether a [`Simulation::step`] left the run going. Its serde names (`"running"`,
+/// `"ended"`) are what the Python module returns from its stepping methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum StepOutcome {
     /// The run goes on.
     Running,
@@ -699,12 +701,39 @@ impl Simulation {
         }
     }
 
-    /// Steps for `duration_s` (rounded to whole ticks) or until the run ends.
+    /// The whole ticks `seconds` of simulated time are ([`SimConfig::dt_s`] each, rounded to
+    /// the nearest): what [`Simulation::run_for`] steps. More than `u64::MAX` ticks saturate
+    /// (the time limit ends the run first).
     ///
     /// # Errors
-    /// As [`Simulation::step`].
-    pub fn run_for(&mut self, duration_s: f64) -> Result<StepOutcome, SimError> {
-        let n = (duration_s / self.config.dt_s).round().max(0.0) as u64;
+    /// [`SimError::InvalidField`] `seconds` for a NaN, infinite or negative duration.
+    ///
+    /// ```
+    /// use braitenberg_sim::{Scenario, TextFormat};
+    /// let text = std::fs::read_to_string("../../scenarios/avoid_gain.toml").unwrap();
+    /// let sim = Scenario::from_str(&text, TextFormat::Toml)?.build()?;
+    /// assert_eq!(sim.ticks_for(0.254)?, 25); // dt 10 ms
+    /// assert!(sim.ticks_for(f64::NAN).unwrap_err().to_string().starts_with("seconds"));
+    /// # Ok::<(), braitenberg_sim::SimError>(())
+    /// ```
+    pub fn ticks_for(&self, seconds: f64) -> Result<u64, SimError> {
+        if !(seconds.is_finite() && seconds >= 0.0) {
+            return Err(SimError::field(
+                "seconds",
+                format!("must be finite and >= 0 (got {seconds})"),
+            ));
+        }
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        Ok((seconds / self.config.dt_s).round() as u64)
+    }
+
+    /// Steps for `seconds` of simulated time ([`Simulation::ticks_for`]) or until the run
+    /// ends.
+    ///
+    /// # Errors
+    /// As [`Simulation::ticks_for`] and [`Simulation::step`].
+    pub fn run_for(&mut self, seconds: f64) -> Result<StepOutcome, SimError> {
+        let n = self.ticks_for(seconds)?;
         let mut outcome = StepOutcome::Running;
         for _ in 0..n {
             outcome = self.step()?;
