@@ -497,9 +497,21 @@ fn run_batch_raw<'py>(
     Ok(out)
 }
 
-/// `"running"` or `"ended"`: the outcome's serde name.
-fn outcome_name(o: StepOutcome) -> String {
-    braitenberg_sim::names::name_of(&o).unwrap_or_default()
+/// `"running"` or `"ended"`: the outcome's serde name, taken once (the stepping methods run
+/// every tick of an agent's loop; `name_of` serializes the value).
+fn outcome_name(o: StepOutcome) -> &'static str {
+    static NAMES: std::sync::OnceLock<[String; 2]> = std::sync::OnceLock::new();
+    let [running, ended] = NAMES.get_or_init(|| {
+        [
+            StepOutcome::Running,
+            StepOutcome::Ended(EndReason::TimeLimit),
+        ]
+        .map(|o| names::name_of(&o).unwrap_or_default())
+    });
+    match o {
+        StepOutcome::Running => running,
+        StepOutcome::Ended(_) => ended,
+    }
 }
 
 fn reading_dicts<'py>(
@@ -638,7 +650,7 @@ impl PySimulation {
         n: i64,
         command: Option<&Bound<'_, PyAny>>,
         until_contact: bool,
-    ) -> PyResult<String> {
+    ) -> PyResult<&'static str> {
         let n = u64::try_from(n).map_err(|_| {
             sim_argument_err(
                 py,
@@ -694,7 +706,7 @@ impl PySimulation {
     /// Raises:
     ///     ScenarioError: ``seconds`` is negative, NaN or infinite.
     ///     SimulationError: the drive refused a command.
-    fn run_for(&mut self, py: Python<'_>, seconds: f64) -> PyResult<String> {
+    fn run_for(&mut self, py: Python<'_>, seconds: f64) -> PyResult<&'static str> {
         let ticks = self
             .sim_ref()
             .ticks_for(seconds)

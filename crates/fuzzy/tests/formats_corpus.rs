@@ -11,30 +11,14 @@ use std::path::{Path, PathBuf};
 #[path = "../fuzz/src/lib.rs"]
 mod check;
 
-fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files_under(&path, out);
-        } else {
-            out.push(path);
-        }
-    }
-}
-
 fn crate_dir(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
 /// Replays every file under `dir`; returns (files, files that some reader accepts).
 fn replay(dir: &str) -> (usize, usize) {
-    let mut files = Vec::new();
+    let files = braitenberg_test_support::files_under(&crate_dir(dir));
     let mut accepted = 0;
-    files_under(&crate_dir(dir), &mut files);
-    files.sort();
     for path in &files {
         let data = std::fs::read(path).unwrap();
         let text = String::from_utf8_lossy(&data);

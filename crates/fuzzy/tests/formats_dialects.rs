@@ -11,6 +11,12 @@ use braitenberg_fuzzy::{Definition, FuzzySystem, MembershipFunction as Mf, NoRul
 
 type Def = Definition<'static, f64>;
 
+/// The fuzz targets' checks and helpers (`as_matlab_writes`, `same_definition`, `iec_shapes`).
+#[path = "../fuzz/src/lib.rs"]
+#[allow(dead_code)]
+mod check;
+use check::{as_matlab_writes, iec_shapes, same_definition as same};
+
 const TARGETS: [(Format, Dialect); 6] = [
     (Format::Fis, Dialect::Standard),
     (Format::Fis, Dialect::Fuzzylite),
@@ -24,21 +30,13 @@ fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data").join(rel)
 }
 
-fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files_under(&path, out);
-        } else if Format::from_path(&path).is_some() {
-            out.push(path);
-        }
-    }
-}
-
 fn corpus() -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    files_under(&data("conformance"), &mut out);
-    files_under(&data("fuzzylite-examples"), &mut out);
+    // The files of the formats, in sorted order (READMEs and evaluations left out).
+    let mut out = braitenberg_test_support::files_under(&data("conformance"));
+    out.extend(braitenberg_test_support::files_under(&data(
+        "fuzzylite-examples",
+    )));
+    out.retain(|p| Format::from_path(p).is_some());
     out.sort();
     out
 }
@@ -83,54 +81,6 @@ fn outputs(def: &Def) -> Vec<u64> {
     out
 }
 
-fn as_matlab_writes(def: &Def) -> Def {
-    use braitenberg_fuzzy::MembershipFunction as Mf;
-    use braitenberg_fuzzy::Term;
-    let fix = |terms: &[Term<'static, f64>]| -> Vec<Term<'static, f64>> {
-        let mut terms = terms.to_vec();
-        for t in &mut terms {
-            t.membership = match t.membership {
-                Mf::Rectangle { start, end } => Mf::Trapezoid {
-                    a: start,
-                    b: start,
-                    c: end,
-                    d: end,
-                },
-                Mf::Ramp { start, end } if start < end => Mf::Trapezoid {
-                    a: start,
-                    b: end,
-                    c: f64::INFINITY,
-                    d: f64::INFINITY,
-                },
-                Mf::Ramp { start, end } => Mf::Trapezoid {
-                    a: f64::NEG_INFINITY,
-                    b: f64::NEG_INFINITY,
-                    c: end,
-                    d: start,
-                },
-                ref m => m.clone(),
-            };
-        }
-        terms
-    };
-    let mut def = def.clone();
-    let mut inputs = def.inputs.to_vec();
-    for v in &mut inputs {
-        v.terms = fix(&v.terms).into();
-    }
-    let mut outputs = def.outputs.to_vec();
-    for v in &mut outputs {
-        v.terms = fix(&v.terms).into();
-    }
-    def.inputs = inputs.into();
-    def.outputs = outputs.into();
-    def
-}
-
-fn same(a: &Def, b: &Def) -> bool {
-    format!("{a:?}") == format!("{b:?}")
-}
-
 /// Every corpus file, read, written in every format and dialect that holds it and read again:
 /// a second write and read gives the same system (structurally) and the same outputs bit for
 /// bit; the first read-back keeps the outputs bit for bit wherever the target holds every
@@ -171,19 +121,7 @@ fn corpus_round_trips_through_every_format_and_dialect() {
             );
             // Standard FCL writes named shapes (fuzzylite's export) as point lists: the same
             // function, another structure; the definition is kept where the shapes are IEC's.
-            let iec = def
-                .inputs
-                .iter()
-                .map(|v| &v.terms)
-                .chain(def.outputs.iter().map(|v| &v.terms))
-                .all(|ts| {
-                    ts.iter().all(|t| {
-                        matches!(
-                            t.membership,
-                            Mf::PiecewiseLinear { .. } | Mf::Singleton { .. }
-                        )
-                    })
-                });
+            let iec = iec_shapes(&def);
             let native = format == Format::Fll
                 || dialect == Dialect::Fuzzylite
                 || (format == own && dialect == Dialect::Standard && (own != Format::Fcl || iec));
@@ -448,9 +386,8 @@ fn fld_number(s: &str) -> f64 {
 #[test]
 fn fuzzylite6_exports_agree_with_fuzzylites_evaluation() {
     let dir = data("conformance/fuzzylite6");
-    let mut files = Vec::new();
-    files_under(&dir, &mut files);
-    files.sort();
+    let mut files = braitenberg_test_support::files_under(&dir);
+    files.retain(|p| Format::from_path(p).is_some());
     assert!(
         files.len() >= 40,
         "only {} fuzzylite 6 exports",

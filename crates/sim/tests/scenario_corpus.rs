@@ -10,25 +10,9 @@ use std::path::{Path, PathBuf};
 #[path = "../fuzz/src/lib.rs"]
 mod check;
 
-fn files_under(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return;
-    };
-    for entry in entries {
-        let path = entry.unwrap().path();
-        if path.is_dir() {
-            files_under(&path, out);
-        } else {
-            out.push(path);
-        }
-    }
-}
-
 /// Replays every file under `dir`; returns (files, files that read in some format).
 fn replay(dir: &Path) -> (usize, usize) {
-    let mut files = Vec::new();
-    files_under(dir, &mut files);
-    files.sort();
+    let files = braitenberg_test_support::files_under(dir);
     let mut read = 0;
     for path in &files {
         let data = std::fs::read(path).unwrap();

@@ -79,3 +79,29 @@ pub fn allocations_during(f: impl FnOnce()) -> u64 {
     f();
     allocations() - before
 }
+
+/// Every file under `dir`, in every subfolder, sorted; none if `dir` does not exist (the corpus
+/// and conformance replays walk their data folders with it).
+///
+/// # Panics
+/// On an unreadable folder entry.
+#[must_use]
+pub fn files_under(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        for entry in entries {
+            let path = entry.expect("a readable folder entry").path();
+            if path.is_dir() {
+                walk(&path, out);
+            } else {
+                out.push(path);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, &mut out);
+    out.sort();
+    out
+}

@@ -701,8 +701,11 @@ def _tune(args: argparse.Namespace) -> int:
 def _view(args: argparse.Namespace) -> int:
     scenario: Any = args.scenario
     if scenario is not None:
-        if _builtin_scenario_name(scenario) is not None:
-            scenario = _load_scenario(scenario, {})
+        builtin = _builtin_scenario_name(scenario)
+        if builtin is not None:
+            from braitenberg import data
+
+            scenario = data.scenario(builtin)
         else:
             _scenario_file(scenario)
     if args.replay is not None:

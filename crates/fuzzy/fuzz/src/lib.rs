@@ -114,7 +114,9 @@ fn without_mamdani_output_locks(def: &Def) -> Def {
     def
 }
 
-fn as_matlab_writes(def: &Def) -> Def {
+/// `def` as MATLAB `.fis` writes it: rectangles and ramps become the `trapmf` of the same
+/// degrees (MATLAB has neither), which read back as trapezoids.
+pub fn as_matlab_writes(def: &Def) -> Def {
     use braitenberg_fuzzy::MembershipFunction as Mf;
     use braitenberg_fuzzy::Term;
     let fix = |terms: &[Term<'static, f64>]| -> Vec<Term<'static, f64>> {
@@ -158,7 +160,8 @@ fn as_matlab_writes(def: &Def) -> Def {
     def
 }
 
-fn same_definition(a: &Def, b: &Def) -> bool {
+/// Whether two definitions are the same, field for field.
+pub fn same_definition(a: &Def, b: &Def) -> bool {
     format!("{a:?}") == format!("{b:?}")
 }
 
@@ -225,7 +228,7 @@ fn round_trips(format: Format, def: &Def) {
 }
 
 /// Only IEC 61131-7's shapes (point lists and singletons).
-fn iec_shapes(def: &Def) -> bool {
+pub fn iec_shapes(def: &Def) -> bool {
     use braitenberg_fuzzy::MembershipFunction as Mf;
     let iec = |m: &Mf<'_, f64>| matches!(m, Mf::PiecewiseLinear { .. } | Mf::Singleton { .. });
     def.inputs
