@@ -38,11 +38,13 @@ rust-lint: venv
 	cargo clippy -p braitenberg-fuzzy --no-default-features --features libm -- -D warnings
 
 # The API docs with every warning an error, for the default features and the no_std sets a
-# microcontroller build uses (links to items of a missing feature would break there).
+# microcontroller build uses, and the simulator's `libm,fs` (links to items of a missing feature
+# would break there).
 docs:
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps $(DOC_CRATES)
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-fuzzy --no-default-features --features libm
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-fuzzy --no-default-features --features libm,alloc
+	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-fuzzy --no-default-features --features libm,fs
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-robot --no-default-features --features libm
 	RUSTDOCFLAGS="-D warnings" cargo doc --no-deps -p braitenberg-control --no-default-features
 

@@ -20,12 +20,38 @@ use braitenberg_sim::batch;
 use braitenberg_sim::behaviors::{BehaviorSpec, HardTurns};
 use braitenberg_sim::control::TickEvents;
 use braitenberg_sim::scenario::Scenario;
+use braitenberg_sim::simulation::Simulation;
 use braitenberg_sim::{Perception, SonarReading};
-use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BatchSize, BenchmarkGroup, Criterion, criterion_group, criterion_main};
 
 fn thesis() -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/emotions.toml");
     Scenario::load(path).expect("scenario")
+}
+
+/// `control_stack`: the control stack of `sim` alone (what runs on the robot's computer),
+/// ticking on `perception` with its clock advanced by its `dt_s` every tick.
+fn bench_control_stack(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    mut sim: Simulation,
+    perception: Perception<'_>,
+) {
+    let mut t = 0.0;
+    g.bench_function("control_stack", |b| {
+        b.iter(|| {
+            t += perception.dt_s;
+            let p = Perception {
+                t_s: t,
+                ..perception
+            };
+            black_box(
+                sim.control_mut()
+                    .tick(p, TickEvents::default())
+                    .drive_command,
+            )
+        });
+    });
 }
 
 fn tick(c: &mut Criterion) {
@@ -52,35 +78,23 @@ fn tick(c: &mut Criterion) {
     let obstacle: Vec<SonarReading> = sim.obstacle_readings().to_vec();
     let wall: Vec<SonarReading> = sim.wall_readings().to_vec();
     let posture = sim.posture();
-    let mut stack = thesis().build().expect("build");
-    let mut t = 0.0;
-    g.bench_function("control_stack", |b| {
-        b.iter(|| {
-            t += 0.01;
-            let p = Perception {
-                t_s: t,
-                dt_s: 0.01,
-                posture,
-                speed_mps: 0.5,
-                obstacle_sonars: &obstacle,
-                obstacle_mounts: &[],
-                wall_sonars: &wall,
-                wall_mounts: &[],
-                goal: Some(braitenberg_sim::GoalView::from_posture(
-                    &posture,
-                    [10.0, 10.0],
-                )),
-                nearest_obstacle_body_m: None,
-                previous_steer_rad: 0.0,
-            };
-            black_box(
-                stack
-                    .control_mut()
-                    .tick(p, TickEvents::default())
-                    .drive_command,
-            )
-        });
-    });
+    let perception = Perception {
+        t_s: 0.0,
+        dt_s: 0.01,
+        posture,
+        speed_mps: 0.5,
+        obstacle_sonars: &obstacle,
+        obstacle_mounts: &[],
+        wall_sonars: &wall,
+        wall_mounts: &[],
+        goal: Some(braitenberg_sim::GoalView::from_posture(
+            &posture,
+            [10.0, 10.0],
+        )),
+        nearest_obstacle_body_m: None,
+        previous_steer_rad: 0.0,
+    };
+    bench_control_stack(&mut g, thesis().build().expect("build"), perception);
     g.finish();
 }
 
@@ -115,35 +129,23 @@ fn navigation(c: &mut Criterion) {
             black_box(sim.step().expect("step"))
         });
     });
-    let mut stack = scenario.build().expect("build");
-    let mut t = 0.0;
-    g.bench_function("control_stack", |b| {
-        b.iter(|| {
-            t += 0.02;
-            let p = Perception {
-                t_s: t,
-                dt_s: 0.02,
-                posture,
-                speed_mps: 0.5,
-                obstacle_sonars: &scan,
-                obstacle_mounts: &mounts,
-                wall_sonars: &[],
-                wall_mounts: &[],
-                goal: Some(braitenberg_sim::GoalView::from_posture(
-                    &posture,
-                    world.goal_m,
-                )),
-                nearest_obstacle_body_m: None,
-                previous_steer_rad: 0.0,
-            };
-            black_box(
-                stack
-                    .control_mut()
-                    .tick(p, TickEvents::default())
-                    .drive_command,
-            )
-        });
-    });
+    let perception = Perception {
+        t_s: 0.0,
+        dt_s: 0.02,
+        posture,
+        speed_mps: 0.5,
+        obstacle_sonars: &scan,
+        obstacle_mounts: &mounts,
+        wall_sonars: &[],
+        wall_mounts: &[],
+        goal: Some(braitenberg_sim::GoalView::from_posture(
+            &posture,
+            world.goal_m,
+        )),
+        nearest_obstacle_body_m: None,
+        previous_steer_rad: 0.0,
+    };
+    bench_control_stack(&mut g, scenario.build().expect("build"), perception);
     g.finish();
 }
 

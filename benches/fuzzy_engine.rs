@@ -9,6 +9,16 @@ use braitenberg_fuzzy::{
 use core::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 
+/// The `i`-th of seven triangles peaking 1/3 apart over `[-1, 1]`.
+fn triangle(i: usize) -> Mf<'static, f64> {
+    let p = -1.0 + i as f64 / 3.0;
+    Mf::Triangle {
+        left: p - 1.0 / 3.0,
+        peak: p,
+        right: p + 1.0 / 3.0,
+    }
+}
+
 /// 4 inputs x 7 triangles over [-1, 1], every combination a rule (7^4 = 2401), one output
 /// with 7 terms; the consequent is the rounded mean of the term indices.
 fn dense_2401() -> FuzzySystem<'static, f64> {
@@ -17,32 +27,12 @@ fn dense_2401() -> FuzzySystem<'static, f64> {
     for v in ["a", "b", "c", "d"] {
         let mut var = b.input(v, -1.0, 1.0);
         for (i, n) in names.iter().enumerate() {
-            let p = -1.0 + i as f64 / 3.0;
-            var = var
-                .term(
-                    n,
-                    Mf::Triangle {
-                        left: p - 1.0 / 3.0,
-                        peak: p,
-                        right: p + 1.0 / 3.0,
-                    },
-                )
-                .unwrap();
+            var = var.term(n, triangle(i)).unwrap();
         }
     }
     let mut out = b.output("u", -1.0, 1.0);
     for (i, n) in names.iter().enumerate() {
-        let p = -1.0 + i as f64 / 3.0;
-        out = out
-            .term(
-                n,
-                Mf::Triangle {
-                    left: p - 1.0 / 3.0,
-                    peak: p,
-                    right: p + 1.0 / 3.0,
-                },
-            )
-            .unwrap();
+        out = out.term(n, triangle(i)).unwrap();
     }
     for i in 0..7 {
         for j in 0..7 {

@@ -7,6 +7,7 @@
 
 use std::path::PathBuf;
 
+use braitenberg_sim::analysis::{self, Orbit};
 use braitenberg_sim::batch::{self, RunOutput};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::scenario::Scenario;
@@ -94,31 +95,19 @@ fn fig_3_13_avoid_and_move_to_goal_reach_the_goal() {
     }
 }
 
-/// Laps round `(ox, oy)` \[turns\] and the farthest distance from it in the second half \[m\].
-fn orbit(run: &RunOutput, ox: f64, oy: f64) -> (f64, f64) {
-    let (x, y) = (signal(run, "x_m"), signal(run, "y_m"));
-    let mut laps = 0.0;
-    let mut far: f64 = 0.0;
-    for i in 1..x.len() {
-        let a0 = (y[i - 1] - oy).atan2(x[i - 1] - ox);
-        let a1 = (y[i] - oy).atan2(x[i] - ox);
-        laps += (a1 - a0 + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-            - std::f64::consts::PI;
-        if i >= x.len() / 2 {
-            far = far.max((x[i] - ox).hypot(y[i] - oy));
-        }
-    }
-    (laps / std::f64::consts::TAU, far)
+/// How `run` went round the point obstacle at `(ox, oy)` (laps, distance band in the second
+/// half).
+fn orbit(run: &RunOutput, ox: f64, oy: f64) -> Orbit {
+    analysis::orbit(signal(run, "x_m"), signal(run, "y_m"), [ox, oy]).unwrap()
 }
 
 /// How often per second the avoid behaviour switched between silent and steering.
 fn avoid_switches_per_s(run: &RunOutput) -> f64 {
-    let a = signal(run, "raw.avoid_obstacle.steer_rad");
-    let n = a
-        .windows(2)
-        .filter(|w| (w[0] != 0.0) != (w[1] != 0.0))
-        .count();
-    n as f64 / run.summary.duration_s
+    analysis::switches_per_s(
+        signal(run, "raw.avoid_obstacle.steer_rad"),
+        run.summary.duration_s,
+    )
+    .unwrap()
 }
 
 /// The placements of figure 3-14's test: the point obstacle 0.1..0.4 m to either side of the
@@ -175,28 +164,30 @@ fn fig_3_14_3_16_narrow_ahead_loops_clear_ahead_reaches() {
             batch::with_param(&s, "behaviors.1.variant", serde_json::json!("clear_ahead")).unwrap(),
         ]));
         let (narrow, clear) = (&runs[0], &runs[1]);
-        let (laps, far) = orbit(narrow, 10.0, oy);
+        let o = orbit(narrow, 10.0, oy);
+        let (laps, far) = (o.laps, o.farthest_m);
         let switches = avoid_switches_per_s(narrow);
         let n = &narrow.summary;
         eprintln!(
             "fig 3-14/3-16, goal x {gx}, obstacle y {oy}: narrow {:?} at {:.0} s, {} collisions, \
-             {laps:+.2} laps round the obstacle, {:.2}..{far:.2} m from it, avoid switching \
-             {switches:.0} /s; clear ahead {:?} at {:.2} s, {} collisions",
+             {laps:+.2} laps round the obstacle, {:.2}..{far:.2} m from it in the second half \
+             (min clearance {:.2} m), avoid switching {switches:.0} /s; clear ahead {:?} at \
+             {:.2} s, {} collisions",
             n.end,
             n.duration_s,
             n.collisions,
+            o.nearest_m,
             n.min_obstacle_clearance_m,
             clear.summary.end,
             clear.summary.duration_s,
             clear.summary.collisions,
         );
         assert_eq!(n.end, EndReason::TimeLimit, "goal x {gx}, obstacle y {oy}");
-        assert_eq!((n.collisions, n.goals_reached), (0, 0));
         assert!(
-            n.min_obstacle_clearance_m > 1.5 && far < 4.0,
-            "{n:?}, far {far}"
+            analysis::is_loop(n, &o),
+            "goal x {gx}, obstacle y {oy}: no loop: {n:?}, {o:?}"
         );
-        assert!(laps.abs() > 1.0 / 3.0, "{laps} laps");
+        assert!(n.min_obstacle_clearance_m > 1.5, "{n:?}");
         // Mirrored placements loop the other way round.
         assert_eq!(laps > 0.0, oy > 10.0, "{laps} laps");
         assert!(switches > 10.0, "{switches} switches a second");
@@ -301,7 +292,7 @@ fn fig_3_14_the_loop_needs_steering_motors_that_take_time() {
     let runs = ok(batch::run_all(&list));
     let loops = runs
         .iter()
-        .filter(|r| r.summary.end == EndReason::TimeLimit && r.summary.collisions == 0)
+        .filter(|r| analysis::is_loop_candidate(&r.summary))
         .count();
     let hit = runs.iter().filter(|r| r.summary.collisions > 0).count();
     eprintln!(

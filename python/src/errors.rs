@@ -688,8 +688,10 @@ impl Raise {
                 message: error.to_string(),
                 attrs: vec![("expected", s(&error.expected)), ("found", s(&error.found))],
             },
-            // `Io` (only from the crate's own file functions, which the bindings do not
-            // call) and variants added later: an unsupported construct.
+            // `Io` (only from `formats::load`/`save`; the bindings load through
+            // `Format::load`, whose `LoadError::Io` keeps the system's error and becomes an
+            // `OSError` before it gets here) and variants added later: an unsupported
+            // construct.
             _ => Self {
                 class: if writing {
                     Class::Definition

@@ -1,13 +1,12 @@
 //! `braitenberg.fuzzy.FuzzySystem`: a checked system plus its scratch, and the thesis systems.
 //!
 //! Descriptions cross the boundary as plain Python data (dicts, lists, floats) read and written
-//! by `pythonize` through the core crate's own `serde` derives, so the format is the crate's;
-//! the only addition is that rules may be given as text (parsed by the crate's `parse_rule`).
+//! by `pythonize` through the core crate's own `serde` form (rules as text or postfix), so the
+//! format is the crate's; the binding adds `Variable` objects and the place of a bad value.
 
-use braitenberg_fuzzy::formats::{self, ErrorKind, Format, FormatError};
+use braitenberg_fuzzy::formats::{self, Format, LoadError};
 use braitenberg_fuzzy::{
-    DEFAULT_RESOLUTION, Definition, FuzzyError as CoreError, FuzzySystem, InputVariable, Operators,
-    OutputVariable, Rule, SNorm, Scratch, Seq, TNorm, Text, format_rule, parse_rule, thesis,
+    Definition, DefinitionSpec, FuzzyError as CoreError, FuzzySystem, Scratch, format_rule, thesis,
 };
 use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayDescr, PyArrayDescrMethods, PyArrayLike1,
@@ -18,8 +17,7 @@ use pyo3::prelude::*;
 use pyo3::types::{
     PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMapping, PyString, PyTuple, PyType,
 };
-use pythonize::{depythonize, pythonize};
-use serde::de::DeserializeOwned;
+use pythonize::pythonize;
 use std::path::{Path, PathBuf};
 
 use crate::errors::{Raise, argument_err, description_err, fuzzy_err, os_error};
@@ -403,162 +401,133 @@ fn float64_array<'py>(
     Ok(converted.cast_into::<PyUntypedArray>()?)
 }
 
-/// Reads one variable (a dict in the crate's serde form, or an object with
-/// `to_dict(role)`, such as `braitenberg.fuzzy.Variable`).
-fn read_variable<T: DeserializeOwned>(
-    item: &Bound<'_, PyAny>,
-    role: &str,
-    index: usize,
-) -> PyResult<T> {
-    let py = item.py();
-    let dict = if item.cast::<PyDict>().is_ok() {
-        item.clone()
-    } else if item.hasattr("to_dict")? {
-        item.call_method1("to_dict", (role,))?
-    } else {
-        return Err(argument_err(
-            py,
-            format!(
-                "{role}s[{index}]: expected a Variable or a dict, got {}",
-                type_name(item)
-            ),
-        ));
-    };
-    let place = match dict.get_item("name").ok().map(|n| n.str()) {
-        Some(Ok(n)) => format!("{role}s[{index}] `{n}`"),
-        _ => format!("{role}s[{index}]"),
-    };
-    depythonize(&dict).map_err(|e| {
-        Raise::description(e.to_string())
-            .within(&place)
-            .into_pyerr(py)
-    })
-}
-
-fn read_list<T: DeserializeOwned>(items: &Bound<'_, PyAny>, role: &str) -> PyResult<Vec<T>> {
+/// `items` (the `inputs` or `outputs` of a description) as a list of dicts: `Variable`
+/// objects (anything with `to_dict(role)`) are converted, dicts kept as they are.
+fn variable_list<'py>(items: &Bound<'py, PyAny>, role: &str) -> PyResult<Bound<'py, PyList>> {
     let py = items.py();
-    if items.cast::<PyString>().is_ok() || items.cast::<PyDict>().is_ok() {
-        return Err(argument_err(
+    let not_a_list = || {
+        argument_err(
             py,
             format!("{role}s: expected a list, got {}", type_name(items)),
-        ));
+        )
+    };
+    if items.cast::<PyString>().is_ok() || items.cast::<PyDict>().is_ok() {
+        return Err(not_a_list());
     }
-    items
-        .try_iter()
-        .map_err(|_| {
-            argument_err(
+    let list = PyList::empty(py);
+    for (index, item) in items.try_iter().map_err(|_| not_a_list())?.enumerate() {
+        let item = item?;
+        if item.cast::<PyDict>().is_ok() {
+            list.append(item)?;
+        } else if item.hasattr(intern!(py, "to_dict"))? {
+            list.append(item.call_method1(intern!(py, "to_dict"), (role,))?)?;
+        } else {
+            return Err(argument_err(
                 py,
-                format!("{role}s: expected a list, got {}", type_name(items)),
-            )
-        })?
-        .enumerate()
-        .map(|(i, item)| read_variable(&item?, role, i))
-        .collect()
+                format!(
+                    "{role}s[{index}]: expected a Variable or a dict, got {}",
+                    type_name(&item)
+                ),
+            ));
+        }
+    }
+    Ok(list)
 }
 
-/// Reads rules: text (parsed against the variables) or dicts in the crate's postfix form.
-fn read_rules(
-    rules: &Bound<'_, PyAny>,
-    inputs: &[InputVariable<'static, f64>],
-    outputs: &[OutputVariable<'static, f64>],
-) -> PyResult<Vec<Rule<'static, f64>>> {
-    let py = rules.py();
-    if rules.cast::<PyString>().is_ok() {
+/// A description as a dict the crate's serde form reads: a copy of the mapping with its
+/// variables as dicts ([`variable_list`]); the arguments the crate would misread refused by
+/// name (`rules` as one string rather than a list).
+fn description_dict<'py>(description: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    let py = description.py();
+    let mapping = description.cast::<PyMapping>().map_err(|_| {
+        argument_err(
+            py,
+            format!(
+                "expected a dict description, got {}",
+                type_name(description)
+            ),
+        )
+    })?;
+    let d = PyDict::new(py);
+    d.update(mapping)?;
+    for role in ["input", "output"] {
+        let key = if role == "input" { "inputs" } else { "outputs" };
+        if let Some(items) = d.get_item(key)? {
+            d.set_item(key, variable_list(&items, role)?)?;
+        }
+    }
+    if let Some(rules) = d.get_item("rules")?
+        && rules.cast::<PyString>().is_ok()
+    {
         return Err(argument_err(
             py,
             "rules: expected a list of rules, got one string",
         ));
     }
-    let mut out = Vec::new();
-    for (i, item) in rules.try_iter()?.enumerate() {
-        let item = item?;
-        if let Ok(text) = item.cast::<PyString>() {
-            let text = text.to_cow()?;
-            let rule = parse_rule(&text, inputs, outputs)
-                .map_err(|e| Raise::fuzzy(&e).in_rule(i, &text).into_pyerr(py))?;
-            out.push(rule);
-        } else {
-            let rule = depythonize(&item).map_err(|e| {
-                Raise::description(e.to_string())
-                    .within(&format!("rules[{i}]"))
-                    .into_pyerr(py)
-            })?;
-            out.push(rule);
+    Ok(d)
+}
+
+/// `path` as text, each list item followed by its `name` when it has one:
+/// ``inputs[0] `x`.terms[2] `far` ``.
+fn place_of(root: &Bound<'_, PyAny>, path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    use std::fmt::Write;
+    let mut place = String::new();
+    let mut node = Some(root.clone());
+    for segment in path {
+        match segment {
+            Segment::Seq { index } => {
+                let _ = write!(place, "[{index}]");
+                node = node.and_then(|n| n.get_item(index).ok());
+                let name = node
+                    .as_ref()
+                    .and_then(|n| n.cast::<PyDict>().ok()?.get_item("name").ok()?)
+                    .and_then(|n| n.cast_into::<PyString>().ok());
+                if let Some(name) = name {
+                    let _ = write!(place, " `{name}`");
+                }
+            }
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !place.is_empty() {
+                    place.push('.');
+                }
+                place.push_str(key);
+                node = node.and_then(|n| n.get_item(key.as_str()).ok());
+            }
+            Segment::Unknown => node = None,
         }
     }
-    Ok(out)
+    place
 }
 
-fn read_norm<T: DeserializeOwned>(
-    value: Option<&Bound<'_, PyAny>>,
-    what: &str,
-) -> PyResult<Option<T>> {
-    match value {
-        None => Ok(None),
-        Some(v) if v.is_none() => Ok(None),
-        Some(v) => depythonize(v).map(Some).map_err(|e| {
-            Raise::description(e.to_string())
-                .within(what)
-                .into_pyerr(v.py())
-        }),
-    }
+/// The system a description describes: read by the crate's serde form ([`DefinitionSpec`]:
+/// unknown keys refused, rules as text or postfix), its rule texts parsed, then checked.
+///
+/// A value the serde form refuses is a `DefinitionError` naming its place
+/// (``inputs[0] `x`.universe``); a rule text that does not parse a `ParseError` with `rule`,
+/// `text` and `column`; a definition the engine refuses the error of its kind.
+fn from_description(description: &Bound<'_, PyAny>) -> PyResult<PyFuzzySystem> {
+    let py = description.py();
+    let d = description_dict(description)?;
+    let mut de = pythonize::Depythonizer::from_object(d.as_any());
+    let spec: DefinitionSpec<'static, f64> =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let place = place_of(d.as_any(), e.path());
+            let message = e.into_inner().to_string();
+            if place.is_empty() {
+                Raise::description(message)
+            } else {
+                Raise::description(message).within(&place)
+            }
+            .into_pyerr(py)
+        })?;
+    let definition = spec.resolve().map_err(|e| {
+        Raise::fuzzy(&e.error)
+            .in_rule(e.index, &e.text)
+            .into_pyerr(py)
+    })?;
+    PyFuzzySystem::checked(py, definition)
 }
-
-/// The four connectives, each given or the crate's default.
-fn read_operators(
-    conjunction: Option<&Bound<'_, PyAny>>,
-    disjunction: Option<&Bound<'_, PyAny>>,
-    implication: Option<&Bound<'_, PyAny>>,
-    aggregation: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Operators> {
-    let mut ops = Operators::default();
-    if let Some(t) = read_norm::<TNorm>(conjunction, "conjunction")? {
-        ops.conjunction = t;
-    }
-    if let Some(s) = read_norm::<SNorm>(disjunction, "disjunction")? {
-        ops.disjunction = s;
-    }
-    if let Some(t) = read_norm::<TNorm>(implication, "implication")? {
-        ops.implication = t;
-    }
-    if let Some(s) = read_norm::<SNorm>(aggregation, "aggregation")? {
-        ops.aggregation = s;
-    }
-    Ok(ops)
-}
-
-#[allow(clippy::too_many_arguments)]
-fn definition(
-    py: Python<'_>,
-    name: &str,
-    inputs: &Bound<'_, PyAny>,
-    outputs: &Bound<'_, PyAny>,
-    rules: &Bound<'_, PyAny>,
-    operators: Operators,
-    resolution: Option<usize>,
-) -> PyResult<Definition<'static, f64>> {
-    let _ = py;
-    let inputs: Vec<InputVariable<'static, f64>> = read_list(inputs, "input")?;
-    let outputs: Vec<OutputVariable<'static, f64>> = read_list(outputs, "output")?;
-    let rules = read_rules(rules, &inputs, &outputs)?;
-    Ok(Definition {
-        name: Text::Owned(name.to_owned()),
-        inputs: Seq::Owned(inputs),
-        outputs: Seq::Owned(outputs),
-        rules: Seq::Owned(rules),
-        operators,
-        resolution: resolution.unwrap_or(DEFAULT_RESOLUTION),
-    })
-}
-
-const DESCRIPTION_KEYS: [&str; 6] = [
-    "name",
-    "inputs",
-    "outputs",
-    "rules",
-    "operators",
-    "resolution",
-];
 
 #[pymethods]
 impl PyFuzzySystem {
@@ -569,7 +538,8 @@ impl PyFuzzySystem {
     ///     inputs: :class:`Variable` objects (or dicts in the description format), in the
     ///         order :meth:`evaluate_values` takes their values.
     ///     outputs: :class:`Variable` objects (or dicts), in the order results come back.
-    ///     rules: rule text such as ``"if x is near and not y is far then z is left with 0.5"``.
+    ///     rules: rule text such as ``"if x is near and not y is far then z is left with 0.5"``
+    ///         (or dicts in the postfix form of ``to_dict(rule_format="postfix")``).
     ///     conjunction, implication: a T-norm name: ``"minimum"``, ``"algebraic_product"``,
     ///         ``"bounded_difference"``, ``"drastic_product"``, ``"einstein_product"``,
     ///         ``"hamacher_product"``, ``"nilpotent_minimum"`` (default ``"minimum"``).
@@ -578,6 +548,8 @@ impl PyFuzzySystem {
     ///         ``"nilpotent_maximum"`` (default ``"maximum"``).
     ///     resolution: samples over an output universe for sets without an exact centroid
     ///         (default 1000).
+    ///
+    /// The same as :meth:`from_dict` of the description these arguments make.
     ///
     /// Raises:
     ///     DefinitionError: the engine refuses the definition (names the variable, term or rule).
@@ -598,116 +570,47 @@ impl PyFuzzySystem {
         aggregation: Option<&Bound<'_, PyAny>>,
         resolution: Option<usize>,
     ) -> PyResult<Self> {
-        let ops = read_operators(conjunction, disjunction, implication, aggregation)?;
-        let def = definition(py, name, inputs, outputs, rules, ops, resolution)?;
-        Self::checked(py, def)
+        let d = PyDict::new(py);
+        d.set_item("name", name)?;
+        d.set_item("inputs", inputs)?;
+        d.set_item("outputs", outputs)?;
+        d.set_item("rules", rules)?;
+        let operators = PyDict::new(py);
+        for (key, value) in [
+            ("conjunction", conjunction),
+            ("disjunction", disjunction),
+            ("implication", implication),
+            ("aggregation", aggregation),
+        ] {
+            if let Some(value) = value {
+                operators.set_item(key, value)?;
+            }
+        }
+        if !operators.is_empty() {
+            d.set_item("operators", operators)?;
+        }
+        if let Some(resolution) = resolution {
+            d.set_item("resolution", resolution)?;
+        }
+        from_description(d.as_any())
     }
 
     /// Builds a system from a description: a dict as :meth:`to_dict` returns it (keys
-    /// ``name``, ``inputs``, ``outputs``, ``rules``, optional ``operators`` and ``resolution``).
+    /// ``name``, ``inputs``, ``outputs``, ``rules``, optional ``operators`` and ``resolution``;
+    /// any other key is refused). Variables may be :class:`Variable` objects; each rule is
+    /// text or a dict in the postfix form.
     ///
     /// Raises:
-    ///     DefinitionError: the description is malformed or the engine refuses it.
-    ///     ParseError: a rule does not parse.
+    ///     DefinitionError: the description is malformed (the message names the place, e.g.
+    ///         ``inputs[0] `x`.universe``) or the engine refuses it.
+    ///     ParseError: a rule does not parse (``column``, ``rule``, ``text``).
+    ///     InputError: the description is not a dict, or its variables not a list.
     #[classmethod]
     fn from_dict(
         _cls: &Bound<'_, pyo3::types::PyType>,
         description: &Bound<'_, PyAny>,
     ) -> PyResult<Self> {
-        let py = description.py();
-        let d = description.cast::<PyMapping>().map_err(|_| {
-            argument_err(
-                py,
-                format!(
-                    "expected a dict description, got {}",
-                    type_name(description)
-                ),
-            )
-        })?;
-        for key in d.keys()? {
-            let key = key.str()?;
-            let key = key.to_cow()?;
-            if !DESCRIPTION_KEYS.contains(&key.as_ref()) {
-                return Err(description_err(
-                    py,
-                    format!(
-                        "unknown key `{key}` in the description; expected {}",
-                        DESCRIPTION_KEYS.join(", ")
-                    ),
-                ));
-            }
-        }
-        let get = |key: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
-            if d.contains(key)? {
-                Ok(Some(d.get_item(key)?))
-            } else {
-                Ok(None)
-            }
-        };
-        let required = |key: &str| -> PyResult<Bound<'_, PyAny>> {
-            get(key)?.ok_or_else(|| description_err(py, format!("the description has no `{key}`")))
-        };
-        let name = required("name")?;
-        let name = name.cast::<PyString>().map_err(|_| {
-            description_err(
-                py,
-                format!("`name` must be a string, got {}", type_name(&name)),
-            )
-        })?;
-        let ops = match get("operators")? {
-            None => Operators::default(),
-            Some(o) if o.is_none() => Operators::default(),
-            Some(o) => {
-                let o = o
-                    .cast::<PyMapping>()
-                    .map_err(|_| description_err(py, "`operators` must be a dict"))?;
-                for key in o.keys()? {
-                    let key = key.str()?;
-                    let key = key.to_cow()?;
-                    if !["conjunction", "disjunction", "implication", "aggregation"]
-                        .contains(&key.as_ref())
-                    {
-                        return Err(description_err(
-                            py,
-                            format!(
-                                "unknown operator `{key}`; expected conjunction, disjunction, implication, aggregation"
-                            ),
-                        ));
-                    }
-                }
-                let field = |k: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
-                    if o.contains(k)? {
-                        Ok(Some(o.get_item(k)?))
-                    } else {
-                        Ok(None)
-                    }
-                };
-                read_operators(
-                    field("conjunction")?.as_ref(),
-                    field("disjunction")?.as_ref(),
-                    field("implication")?.as_ref(),
-                    field("aggregation")?.as_ref(),
-                )?
-            }
-        };
-        let resolution = match get("resolution")? {
-            None => None,
-            Some(r) if r.is_none() => None,
-            Some(r) => Some(
-                r.extract::<usize>()
-                    .map_err(|_| description_err(py, "`resolution` must be a positive integer"))?,
-            ),
-        };
-        let def = definition(
-            py,
-            &name.to_cow()?,
-            &required("inputs")?,
-            &required("outputs")?,
-            &required("rules")?,
-            ops,
-            resolution,
-        )?;
-        Self::checked(py, def)
+        from_description(description)
     }
 
     /// Builds a system from JSON text (as :meth:`to_json` writes it; Python's ``json``
@@ -796,34 +699,12 @@ impl PyFuzzySystem {
     fn load(cls: &Bound<'_, pyo3::types::PyType>, path: PathBuf) -> PyResult<Self> {
         let py = cls.py();
         let shown = path.display().to_string();
-        let format = format_of_path(py, &path)?;
-        let too_big = |len: u64| {
-            let e = FormatError {
-                kind: ErrorKind::Unsupported,
-                format: format_name(format),
-                line: 0,
-                column: 0,
-                construct: "input".to_owned(),
-                expected: format!(
-                    "{len} bytes is over the limit of {} bytes",
-                    formats::MAX_INPUT_BYTES
-                ),
-                found: String::new(),
-            };
-            Raise::format(&e, Some(&shown), false).into_pyerr(py)
-        };
-        let bytes = formats::read_bounded(&path, formats::MAX_INPUT_BYTES).map_err(|e| {
-            if e.kind() == std::io::ErrorKind::FileTooLarge {
-                too_big(formats::MAX_INPUT_BYTES as u64 + 1)
-            } else {
-                os_error(&e, &shown)
-            }
-        })?;
-        let text = formats::text_of(format_name(format), &bytes)
-            .map_err(|e| Raise::format(&e, Some(&shown), false).into_pyerr(py))?;
-        let def = format
-            .read(text)
-            .map_err(|e| Raise::format(&e, Some(&shown), false).into_pyerr(py))?;
+        let def = format_of_path(py, &path)?
+            .load(&path)
+            .map_err(|e| match e {
+                LoadError::Io { source, .. } => os_error(&source, &shown),
+                LoadError::Format(e) => Raise::format(&e, Some(&shown), false).into_pyerr(py),
+            })?;
         FuzzySystem::new(def)
             .map(|system| Self::wrap(py, system))
             .map_err(|e| Raise::fuzzy(&e).within(&shown).into_pyerr(py))
@@ -1204,14 +1085,6 @@ impl PyFuzzySystem {
 }
 
 const FORMAT_NAMES: &str = "\"fis\" (MATLAB), \"fll\" (fuzzylite) or \"fcl\" (IEC 61131-7)";
-
-fn format_name(format: Format) -> &'static str {
-    match format {
-        Format::Fis => "fis",
-        Format::Fll => "fll",
-        Format::Fcl => "fcl",
-    }
-}
 
 /// `"fis"`, `".FLL"`, ... -> the format.
 fn format_named(py: Python<'_>, name: &str) -> PyResult<Format> {

@@ -7,6 +7,7 @@
 
 use pyo3::prelude::*;
 
+mod analysis;
 mod errors;
 mod fuzzy;
 mod nav;
@@ -47,5 +48,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     robot::register(m)?;
     sim::register(m)?;
     nav::register(m)?;
+    analysis::register(m)?;
     Ok(())
 }

@@ -6,9 +6,9 @@
 //! `RobotValueError` through `errors.rs`. Every choice about motion is the crate's.
 
 use braitenberg_robot::{
-    self as core_robot, BodyTwist, CarLike, CarLikeConfig, ChassisConfig, ChassisGeometry,
-    DifferentialDrive, DifferentialDriveConfig, Drive, DriveCommand, FourWheelSteer, Icr,
-    IkSolution, Posture, RobotError as RobotCore, TickRecord, WheelCommand, WheelId,
+    self as core_robot, BodyTwist, CarLike, ChassisConfig, ChassisGeometry, DifferentialDrive,
+    Drive, DriveCommand, FourWheelSteer, Icr, IkSolution, Posture, RobotError as RobotCore,
+    TickRecord, WheelCommand, WheelId,
 };
 use numpy::{
     AllowTypeChange, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2, PyArrayMethods,
@@ -122,6 +122,14 @@ fn wheels_arg(angles: &Bound<'_, PyAny>, speeds: &Bound<'_, PyAny>) -> PyResult<
         *o = WheelCommand::new(a, s);
     }
     Ok(out)
+}
+
+/// The wheel angles a steering starts from: four numbers, or all wheels at 0 rad for `None`.
+fn previous_angles_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<[f64; 4]> {
+    match obj {
+        Some(a) if !a.is_none() => numbers::<4>(a, "previous_angles"),
+        _ => Ok([0.0; 4]),
+    }
 }
 
 fn wheel_arg(py: Python<'_>, wheel: usize) -> PyResult<WheelId> {
@@ -251,9 +259,7 @@ where
     let Some(overrides) = overrides.filter(|o| !o.is_none()) else {
         return Ok(default.clone());
     };
-    let base = pythonize(py, default)
-        .map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))?;
-    let base = base.cast_into::<PyDict>()?;
+    let base = to_python(py, default)?.cast_into::<PyDict>()?;
     let mapping = overrides.cast::<PyMapping>().map_err(|_| {
         robot_argument_err(
             py,
@@ -284,6 +290,15 @@ where
 
 // ---------------------------------------------------------------------------------------------
 // Result conversion
+
+/// A crate value as plain Python values (its serde form); a failure is a `RobotValueError`
+/// of kind ``invalid_description``.
+fn to_python<'py, T: serde::Serialize + ?Sized>(
+    py: Python<'py>,
+    value: &T,
+) -> PyResult<Bound<'py, PyAny>> {
+    pythonize(py, value).map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))
+}
 
 type Matrix<'py> = Bound<'py, PyArray2<f64>>;
 type Vector<'py> = Bound<'py, PyArray1<f64>>;
@@ -329,6 +344,83 @@ fn rows_err(py: Python<'_>, row: usize, e: &RobotCore) -> PyErr {
 // ---------------------------------------------------------------------------------------------
 // Value classes
 
+/// The `#[pymethods]` of a frozen class of three named numbers wrapping the crate type
+/// `$inner` (whose `new` takes them in this order and `to_vector` gives them as a vector):
+/// the constructor (each number defaults to 0), a getter per number, ``to_array``,
+/// ``__hash__``, ``__repr__`` (``Name(a=.., b=.., c=..)``) and ``__reduce__``, plus the class's
+/// own methods (`$extra`).
+macro_rules! three_number_methods {
+    (
+        $ty:ident($inner:ident) {
+            $(#[doc = $doc_a:literal])* $a:ident,
+            $(#[doc = $doc_b:literal])* $b:ident,
+            $(#[doc = $doc_c:literal])* $c:ident $(,)?
+        } { $($extra:tt)* }
+    ) => {
+        #[pymethods]
+        impl $ty {
+            #[new]
+            #[pyo3(signature = ($a = 0.0, $b = 0.0, $c = 0.0))]
+            fn new($a: f64, $b: f64, $c: f64) -> Self {
+                Self {
+                    inner: $inner::new($a, $b, $c),
+                }
+            }
+
+            $(#[doc = $doc_a])*
+            #[getter]
+            fn $a(&self) -> f64 {
+                self.inner.$a
+            }
+
+            $(#[doc = $doc_b])*
+            #[getter]
+            fn $b(&self) -> f64 {
+                self.inner.$b
+            }
+
+            $(#[doc = $doc_c])*
+            #[getter]
+            fn $c(&self) -> f64 {
+                self.inner.$c
+            }
+
+            #[doc = concat!(
+                "``(", stringify!($a), ", ", stringify!($b), ", ", stringify!($c),
+                ")`` as a float64 array of shape ``(3,)``."
+            )]
+            // Python methods take `&self`.
+            #[allow(clippy::wrong_self_convention)]
+            fn to_array<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                vector3(py, &self.inner.to_vector())
+            }
+
+            fn __hash__(&self) -> u64 {
+                hash_floats(&[self.inner.$a, self.inner.$b, self.inner.$c])
+            }
+
+            fn __repr__(&self) -> String {
+                format!(
+                    concat!(
+                        stringify!($inner), "(", stringify!($a), "={}, ", stringify!($b),
+                        "={}, ", stringify!($c), "={})"
+                    ),
+                    fmt_f(self.inner.$a),
+                    fmt_f(self.inner.$b),
+                    fmt_f(self.inner.$c)
+                )
+            }
+
+            fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyType>, (f64, f64, f64)) {
+                let v = slf.get().inner;
+                (slf.get_type(), (v.$a, v.$b, v.$c))
+            }
+
+            $($extra)*
+        }
+    };
+}
+
 /// Position and heading of the body in the world frame (thesis equation 4.1):
 /// ``Posture(x_m, y_m, heading_rad)``, heading counter-clockwise from world x [rad].
 ///
@@ -351,41 +443,14 @@ fn hash_floats(values: &[f64]) -> u64 {
     h.finish()
 }
 
-#[pymethods]
-impl PyPosture {
-    #[new]
-    #[pyo3(signature = (x_m = 0.0, y_m = 0.0, heading_rad = 0.0))]
-    fn new(x_m: f64, y_m: f64, heading_rad: f64) -> Self {
-        Self {
-            inner: Posture::new(x_m, y_m, heading_rad),
-        }
-    }
-
+three_number_methods!(PyPosture(Posture) {
     /// World x of the body origin [m].
-    #[getter]
-    fn x_m(&self) -> f64 {
-        self.inner.x_m
-    }
-
+    x_m,
     /// World y of the body origin [m].
-    #[getter]
-    fn y_m(&self) -> f64 {
-        self.inner.y_m
-    }
-
+    y_m,
     /// Heading of the body x axis, counter-clockwise from world x [rad].
-    #[getter]
-    fn heading_rad(&self) -> f64 {
-        self.inner.heading_rad
-    }
-
-    /// ``(x_m, y_m, heading_rad)`` as a float64 array of shape ``(3,)``.
-    // Python methods take `&self`.
-    #[allow(clippy::wrong_self_convention)]
-    fn to_array<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector3(py, &self.inner.to_vector())
-    }
-
+    heading_rad,
+} {
     /// ``R(theta)`` of equation 4.2 (corner entry 1, printed 0): world rates to body rates,
     /// a ``(3, 3)`` array.
     fn rotation_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -414,25 +479,7 @@ impl PyPosture {
     fn world_to_body(&self, x_world_m: f64, y_world_m: f64) -> (f64, f64) {
         self.inner.world_to_body(x_world_m, y_world_m)
     }
-
-    fn __hash__(&self) -> u64 {
-        hash_floats(&[self.inner.x_m, self.inner.y_m, self.inner.heading_rad])
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "Posture(x_m={}, y_m={}, heading_rad={})",
-            fmt_f(self.inner.x_m),
-            fmt_f(self.inner.y_m),
-            fmt_f(self.inner.heading_rad)
-        )
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyType>, (f64, f64, f64)) {
-        let p = slf.get().inner;
-        (slf.get_type(), (p.x_m, p.y_m, p.heading_rad))
-    }
-}
+});
 
 /// Velocity of the body, in the body frame (x forward, y left):
 /// ``BodyTwist(vx_mps, vy_mps, yaw_rate_radps)``; the thesis's ``R(theta) xi_dot``.
@@ -445,41 +492,14 @@ pub(crate) struct PyBodyTwist {
     inner: BodyTwist,
 }
 
-#[pymethods]
-impl PyBodyTwist {
-    #[new]
-    #[pyo3(signature = (vx_mps = 0.0, vy_mps = 0.0, yaw_rate_radps = 0.0))]
-    fn new(vx_mps: f64, vy_mps: f64, yaw_rate_radps: f64) -> Self {
-        Self {
-            inner: BodyTwist::new(vx_mps, vy_mps, yaw_rate_radps),
-        }
-    }
-
+three_number_methods!(PyBodyTwist(BodyTwist) {
     /// Forward speed of the body origin [m/s].
-    #[getter]
-    fn vx_mps(&self) -> f64 {
-        self.inner.vx_mps
-    }
-
+    vx_mps,
     /// Lateral (leftward) speed of the body origin [m/s].
-    #[getter]
-    fn vy_mps(&self) -> f64 {
-        self.inner.vy_mps
-    }
-
+    vy_mps,
     /// Yaw rate, counter-clockwise positive [rad/s].
-    #[getter]
-    fn yaw_rate_radps(&self) -> f64 {
-        self.inner.yaw_rate_radps
-    }
-
-    /// ``(vx_mps, vy_mps, yaw_rate_radps)`` as a float64 array of shape ``(3,)``.
-    // Python methods take `&self`.
-    #[allow(clippy::wrong_self_convention)]
-    fn to_array<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector3(py, &self.inner.to_vector())
-    }
-
+    yaw_rate_radps,
+} {
     /// The twist multiplied by ``k``.
     fn scaled(&self, k: f64) -> Self {
         Self {
@@ -498,29 +518,7 @@ impl PyBodyTwist {
             inner: Icr::of_twist(&self.inner),
         }
     }
-
-    fn __hash__(&self) -> u64 {
-        hash_floats(&[
-            self.inner.vx_mps,
-            self.inner.vy_mps,
-            self.inner.yaw_rate_radps,
-        ])
-    }
-
-    fn __repr__(&self) -> String {
-        format!(
-            "BodyTwist(vx_mps={}, vy_mps={}, yaw_rate_radps={})",
-            fmt_f(self.inner.vx_mps),
-            fmt_f(self.inner.vy_mps),
-            fmt_f(self.inner.yaw_rate_radps)
-        )
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyType>, (f64, f64, f64)) {
-        let t = slf.get().inner;
-        (slf.get_type(), (t.vx_mps, t.vy_mps, t.yaw_rate_radps))
-    }
-}
+});
 
 /// Instantaneous centre of rotation, in the body frame.
 ///
@@ -783,23 +781,15 @@ impl PyTickRecord {
     // Python methods take `&self`.
     #[allow(clippy::wrong_self_convention)]
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize(py, &self.inner)
-            .map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))
+        to_python(py, &self.inner)
     }
 
     fn __repr__(&self) -> String {
-        let p = self.inner.posture;
-        let t = self.inner.twist;
         format!(
-            "TickRecord(dt_s={}, posture=Posture(x_m={}, y_m={}, heading_rad={}), \
-             twist=BodyTwist(vx_mps={}, vy_mps={}, yaw_rate_radps={}), power_w={})",
+            "TickRecord(dt_s={}, posture={}, twist={}, power_w={})",
             fmt_f(self.inner.dt_s),
-            fmt_f(p.x_m),
-            fmt_f(p.y_m),
-            fmt_f(p.heading_rad),
-            fmt_f(t.vx_mps),
-            fmt_f(t.vy_mps),
-            fmt_f(t.yaw_rate_radps),
+            self.posture().__repr__(),
+            self.twist().__repr__(),
             fmt_f(self.inner.power_w)
         )
     }
@@ -921,8 +911,7 @@ impl PyChassis {
 
     /// The configuration as a dict of plain Python values (``None`` for defaults).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize(py, self.inner.config())
-            .map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))
+        to_python(py, self.inner.config())
     }
 
     /// The configuration as TOML text.
@@ -1250,10 +1239,7 @@ impl PyChassis {
         dt_s: Option<f64>,
     ) -> PyResult<PyIkSolution> {
         let t = twist_arg(twist, "twist")?;
-        let current = match previous_angles {
-            Some(a) if !a.is_none() => numbers::<4>(a, "previous_angles")?,
-            _ => [0.0; 4],
-        };
+        let current = previous_angles_arg(previous_angles)?;
         self.inner
             .inverse_kinematics(&t, &current, dt_s)
             .map(|inner| PyIkSolution { inner })
@@ -1295,10 +1281,7 @@ impl PyChassis {
         dt_s: Option<f64>,
     ) -> PyResult<(Matrix<'py>, Matrix<'py>)> {
         let (values, n) = rows(twists, 3, "twists")?;
-        let current = match previous_angles {
-            Some(a) if !a.is_none() => numbers::<4>(a, "previous_angles")?,
-            _ => [0.0; 4],
-        };
+        let current = previous_angles_arg(previous_angles)?;
         let chassis = &self.inner;
         let mut angles = Vec::with_capacity(4 * n);
         let mut speeds = Vec::with_capacity(4 * n);
@@ -1813,16 +1796,39 @@ macro_rules! drive_methods {
             }
 
             fn __repr__(&self) -> String {
-                let p = self.inner.posture();
-                format!(
-                    "{}(posture=Posture(x_m={}, y_m={}, heading_rad={}))",
-                    self.inner.name(),
-                    fmt_f(p.x_m),
-                    fmt_f(p.y_m),
-                    fmt_f(p.heading_rad)
-                )
+                format!("{}(posture={})", self.inner.name(), self.posture().__repr__())
             }
         }
+    };
+}
+
+/// [`drive_methods!`] for a drive built from a configuration dict by `$drive::new(config,
+/// posture)`: the constructor ``(config=None, posture=None, *, integrator="exact_arc")`` and
+/// the ``config`` getter, plus the class's own methods (`$extra`).
+macro_rules! configured_drive_methods {
+    ($ty:ident, $drive:ident, { $($extra:tt)* }) => {
+        drive_methods!($ty, {
+            #[new]
+            #[pyo3(signature = (config = None, posture = None, *, integrator = "exact_arc"))]
+            fn new(
+                py: Python<'_>,
+                config: Option<&Bound<'_, PyAny>>,
+                posture: Option<&Bound<'_, PyAny>>,
+                integrator: &str,
+            ) -> PyResult<Self> {
+                let mut inner = configured(py, config, posture, $drive::new)?;
+                inner.integrator = enum_arg(py, "integrator", integrator)?;
+                Ok(Self { inner })
+            }
+
+            /// The configuration as a dict.
+            #[getter]
+            fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                to_python(py, self.inner.config())
+            }
+
+            $($extra)*
+        });
     };
 }
 
@@ -1837,6 +1843,23 @@ fn initial_posture(posture: Option<&Bound<'_, PyAny>>) -> PyResult<Posture> {
 fn placed<D: Drive>(py: Python<'_>, mut drive: D, posture: Posture) -> PyResult<D> {
     drive.set_posture(posture).map_err(|e| robot_err(py, &e))?;
     Ok(drive)
+}
+
+/// A drive made by `new` from its default configuration with the keys of `config` over it,
+/// placed at `posture` (default: the origin).
+fn configured<C, D>(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyAny>>,
+    posture: Option<&Bound<'_, PyAny>>,
+    new: fn(C, Posture) -> Result<D, RobotCore>,
+) -> PyResult<D>
+where
+    C: Default + serde::Serialize + serde::de::DeserializeOwned + Clone,
+    D: Drive,
+{
+    let cfg = config_with(py, &C::default(), config)?;
+    let drive = new(cfg, Posture::default()).map_err(|e| robot_err(py, &e))?;
+    placed(py, drive, initial_posture(posture)?)
 }
 
 /// The thesis's 4-wheel-steered, 4-wheel-driven robot on a :class:`Chassis` (default: the
@@ -1941,30 +1964,7 @@ pub(crate) struct PyDifferentialDrive {
     inner: DifferentialDrive,
 }
 
-drive_methods!(PyDifferentialDrive, {
-    #[new]
-    #[pyo3(signature = (config = None, posture = None, *, integrator = "exact_arc"))]
-    fn new(
-        py: Python<'_>,
-        config: Option<&Bound<'_, PyAny>>,
-        posture: Option<&Bound<'_, PyAny>>,
-        integrator: &str,
-    ) -> PyResult<Self> {
-        let cfg = config_with(py, &DifferentialDriveConfig::default(), config)?;
-        let drive =
-            DifferentialDrive::new(cfg, Posture::default()).map_err(|e| robot_err(py, &e))?;
-        let mut inner = placed(py, drive, initial_posture(posture)?)?;
-        inner.integrator = enum_arg(py, "integrator", integrator)?;
-        Ok(Self { inner })
-    }
-
-    /// The configuration as a dict.
-    #[getter]
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize(py, self.inner.config())
-            .map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))
-    }
-});
+configured_drive_methods!(PyDifferentialDrive, DifferentialDrive, {});
 
 /// A car-like robot (the bicycle of figure 4-6, Ackermann front wheels, rear wheels driven)
 /// at ``posture``; body origin at the rear-axle centre. ``config`` overrides keys of the
@@ -1982,29 +1982,7 @@ pub(crate) struct PyCarLike {
     inner: CarLike,
 }
 
-drive_methods!(PyCarLike, {
-    #[new]
-    #[pyo3(signature = (config = None, posture = None, *, integrator = "exact_arc"))]
-    fn new(
-        py: Python<'_>,
-        config: Option<&Bound<'_, PyAny>>,
-        posture: Option<&Bound<'_, PyAny>>,
-        integrator: &str,
-    ) -> PyResult<Self> {
-        let cfg = config_with(py, &CarLikeConfig::default(), config)?;
-        let drive = CarLike::new(cfg, Posture::default()).map_err(|e| robot_err(py, &e))?;
-        let mut inner = placed(py, drive, initial_posture(posture)?)?;
-        inner.integrator = enum_arg(py, "integrator", integrator)?;
-        Ok(Self { inner })
-    }
-
-    /// The configuration as a dict.
-    #[getter]
-    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize(py, self.inner.config())
-            .map_err(|e| Raise::robot_description(e.to_string()).into_pyerr(py))
-    }
-
+configured_drive_methods!(PyCarLike, CarLike, {
     /// Front wheel angles ``(left, right)`` [rad] for the bicycle steer ``delta_rad``
     /// (Ackermann).
     fn ackermann_angles(&self, delta_rad: f64) -> (f64, f64) {

@@ -1,14 +1,15 @@
 //! Bindings of `braitenberg-sim`: scenarios, runs (one, a batch on rayon's threads), and the
 //! stepwise simulation of the viewer and the gym environment.
 //!
-//! The pure-Python module `braitenberg.sim` wraps these classes: it turns the raw dicts that
-//! runs return into `Recording` objects and adds sweeps, files and pandas. Everything here is
-//! conversion (numbers, names, dicts) and error mapping; the simulator decides.
+//! The pure-Python module `braitenberg.sim` subclasses `Scenario` and `Simulation` (so each
+//! has one declaration of its methods, here) and adds what Python does: numpy `Recording`
+//! objects made from the raw dicts that runs return, sweeps on executors, files, pandas and
+//! live logging. Everything here is conversion (numbers, names, dicts) and error mapping; the
+//! simulator decides.
 
 use std::path::PathBuf;
 use std::sync::{Mutex, PoisonError};
 
-use braitenberg_sim::SimError;
 use braitenberg_sim::SonarReading;
 use braitenberg_sim::TextFormat;
 use braitenberg_sim::batch::{self, Kept};
@@ -16,13 +17,13 @@ use braitenberg_sim::behavior::Coordinated;
 use braitenberg_sim::names;
 use braitenberg_sim::recording::{EndReason, Event, Recording};
 use braitenberg_sim::robot::Posture;
-use braitenberg_sim::scenario::{RingChoice, Scenario};
-use braitenberg_sim::simulation::{Simulation, StepOutcome};
+use braitenberg_sim::scenario::{Document, RingChoice, Scenario};
+use braitenberg_sim::simulation::{Simulation, StepOutcome, StopAt};
 use braitenberg_sim::sonar::SonarRingSpec;
 use braitenberg_sim::world::WorldSpec;
 use numpy::PyArray1;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyList, PyMapping, PyString, PyTuple};
+use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple, PyType};
 use pythonize::{depythonize, pythonize};
 
 use crate::errors::{Raise, sim_argument_err, sim_err};
@@ -81,59 +82,6 @@ fn tuples_to_lists(obj: Bound<'_, PyAny>) -> PyResult<Bound<'_, PyAny>> {
         }
     }
     Ok(obj)
-}
-
-/// The path (`robot.start.x_m`, `behaviors[1].gain`) of the first NaN or infinite float in a
-/// Python object made of dicts, lists and tuples, and the value.
-///
-/// This walk stays in the binding because the core's dict input is a `serde_json::Value`,
-/// which cannot hold NaN or infinity: converting the Python object turns them into `null`
-/// (an "invalid type: null" error, or worse, an accepted `None` for an optional field) before
-/// the core could see them. The core's own walkers (`scenario.rs`, for TOML and YAML text)
-/// work on value types that do hold NaN; one core walker for all three would take a core
-/// input type that keeps non-finite floats (e.g. `Scenario::from_value` over a YAML value).
-fn find_non_finite(obj: &Bound<'_, PyAny>, path: &str) -> Option<(String, f64)> {
-    if let Ok(f) = obj.cast::<PyFloat>() {
-        let v = f.value();
-        return (!v.is_finite()).then(|| (path.to_string(), v));
-    }
-    if let Ok(d) = obj.cast::<PyDict>() {
-        return d.iter().find_map(|(k, v)| {
-            let key = k
-                .cast::<PyString>()
-                .map_or_else(|_| k.to_string(), ToString::to_string);
-            let p = if path.is_empty() {
-                key
-            } else {
-                format!("{path}.{key}")
-            };
-            find_non_finite(&v, &p)
-        });
-    }
-    let items: Option<Vec<Bound<'_, PyAny>>> = if let Ok(l) = obj.cast::<PyList>() {
-        Some(l.iter().collect())
-    } else if let Ok(t) = obj.cast::<PyTuple>() {
-        Some(t.iter().collect())
-    } else {
-        None
-    };
-    items?
-        .iter()
-        .enumerate()
-        .find_map(|(i, v)| find_non_finite(v, &format!("{path}[{i}]")))
-}
-
-fn refuse_non_finite(py: Python<'_>, obj: &Bound<'_, PyAny>, path: &str) -> PyResult<()> {
-    match find_non_finite(obj, path) {
-        Some((p, v)) => Err(sim_err(
-            py,
-            &SimError::InvalidField {
-                field: p,
-                reason: format!("must be finite (got {v})"),
-            },
-        )),
-        None => Ok(()),
-    }
 }
 
 /// The serde name of why a run ended (`"time_limit"`, `"collision"`, ...).
@@ -226,42 +174,100 @@ fn layout<'py>(py: Python<'py>, spec: &SonarRingSpec) -> PyResult<Bound<'py, PyL
     Ok(list)
 }
 
-/// A validated simulation scenario (world, robot, sensors, behaviours, coordination, gains or
-/// emotions, run settings). Immutable: :meth:`with_overrides` returns a new one.
+/// A simulation scenario (world, robot, sensors, behaviours, coordination, gains or
+/// emotions, run settings), validated on demand (:meth:`validate`, or by running it).
+/// Immutable: :meth:`with_overrides` returns a new one.
 ///
-/// Use ``braitenberg.sim.Scenario``, which wraps this class.
-#[pyclass(name = "Scenario", module = "braitenberg._native", frozen, eq)]
+/// Build one with :meth:`load`, :meth:`from_str` or :meth:`from_dict`; the structure is that
+/// of the scenario files (``braitenberg.data.scenario_text(name)`` shows the built-in ones;
+/// the format is documented in ``crates/sim/src/scenario.rs`` of the source repository).
+/// ``Scenario(other)`` copies one. Equal scenarios compare equal and hash alike (by their
+/// JSON text); scenarios pickle as their TOML text.
+///
+/// ``braitenberg.sim.Scenario`` is this class with Python's additions (``builtin``, ``run``,
+/// numpy values in dicts); the constructors and :meth:`with_overrides` return the class they
+/// are called on.
+#[pyclass(
+    name = "Scenario",
+    module = "braitenberg._native",
+    frozen,
+    eq,
+    subclass
+)]
 #[derive(Clone, PartialEq)]
 pub(crate) struct PyScenario {
     pub(crate) inner: Scenario,
 }
 
+/// `obj` as a scenario, or a TypeError that says how to make one.
+fn scenario_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyScenario>> {
+    obj.cast::<PyScenario>().cloned().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "expected a braitenberg.sim.Scenario, got {} (make one with Scenario.load(path), \
+             Scenario.from_str(text) or Scenario.from_dict(d))",
+            type_name(obj)
+        ))
+    })
+}
+
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_string(), |n| n.to_string())
+}
+
+/// A new instance of `cls` (this class or a Python subclass) holding `inner`.
+fn new_of<'py>(cls: &Bound<'py, PyType>, inner: Scenario) -> PyResult<Bound<'py, PyAny>> {
+    let native = Bound::new(cls.py(), PyScenario { inner })?;
+    if cls.is(native.get_type()) {
+        Ok(native.into_any())
+    } else {
+        cls.call1((native,))
+    }
+}
+
 #[pymethods]
 impl PyScenario {
-    /// Reads a scenario file (``.toml``, ``.json``, ``.yaml``/``.yml``).
+    /// A copy of ``scenario`` (make a new one with :meth:`load`, :meth:`from_str` or
+    /// :meth:`from_dict`).
     ///
     /// Raises:
-    ///     OSError: the file cannot be read (``FileNotFoundError``, ... ; ``filename`` is the
-    ///         path);
+    ///     TypeError: ``scenario`` is not a Scenario.
+    #[new]
+    fn new(scenario: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(scenario_arg(scenario)?.get().clone())
+    }
+
+    /// Reads a scenario file (``.toml``, ``.json``, ``.yaml`` / ``.yml``).
+    ///
+    /// Raises:
+    ///     FileNotFoundError, PermissionError, IsADirectoryError, OSError: the file cannot be
+    ///         read (``filename`` is the path), as for every file the package reads;
     ///     ScenarioError: unknown extension (``kind == "unknown_format"``), malformed text or
     ///         unknown key (``"parse"``), a NaN or infinite number (``"invalid_field"``,
     ///         ``field`` its path).
-    #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+    #[classmethod]
+    fn load<'py>(cls: &Bound<'py, PyType>, path: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+        let py = cls.py();
         let inner = Scenario::load(path).map_err(|e| sim_err(py, &e))?;
-        Ok(Self { inner })
+        new_of(cls, inner)
     }
 
     /// Parses scenario text in ``format`` (``"toml"``, ``"json"`` or ``"yaml"``).
     ///
     /// Raises:
     ///     ScenarioError: as :meth:`load`.
-    #[staticmethod]
+    #[classmethod]
     #[pyo3(signature = (text, format = "toml"))]
-    fn from_str(py: Python<'_>, text: &str, format: &str) -> PyResult<Self> {
+    fn from_str<'py>(
+        cls: &Bound<'py, PyType>,
+        text: &str,
+        format: &str,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = cls.py();
         let f = format_arg(py, format)?;
         let inner = Scenario::from_str(text, f).map_err(|e| sim_err(py, &e))?;
-        Ok(Self { inner })
+        new_of(cls, inner)
     }
 
     /// A scenario from a dict of the same structure as the TOML file.
@@ -269,14 +275,25 @@ impl PyScenario {
     /// Raises:
     ///     ScenarioError: an unknown or missing key, a wrong type, a NaN or infinite number
     ///         (``kind == "invalid_field"``, ``field`` its path).
-    #[staticmethod]
-    fn from_dict(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<Self> {
-        refuse_non_finite(py, d, "")?;
-        let doc: serde_json::Value = depythonize(d).map_err(|e| {
+    ///     TypeError: ``d`` is not a mapping.
+    #[classmethod]
+    fn from_dict<'py>(
+        cls: &Bound<'py, PyType>,
+        d: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = cls.py();
+        if d.cast::<PyMapping>().is_err() {
+            return Err(pyo3::exceptions::PyTypeError::new_err(format!(
+                "Scenario.from_dict takes a mapping with the structure of a scenario file, \
+                 not {}; for a file use Scenario.load(path)",
+                type_name(d)
+            )));
+        }
+        let doc: Document = depythonize(d).map_err(|e| {
             Raise::scenario_parse(None, format!("the scenario dict: {e}")).into_pyerr(py)
         })?;
-        let inner = Scenario::from_value(&doc).map_err(|e| sim_err(py, &e))?;
-        Ok(Self { inner })
+        let inner = Scenario::from_document(&doc).map_err(|e| sim_err(py, &e))?;
+        new_of(cls, inner)
     }
 
     /// The scenario as a dict (the structure of the TOML file, defaults filled in).
@@ -302,8 +319,12 @@ impl PyScenario {
     ///     ScenarioError: a path that runs through a non-table or past the end of a list, a
     ///         value of the wrong type, or a scenario that no longer validates; ``field``
     ///         names the path.
-    fn with_overrides(&self, py: Python<'_>, overrides: &Bound<'_, PyDict>) -> PyResult<Self> {
-        let mut s = self.inner.clone();
+    fn with_overrides<'py>(
+        slf: &Bound<'py, Self>,
+        overrides: &Bound<'py, PyDict>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let mut values = Vec::with_capacity(overrides.len());
         for (k, v) in overrides.iter() {
             let path: String = k.extract().map_err(|_| {
                 sim_argument_err(
@@ -312,18 +333,21 @@ impl PyScenario {
                     format!("override keys must be str paths (got {k})"),
                 )
             })?;
-            refuse_non_finite(py, &v, &path)?;
-            let value: serde_json::Value = pythonize::depythonize(&v).map_err(|e| {
+            let value: Document = depythonize(&v).map_err(|e| {
                 sim_argument_err(
                     py,
                     Some(&path),
                     format!("{path}: cannot convert the value {v}: {e}"),
                 )
             })?;
-            s = batch::with_param(&s, &path, value).map_err(|e| sim_err(py, &e))?;
+            values.push((path, value));
         }
-        s.validate().map_err(|e| sim_err(py, &e))?;
-        Ok(Self { inner: s })
+        let s = batch::with_overrides(
+            &slf.get().inner,
+            values.iter().map(|(p, v)| (p.as_str(), v)),
+        )
+        .map_err(|e| sim_err(py, &e))?;
+        new_of(&slf.get_type(), s)
     }
 
     /// Checks everything by building the simulation (and dropping it).
@@ -403,16 +427,43 @@ impl PyScenario {
         Ok(d)
     }
 
-    /// Runs the scenario to its end without the GIL; the raw recording dict.
+    /// Runs the scenario to its end without the GIL; the raw recording dict
+    /// (``braitenberg.sim.run`` makes a ``Recording`` of it).
     ///
     /// Raises:
     ///     ScenarioError: the scenario does not validate.
     ///     SimulationError: the drive refused a command.
+    #[pyo3(name = "_run_raw")]
     fn run_raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let out = py
             .detach(|| batch::run_scenario(&self.inner))
             .map_err(|e| sim_err(py, &e))?;
         recording_dict(py, out.recording, &self.inner)
+    }
+
+    /// The hash of the JSON text (equal scenarios hash alike).
+    fn __hash__(&self, py: Python<'_>) -> PyResult<u64> {
+        use std::hash::{Hash, Hasher};
+        let text = self
+            .inner
+            .to_string(TextFormat::Json)
+            .map_err(|e| sim_err(py, &e))?;
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        text.hash(&mut h);
+        Ok(h.finish())
+    }
+
+    /// Pickles as the TOML text, read back by the class's :meth:`from_str`.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (String, &'static str))> {
+        let py = slf.py();
+        let text = slf
+            .get()
+            .inner
+            .to_string(TextFormat::Toml)
+            .map_err(|e| sim_err(py, &e))?;
+        Ok((slf.get_type().getattr("from_str")?, (text, "toml")))
     }
 
     fn __repr__(&self) -> String {
@@ -537,20 +588,26 @@ fn reading_dicts<'py>(
     Ok(list)
 }
 
-/// A simulation of a scenario, stepped by the caller (the viewer, the gym environment).
+/// A simulation of a scenario at its start posture, t = 0, stepped by the caller (the viewer,
+/// the gym environment), with live changes (posture, obstacles, goals, gains) and
+/// :meth:`state` snapshots for drawing.
 ///
-/// Use ``braitenberg.sim.Simulation``, which wraps this class.
+/// ``record=False`` keeps no per-tick signals (events are still kept), so a simulation can
+/// step forever in constant memory.
+///
+/// ``braitenberg.sim.Simulation`` is this class with Python's additions (``recording()`` as
+/// a ``Recording``, live logging to rerun).
 ///
 /// Raises:
 ///     ScenarioError: the scenario does not validate.
-#[pyclass(name = "Simulation", module = "braitenberg._native")]
+///     TypeError: ``scenario`` is not a Scenario.
+#[pyclass(name = "Simulation", module = "braitenberg._native", subclass)]
 pub(crate) struct PySimulation {
     // `Simulation` is `Send` but not `Sync`; the mutex makes the class shareable. Methods take
     // `&mut self`, so `get_mut` reaches it without locking.
     sim: Mutex<Simulation>,
-    scenario: Scenario,
-    start: Posture,
-    start_changed: bool,
+    /// The scenario object it was built from (returned as it is by `scenario`).
+    scenario: Py<PyScenario>,
     events_seen: usize,
 }
 
@@ -563,85 +620,74 @@ impl PySimulation {
         self.sim.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
-    /// Up to `ticks` steps without the GIL (Ctrl-C checked between chunks), driven by the
-    /// behaviours or, with `command`, by that coordinated command; with `until_contact`,
-    /// none after the first tick that ends in contact.
+    fn scenario_ref(&self) -> &Scenario {
+        &self.scenario.get().inner
+    }
+
+    /// The core's [`Simulation::step_many`] of `ticks`, in chunks without the GIL with a
+    /// check for Ctrl-C between them.
     fn steps(
         &mut self,
         py: Python<'_>,
         ticks: u64,
         command: Option<Coordinated>,
-        until_contact: bool,
+        stop: StopAt,
     ) -> PyResult<StepOutcome> {
         let mut left = ticks;
-        let mut outcome = match self.sim().ended() {
-            Some(e) => return Ok(StepOutcome::Ended(e)),
-            None => StepOutcome::Running,
-        };
-        while left > 0 {
+        loop {
             let chunk = left.min(SIGNAL_CHECK_TICKS);
             left -= chunk;
             let sim = self.sim();
-            let mut run = move || {
-                let mut o = StepOutcome::Running;
-                for _ in 0..chunk {
-                    o = match command {
-                        Some(c) => sim.step_command(c)?,
-                        None => sim.step()?,
-                    };
-                    if matches!(o, StepOutcome::Ended(_)) || (until_contact && sim.in_contact()) {
-                        break;
-                    }
-                }
-                Ok::<_, SimError>(o)
-            };
+            let mut run = move || sim.step_many(chunk, command, stop);
             // A few ticks take less time than releasing and taking back the GIL (an agent
             // stepping tick by tick).
-            let result = if chunk <= INLINE_TICKS {
+            let done = if chunk <= INLINE_TICKS {
                 run()
             } else {
                 py.detach(run)
-            };
-            outcome = result.map_err(|e| sim_err(py, &e))?;
-            if matches!(outcome, StepOutcome::Ended(_))
-                || (until_contact && self.sim().in_contact())
-            {
-                break;
             }
-            if left > 0 {
-                py.check_signals()?;
+            .map_err(|e| sim_err(py, &e))?;
+            if left == 0 || done.stopped() {
+                return Ok(done.outcome);
             }
+            py.check_signals()?;
         }
-        Ok(outcome)
     }
 }
 
 #[pymethods]
 impl PySimulation {
+    /// Builds the simulation of ``scenario`` at its start posture, t = 0.
     #[new]
     #[pyo3(signature = (scenario, record = true))]
-    fn new(py: Python<'_>, scenario: &Bound<'_, PyScenario>, record: bool) -> PyResult<Self> {
-        let s = scenario.get().inner.clone();
-        let mut sim = s.build().map_err(|e| sim_err(py, &e))?;
+    fn new(scenario: &Bound<'_, PyAny>, record: bool) -> PyResult<Self> {
+        let py = scenario.py();
+        let scenario = scenario_arg(scenario)?;
+        let mut sim = scenario.get().inner.build().map_err(|e| sim_err(py, &e))?;
         sim.set_record(record);
-        let start = s.robot.start.posture().map_err(|e| sim_err(py, &e))?;
         Ok(Self {
             sim: Mutex::new(sim),
-            scenario: s,
-            start,
-            start_changed: false,
+            scenario: scenario.unbind(),
             events_seen: 0,
         })
     }
 
     /// ``n`` ticks (fewer if the run ends), without the GIL: ``"running"`` or ``"ended"``
-    /// (why: :attr:`ended`). With ``command`` (``(speed_mps, steer_rad[, yaw_rate_radps])``
-    /// or a dict of those keys) every tick drives that coordinated command instead of the
-    /// behaviours (``Simulation::step_command`` of the core). With ``until_contact`` no tick
-    /// follows one that ends in contact (:attr:`in_contact`).
+    /// (why: :attr:`ended`). With ``until_contact`` no tick follows one that ends in contact
+    /// (:attr:`in_contact`), so an agent can stop at the first contact in one call (the
+    /// first tick always runs, so that it can back off).
+    ///
+    /// ``command`` lets the caller (a learning agent, a replay) drive instead of the
+    /// behaviours: ``(speed_mps, steer_rad[, yaw_rate_radps])`` or a dict of those keys
+    /// (yaw rate 0 when left out) is the coordinated command of every one of the ``n``
+    /// ticks. The simulator senses, steers, moves, checks collisions and goals and records
+    /// as usual; the behaviour, gain and emotion columns of those ticks are NaN and the
+    /// ``cmd.*`` columns hold the command. The coordinator's limits are not applied. (The
+    /// core's ``Simulation::step_many``.)
     ///
     /// Raises:
-    ///     ScenarioError: a malformed or non-finite command (``field`` names the entry).
+    ///     ScenarioError: a command of the wrong length, an unknown or missing key, a
+    ///         non-number, NaN or an infinite value (``field`` names the entry).
     ///     SimulationError: the drive refused a command.
     #[pyo3(signature = (n = 1, command = None, until_contact = false))]
     fn step(
@@ -662,7 +708,12 @@ impl PySimulation {
             .filter(|c| !c.is_none())
             .map(|c| command_arg(py, c))
             .transpose()?;
-        self.steps(py, n, command, until_contact).map(outcome_name)
+        let stop = if until_contact {
+            StopAt::Contact
+        } else {
+            StopAt::End
+        };
+        self.steps(py, n, command, stop).map(outcome_name)
     }
 
     /// The obstacle sonar ranges [m] at the current posture, in ring order (read now if not
@@ -711,7 +762,7 @@ impl PySimulation {
             .sim_ref()
             .ticks_for(seconds)
             .map_err(|e| sim_err(py, &e))?;
-        self.steps(py, ticks, None, false).map(outcome_name)
+        self.steps(py, ticks, None, StopAt::End).map(outcome_name)
     }
 
     /// Steps to the scenario's time limit or until the run ends, without the GIL; why it
@@ -731,20 +782,16 @@ impl PySimulation {
     /// Moved obstacles and goals stay where they are.
     ///
     /// Raises:
-    ///     ScenarioError: the initial posture now overlaps a moved obstacle.
+    ///     ScenarioError: the initial posture now overlaps a moved obstacle
+    ///         (``kind == "start_in_collision"``; nothing is reset).
     fn reset(&mut self, py: Python<'_>) -> PyResult<()> {
-        let (start, changed) = (self.start, self.start_changed);
-        let sim = self.sim();
-        sim.reset().map_err(|e| sim_err(py, &e))?;
-        if changed {
-            sim.set_posture(start).map_err(|e| sim_err(py, &e))?;
-        }
+        self.sim().reset().map_err(|e| sim_err(py, &e))?;
         self.events_seen = 0;
         Ok(())
     }
 
     /// Places the robot at ``(x_m, y_m, heading_rad)``; also the posture :meth:`reset`
-    /// returns to.
+    /// returns to from now on.
     ///
     /// Raises:
     ///     ScenarioError: a NaN/infinite value, or the footprint would overlap an object
@@ -756,11 +803,9 @@ impl PySimulation {
         y_m: f64,
         heading_rad: f64,
     ) -> PyResult<()> {
-        let p = Posture::new(x_m, y_m, heading_rad);
-        self.sim().set_posture(p).map_err(|e| sim_err(py, &e))?;
-        self.start = p;
-        self.start_changed = true;
-        Ok(())
+        self.sim()
+            .set_posture(Posture::new(x_m, y_m, heading_rad))
+            .map_err(|e| sim_err(py, &e))
     }
 
     /// Moves obstacle ``index`` so that its reference point (centre; vertex average of a
@@ -797,16 +842,21 @@ impl PySimulation {
             .map_err(|e| sim_err(py, &e))
     }
 
-    /// Each behaviour's gain (of the last tick; the initial gains before the first).
+    /// Each behaviour's gain, ``{name: gain}`` in registration order (of the last tick; the
+    /// initial gains before the first).
     #[getter]
-    fn gains(&self) -> Vec<(String, f64)> {
+    fn gains<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.sim_ref();
-        let names = sim.recording().behavior_names();
-        names
+        let d = PyDict::new(py);
+        for (name, gain) in sim
+            .recording()
+            .behavior_names()
             .iter()
-            .cloned()
-            .zip(sim.control().gains().iter().copied())
-            .collect()
+            .zip(sim.control().gains())
+        {
+            d.set_item(name, gain)?;
+        }
+        Ok(d)
     }
 
     /// Simulated time [s].
@@ -834,15 +884,24 @@ impl PySimulation {
         self.sim_ref().ended().map(end_name)
     }
 
-    /// The scenario this simulation was built from.
+    /// The scenario this simulation was built from (the object given).
     #[getter]
-    fn scenario(&self) -> PyScenario {
-        PyScenario {
-            inner: self.scenario.clone(),
-        }
+    fn scenario(&self, py: Python<'_>) -> Py<PyScenario> {
+        self.scenario.clone_ref(py)
     }
 
-    /// A snapshot of the last tick for drawing (see ``braitenberg.sim.Simulation.state``).
+    /// A snapshot of the last tick for drawing.
+    ///
+    /// Keys: ``t_s``, ``ticks``, ``posture`` ``(x, y, heading)``, ``steer_angles_rad`` [4],
+    /// ``wheel_speeds_radps`` [4], ``wheel_torques_nm`` [4], ``twist``,
+    /// ``obstacle_sonars`` / ``wall_sonars`` (``[{"name", "range_m", "no_echo", "x_m",
+    /// "y_m", "angle_rad" (world), "beam_rad", "max_range_m"}]``), ``goal_index`` and
+    /// ``goal`` (position; None without goals), ``gains``, ``emotions``, ``behaviors``
+    /// (``{name: {"raw": {...}, "gained": {...}}}``, components None where the behaviour
+    /// commands nothing; ``"raw"``/``"gained"`` None before the first tick and after
+    /// :meth:`reset`; the same with ``record=False``), ``cmd`` (the coordinated command),
+    /// ``events_since_last_state`` and ``ended``. Every number is finite (JSON-ready) except
+    /// infinite sonar ranges.
     fn state<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let seen = self.events_seen;
         let sim = self.sim();
@@ -951,17 +1010,19 @@ impl PySimulation {
         )
     }
 
-    /// A copy of what was recorded so far, as the raw recording dict.
+    /// A copy of what was recorded so far, as the raw recording dict
+    /// (``braitenberg.sim.Simulation.recording`` makes a ``Recording`` of it).
+    #[pyo3(name = "_recording_raw")]
     fn recording_raw<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let sim = self.sim_ref();
-        recording_dict(py, sim.recording().clone(), &self.scenario)
+        recording_dict(py, sim.recording().clone(), self.scenario_ref())
     }
 
     fn __repr__(&self) -> String {
         let sim = self.sim_ref();
         format!(
             "Simulation(scenario={:?}, t_s={}, ended={:?})",
-            self.scenario.name,
+            self.scenario_ref().name,
             sim.time_s(),
             sim.ended().map(end_name)
         )
@@ -979,12 +1040,7 @@ fn command_arg(py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Coordinat
             sim_argument_err(
                 py,
                 Some(field),
-                format!(
-                    "{field}: expected a number, got {}",
-                    v.get_type()
-                        .name()
-                        .map_or_else(|_| "?".to_string(), |n| n.to_string())
-                ),
+                format!("{field}: expected a number, got {}", type_name(v)),
             )
         })
     };
@@ -1040,14 +1096,7 @@ fn command_arg(py: Python<'_>, command: &Bound<'_, PyAny>) -> PyResult<Coordinat
         }
         let items: Vec<Bound<'_, PyAny>> = command
             .try_iter()
-            .map_err(|_| {
-                shape_err(
-                    command
-                        .get_type()
-                        .name()
-                        .map_or_else(|_| "?".to_string(), |n| n.to_string()),
-                )
-            })?
+            .map_err(|_| shape_err(type_name(command)))?
             .collect::<PyResult<_>>()?;
         if !(2..=3).contains(&items.len()) {
             return Err(shape_err(format!("{} values", items.len())));

@@ -27,16 +27,14 @@ Examples that the engine cannot express must fail to load with an error naming t
 
 from __future__ import annotations
 
-import csv
-import io
 import itertools
-import json
 import math
 import re
 import subprocess
 from pathlib import Path
 
 import fuzzylite as fl
+import _fuzzy_file
 import numpy as np
 import pytest
 
@@ -92,17 +90,7 @@ NOT_FIS = {
 @pytest.fixture(scope="session")
 def fuzzy_file() -> str:
     """Path of the `fuzzy_file` example binary (built in release mode)."""
-    built = subprocess.run(
-        ["cargo", "build", "--release", "-q", "-p", "braitenberg-fuzzy", "--example",
-         "fuzzy_file", "--message-format=json"],
-        cwd=REPO, capture_output=True, text=True, check=True,
-    )
-    for line in built.stdout.splitlines():
-        msg = json.loads(line)
-        if (msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "fuzzy_file"
-                and msg.get("executable")):
-            return str(msg["executable"])
-    raise AssertionError("cargo did not report the fuzzy_file executable")
+    return _fuzzy_file.build()
 
 
 def high_resolution_fll(text: str) -> str:
@@ -151,18 +139,8 @@ def theirs(engine: fl.Engine, rows: list[tuple[float, ...]]) -> np.ndarray:
 def ours(fuzzy_file: str, path: Path, names: list[str], rows: list[tuple[float, ...]],
          tmp_path: Path) -> tuple[list[str], np.ndarray]:
     """This crate's outputs for the file (header of outputs, rows x outputs; NaN = no value)."""
-    grid_csv = tmp_path / "grid.csv"
-    with grid_csv.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(names)
-        w.writerows([repr(x) for x in r] for r in rows)
-    done = subprocess.run([fuzzy_file, "eval", str(path), "--csv", str(grid_csv)],
-                          capture_output=True, text=True)
-    assert done.returncode == 0, f"{path.name}: {done.stderr}"
-    table = list(csv.reader(io.StringIO(done.stdout)))
-    header = table[0][len(names):]
-    values = np.array([[float(c) if c else math.nan for c in line[len(names):]]
-                       for line in table[1:]])
+    header, table = _fuzzy_file.evaluate(fuzzy_file, path, names, rows, tmp_path)
+    values = np.array(table)
     assert values.shape == (len(rows), len(header))
     return header, values
 

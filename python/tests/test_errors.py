@@ -159,13 +159,15 @@ def test_unreadable_descriptions():
         })
     assert i.value.kind == "invalid_description"
     d = thesis.two_sensor_example().to_dict()
-    with pytest.raises(DefinitionError, match="unknown key `resolutoin`"):
+    with pytest.raises(DefinitionError,
+                       match="unknown field `resolutoin`, expected one of `name`, `inputs`"):
         FuzzySystem.from_dict({**d, "resolutoin": 10})
-    with pytest.raises(DefinitionError, match="no `rules`"):
+    with pytest.raises(DefinitionError, match="missing field `rules`"):
         FuzzySystem.from_dict({k: v for k, v in d.items() if k != "rules"})
     with pytest.raises(DefinitionError, match="conjunction.*mininum"):
         build(conjunction="mininum")
-    with pytest.raises(DefinitionError, match="unknown operator `and`"):
+    with pytest.raises(DefinitionError,
+                       match=r"^operators\.and: unknown field `and`, expected one of `conjunction`"):
         FuzzySystem.from_dict({**d, "operators": {"and": "minimum"}})
     with pytest.raises(InputError, match="expected a dict"):
         FuzzySystem.from_dict([1, 2])

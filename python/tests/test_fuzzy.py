@@ -573,6 +573,58 @@ def test_weights_hedges_and_nested_rules_round_trip():
     assert again.evaluate(a=0.3, b=0.6) == s.evaluate(a=0.3, b=0.6)
 
 
+def test_descriptions_mix_rule_forms_and_variable_objects():
+    s = tipper()
+    d = s.to_dict()
+    postfix = s.to_dict(rule_format="postfix")["rules"]
+    # Text and postfix rules side by side; Variable objects among the dicts; operators and
+    # resolution given as None take their defaults.
+    d["rules"] = [d["rules"][0], postfix[1], d["rules"][2]]
+    d["inputs"] = [Variable("service", (0, 10), terms={
+        "poor": Triangle(0, 0, 5), "good": Triangle(0, 5, 10), "excellent": Triangle(5, 10, 10)})]
+    d["operators"] = None
+    d["resolution"] = None
+    again = FuzzySystem.from_dict(d)
+    assert again == s
+    assert again.rules == s.rules
+    # The text rules as written by to_dict read back in a JSON file of their own.
+    assert FuzzySystem.from_json(json.dumps(s.to_dict(rule_format="text"))) == s
+
+
+def test_description_errors_name_the_place():
+    d = tipper().to_dict()
+    d["inputs"][0]["universe"] = {"min": "zero", "max": 10}
+    with pytest.raises(braitenberg.DefinitionError) as info:
+        FuzzySystem.from_dict(d)
+    assert str(info.value).startswith("inputs[0] `service`.universe.min: ")
+    assert "must be real number, not str" in str(info.value)
+    assert info.value.kind == "invalid_description"
+
+    d = tipper().to_dict()
+    d["outputs"][0]["defuzifier"] = "bisector"
+    with pytest.raises(braitenberg.DefinitionError,
+                       match=r"^outputs\[0\] `tip`\.defuzifier: unknown field `defuzifier`, expected one of .*`defuzzifier`"):
+        FuzzySystem.from_dict(d)
+
+    d = tipper().to_dict(rule_format="postfix")
+    d["rules"][1]["weight"] = "heavy"
+    with pytest.raises(braitenberg.DefinitionError, match=r"^rules\[1\]\.weight: .*must be real number"):
+        FuzzySystem.from_dict(d)
+    d["rules"][1] = 7
+    with pytest.raises(braitenberg.DefinitionError,
+                       match=r"^rules\[1\]: invalid type: integer `7`, expected a rule: its text"):
+        FuzzySystem.from_dict(d)
+
+    # A text rule that does not parse in a description: a ParseError like build's.
+    d = tipper().to_dict()
+    d["rules"][2] = "if service is superb then tip is generous"
+    with pytest.raises(braitenberg.ParseError) as info:
+        FuzzySystem.from_dict(d)
+    e = info.value
+    assert (e.rule, e.column, e.found, e.text) == (2, 15, "superb", d["rules"][2])
+    assert str(e).startswith("rule 3 `if service is superb then tip is generous`: rule text, column 15")
+
+
 def test_module_exports():
     for name in fuzzy.__all__:
         obj = getattr(fuzzy, name)

@@ -17,16 +17,14 @@ skips. The helpers (exports, FLD evaluation at a high resolution) are those of
 
 from __future__ import annotations
 
-import csv
 import importlib.util
-import io
-import json
 import math
 import re
 import subprocess
 import sys
 from pathlib import Path
 
+import _fuzzy_file
 import numpy as np
 import pytest
 
@@ -64,30 +62,11 @@ REFUSED_FOR_FUZZYLITE = {
 
 @pytest.fixture(scope="session")
 def fuzzy_file() -> str:
-    built = subprocess.run(
-        ["cargo", "build", "--release", "-q", "-p", "braitenberg-fuzzy", "--example",
-         "fuzzy_file", "--message-format=json"],
-        cwd=REPO, capture_output=True, text=True, check=True)
-    for line in built.stdout.splitlines():
-        msg = json.loads(line)
-        if (msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "fuzzy_file"
-                and msg.get("executable")):
-            return str(msg["executable"])
-    raise AssertionError("cargo did not report the fuzzy_file executable")
+    return _fuzzy_file.build()
 
 
 def ours(fuzzy_file, path, names, rows, tmp_path):
-    grid_csv = tmp_path / "grid.csv"
-    with grid_csv.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(names)
-        w.writerows([repr(x) for x in r] for r in rows)
-    done = subprocess.run([fuzzy_file, "eval", str(path), "--resolution", str(RES), "--csv",
-                           str(grid_csv)], capture_output=True, text=True)
-    assert done.returncode == 0, f"{path.name}: {done.stderr}"
-    table = list(csv.reader(io.StringIO(done.stdout)))
-    n = len(names)
-    return table[0][n:], [[float(c) if c else math.nan for c in ln[n:]] for ln in table[1:]]
+    return _fuzzy_file.evaluate(fuzzy_file, path, names, rows, tmp_path, "--resolution", str(RES))
 
 
 def worst(outputs, rows, theirs, mine, what):

@@ -159,6 +159,10 @@ def test_with_overrides_returns_a_new_validated_scenario():
         ({"dt_s": -0.01}, "dt_s", "> 0"),
         ({"duration_s": float("nan")}, "duration_s", "finite"),
         ({"robot.start.x_m": float("inf")}, "robot.start.x_m", "finite"),
+        # optional: a NaN used to be read as "not given" once it had become a JSON null
+        ({"robot.start.heading_rad": float("nan")}, "robot.start.heading_rad", "finite"),
+        ({"world.obstacles[0].at_m": np.array([6.0, np.inf])}, "world.obstacles[0].at_m[1]",
+         "finite"),
         ({"world.obstacles[0].at_m": [6.0, float("nan")]}, "world.obstacles[0].at_m[1]", "finite"),
         ({"behaviors[1].variant": "sideways"}, "behaviors[1].variant", "unknown variant"),
     ],
@@ -491,6 +495,21 @@ def test_set_posture_is_applied_and_reset_returns_to_it():
     assert s.posture == (3.0, 3.0, 1.0)
 
 
+def test_reset_refuses_a_start_that_a_moved_obstacle_covers():
+    # The core checks the start on reset, the scenario's too (the binding used to check only
+    # a posture given by set_posture, so the robot went back inside the obstacle).
+    s = sim.Simulation(small())
+    s.step(30)
+    s.move_obstacle(1, 2.0, 5.0)  # the circle onto the scenario's start
+    with pytest.raises(ScenarioError) as e:
+        s.reset()
+    assert e.value.kind == "start_in_collision" and e.value.object == "world.obstacles[1]"
+    assert s.ticks == 30, "a refused reset changes nothing"
+    s.move_obstacle(1, 2.0, 8.0)
+    s.reset()
+    assert s.ticks == 0 and s.posture == (2.0, 5.0, 0.0)
+
+
 def test_step_with_a_command_drives_instead_of_the_behaviours():
     s = sim.Simulation(small_idealised())
     assert s.step(10, (0.5, 0.0)) == "running"
@@ -810,6 +829,35 @@ def test_the_thesis_chassis_can_be_changed_in_the_scenario():
     with pytest.raises(ScenarioError) as e:
         sim.Scenario.from_dict(d)
     assert e.value.field == "robot.drive.chassis.wheels[0].radius", e.value
+
+
+def test_the_classes_are_the_native_ones_subclassed():
+    # One declaration of each class's methods (python/src/sim.rs); the constructors return
+    # the class they are called on.
+    from braitenberg import _native
+
+    s = small()
+    assert type(s) is sim.Scenario and isinstance(s, _native.Scenario)
+    for made in (sim.Scenario.load(SCENARIOS / "goal_loop.toml"), sim.Scenario.from_dict(s.to_dict()),
+                 s.with_overrides({"seed": 2}), sim.Scenario.builtin("avoid_gain"),
+                 pickle.loads(pickle.dumps(s)), sim.Scenario(s), copy.deepcopy(s)):
+        assert type(made) is sim.Scenario, made
+    assert sim.Scenario(s) == s and sim.Scenario(s) is not s
+    assert hash(sim.Scenario.from_str(s.to_string("json"), "json")) == hash(s)
+    assert s != s.with_overrides({"seed": 2}) and s != "small"
+    with pytest.raises(TypeError, match="make one with Scenario.load"):
+        sim.Scenario("scenarios/goal_loop.toml")  # type: ignore[arg-type]
+    native = _native.Scenario.from_str(SMALL)
+    assert type(native) is _native.Scenario and native == s
+    assert type(native.with_overrides({"seed": 2})) is _native.Scenario
+    t = sim.Simulation(s)
+    assert t.scenario is s and isinstance(t, _native.Simulation)
+    assert t.gains == {"avoid_obstacle": 1.0, "move_to_goal": 1.0}
+    # A simulation of a native scenario still records a sim.Scenario.
+    u = sim.Simulation(native)
+    u.step(3)
+    assert type(u.recording().scenario) is sim.Scenario and u.recording().scenario == s
+    assert sim.Simulation.step.__doc__ == _native.Simulation.step.__doc__
 
 
 def test_from_dict_refuses_what_is_not_a_mapping():

@@ -193,6 +193,10 @@ pub enum Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // The fix of a sonar field (`r1`..`r6`) also has the no-echo spelling.
+        let sonar_hint = |field: &str, hint: &'static str| {
+            if field.starts_with('r') { hint } else { "" }
+        };
         match self {
             Problem::FieldCount { got } => write!(
                 f,
@@ -202,29 +206,17 @@ impl fmt::Display for Problem {
             Problem::NotANumber { field, text } => write!(
                 f,
                 "{field} = {text:?} is not a number; write a decimal number such as 1.25{}",
-                if field.starts_with('r') {
-                    " (or `-` / `inf` for no echo)"
-                } else {
-                    ""
-                }
+                sonar_hint(field, " (or `-` / `inf` for no echo)")
             ),
             Problem::NotFinite { field, text } => write!(
                 f,
                 "{field} = {text:?} is not finite; write a finite number{}",
-                if field.starts_with('r') {
-                    " (or `-` / `inf` for no echo)"
-                } else {
-                    ""
-                }
+                sonar_hint(field, " (or `-` / `inf` for no echo)")
             ),
             Problem::Negative { field, value } => write!(
                 f,
                 "{field} = {value} is negative; distances are >= 0 m{}",
-                if field.starts_with('r') {
-                    " (write `-` for no echo)"
-                } else {
-                    ""
-                }
+                sonar_hint(field, " (write `-` for no echo)")
             ),
             Problem::TimeNotIncreasing { t_s, previous_t_s } => write!(
                 f,

@@ -33,6 +33,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::behavior::Coordinated;
 use crate::error::ControlError;
+use crate::validate;
 
 /// The default time constant of each lag \[s\].
 pub const DEFAULT_COMMAND_FILTER_S: f64 = 0.1;
@@ -111,15 +112,9 @@ impl CommandFilter {
     /// [`ControlError::InvalidField`] (`command_filter.time_constant_s`) unless it is finite and
     /// `>= 0`.
     pub fn validate(&self) -> Result<(), ControlError> {
-        let t = self.time_constant_s;
-        if t.is_finite() && t >= 0.0 {
-            Ok(())
-        } else {
-            Err(ControlError::field(
-                "command_filter.time_constant_s",
-                alloc::format!("must be finite and >= 0 (got {t}); 0 switches the filter off"),
-            ))
-        }
+        validate::non_negative("command_filter.time_constant_s", self.time_constant_s)
+            .map_err(|e| e.with_hint("0 switches the filter off"))?;
+        Ok(())
     }
 
     /// Back to rest.

@@ -14,7 +14,7 @@ pub enum ControlError {
     InvalidField {
         /// Path of the offending value, e.g. `behaviors[1].period_s`.
         field: String,
-        /// What is wrong with it, e.g. `must be > 0`.
+        /// What is wrong with it, e.g. `must be finite and > 0 (got 0)`.
         reason: String,
     },
     /// An index that names no behaviour of the stack.

@@ -19,6 +19,9 @@
 //! here knows a simulator: a real robot's loop fills a [`Perception`] from its sensors and
 //! sends the tick's drive command to its motor controllers (`examples/robot_loop.rs`).
 //!
+//! Every spec's `validate` checks its values with [`validate`]'s rules (one wording per
+//! rule; every error names the field), as braitenberg-sim's specs do.
+//!
 //! # `no_std`
 //! The crate is `#![no_std]` with `alloc` (behaviours and coordinators are boxed trait objects
 //! built once). Float maths goes through `libm` (bit-identical on every platform); the `std`
@@ -47,7 +50,7 @@ pub mod perception;
 pub mod rng;
 pub mod stack;
 pub mod steering;
-mod validate;
+pub mod validate;
 
 pub use behavior::{Behavior, BehaviorGain, Coordinated, Coordinator, MotionCommand};
 pub use behaviors::BehaviorSpec;

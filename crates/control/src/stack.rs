@@ -57,6 +57,7 @@ use crate::motivation::{FixedGains, Motivation, MotivationInput};
 use crate::perception::Perception;
 use crate::prelude::*;
 use crate::steering::Steering;
+use crate::validate::Invalid;
 use braitenberg_robot::DriveCommand;
 
 /// What happened in the world since the previous tick (the motivation reads it).
@@ -104,10 +105,11 @@ pub fn check_gain(field: core::fmt::Arguments<'_>, gain: f64) -> Result<f64, Con
     if gain.is_finite() && gain.abs() <= MAX_GAIN {
         Ok(gain)
     } else {
-        Err(ControlError::field(
-            field.to_string(),
+        Err(Invalid::new(
+            field,
             format!("must be finite and within +-{MAX_GAIN:e} (got {gain})"),
-        ))
+        )
+        .into())
     }
 }
 

@@ -1,12 +1,12 @@
 //! The steering stage: how a coordinated command (speed, travel direction, yaw rate) becomes
 //! a [`DriveCommand`] for the drive (thesis section 4.3).
 
-use crate::prelude::*;
 use braitenberg_robot::{BodyTwist, DriveCommand};
 use serde::{Deserialize, Serialize};
 
 use crate::behavior::Coordinated;
 use crate::error::ControlError;
+use crate::validate;
 
 /// The default turn rate of [`Steering::TurnToward`] \[1/s\].
 pub const DEFAULT_TURN_RATE_PER_S: f64 = 2.0;
@@ -109,13 +109,8 @@ impl Steering {
     /// [`ControlError::InvalidField`] (`steering.turn_toward.turn_rate_per_s`) when the turn rate
     /// is not finite and > 0.
     pub fn validate(self) -> Result<(), ControlError> {
-        if let Steering::TurnToward { turn_rate_per_s } = self
-            && !(turn_rate_per_s.is_finite() && turn_rate_per_s > 0.0)
-        {
-            return Err(ControlError::field(
-                "steering.turn_toward.turn_rate_per_s",
-                format!("must be finite and > 0 (got {turn_rate_per_s})"),
-            ));
+        if let Steering::TurnToward { turn_rate_per_s } = self {
+            validate::positive("steering.turn_toward.turn_rate_per_s", turn_rate_per_s)?;
         }
         Ok(())
     }

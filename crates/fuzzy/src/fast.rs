@@ -266,6 +266,28 @@ struct Piece<T> {
     k: T,
 }
 
+/// Writes the ends `(y(xa), y(xb))` of the piece of every set in the bit mask `alive` to the
+/// front of `lines`, in set order; returns how many.
+#[inline]
+fn alive_lines<T: Real>(
+    pieces: &[Piece<T>; MAX_SETS],
+    alive: u32,
+    xa: T,
+    xb: T,
+    lines: &mut [(T, T); MAX_SETS],
+) -> usize {
+    let mut k = 0usize;
+    let mut bits = alive;
+    while bits != 0 {
+        let i = bits.trailing_zeros() as usize;
+        bits &= bits - 1;
+        let p = pieces[i];
+        lines[k] = (p.y0 + p.k * (xa - p.x0), p.y0 + p.k * (xb - p.x0));
+        k += 1;
+    }
+    k
+}
+
 /// Visits the straight pieces `(x0, y0) -> (x1, y1)` of the upper envelope over `[lo, hi]`
 /// until `visit` returns `false`. `events` are the vertex indices sorted by position, `owner`
 /// the set of each vertex.
@@ -299,15 +321,7 @@ fn sweep<T: Real, V: FnMut(T, T, T, T) -> bool>(
         if x > xa {
             let xb = x.min(hi);
             if alive != 0 {
-                let mut k = 0usize;
-                let mut bits = alive;
-                while bits != 0 {
-                    let i = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    let p = pieces[i];
-                    lines[k] = (p.y0 + p.k * (xa - p.x0), p.y0 + p.k * (xb - p.x0));
-                    k += 1;
-                }
+                let k = alive_lines(&pieces, alive, xa, xb, &mut lines);
                 if !envelope(xa, xb, &lines[..k], &mut visit) {
                     return;
                 }
@@ -345,15 +359,7 @@ fn sweep<T: Real, V: FnMut(T, T, T, T) -> bool>(
         }
     }
     if xa < hi && alive != 0 {
-        let mut k = 0usize;
-        let mut bits = alive;
-        while bits != 0 {
-            let i = bits.trailing_zeros() as usize;
-            bits &= bits - 1;
-            let p = pieces[i];
-            lines[k] = (p.y0 + p.k * (xa - p.x0), p.y0 + p.k * (hi - p.x0));
-            k += 1;
-        }
+        let k = alive_lines(&pieces, alive, xa, hi, &mut lines);
         envelope(xa, hi, &lines[..k], &mut visit);
     }
 }

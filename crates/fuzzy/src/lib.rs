@@ -29,7 +29,8 @@
 //! # Features
 //! | feature | default | what it adds |
 //! |---|---|---|
-//! | `std` | yes | float maths from `std`, the `formats` module; implies `alloc` |
+//! | `std` | yes | float maths from `std`, the `formats` module; implies `alloc` and `fs` |
+//! | `fs` | via `std` | the `fs` module (bounded file reading, needs the `std` library); implies `alloc`, keeps the float backend (with `libm`: libm) |
 //! | `alloc` | via `std` | owned systems, `SystemBuilder`, the rule parser, `Scratch` |
 //! | `libm` | no | float maths from `libm` (the `no_std` backend; wins over `std` when both are on) |
 //! | `serde` | no | `Serialize`/`Deserialize` on every definition type (needs `alloc`) |
@@ -41,6 +42,10 @@
     feature = "std",
     doc = "\nIn this build: [`formats`](crate::formats) ([`formats::load`](crate::formats::load), [`formats::save`](crate::formats::save))."
 )]
+#![cfg_attr(
+    feature = "fs",
+    doc = "\nIn this build: [`fs`](crate::fs) ([`fs::read_text`], [`fs::read_bounded`])."
+)]
 #![no_std]
 #![deny(missing_docs)]
 #![warn(
@@ -51,7 +56,9 @@
 #![cfg_attr(test, allow(clippy::float_cmp))]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
-#[cfg(feature = "std")]
+// `fs` needs the standard library for files, not for floats: the float backend is `std` or
+// `libm` by those features alone (see `real`).
+#[cfg(feature = "fs")]
 extern crate std;
 
 #[cfg(feature = "alloc")]
@@ -59,7 +66,7 @@ extern crate alloc;
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!(
-    "braitenberg-fuzzy needs a float backend: enable the `std` feature (default) or, on no_std targets, `libm`"
+    "braitenberg-fuzzy needs a float backend: enable the `std` feature (default) or, on no_std targets, `libm` (`fs` alone is none)"
 );
 
 mod batch;
@@ -70,6 +77,8 @@ mod error;
 mod fast;
 #[cfg(feature = "std")]
 pub mod formats;
+#[cfg(feature = "fs")]
+pub mod fs;
 mod membership;
 mod operators;
 #[cfg(feature = "alloc")]
@@ -78,6 +87,8 @@ mod real;
 mod rule;
 mod scratch;
 mod seq;
+#[cfg(feature = "serde")]
+mod serde_text;
 mod system;
 pub mod thesis;
 mod variable;
@@ -97,5 +108,7 @@ pub use rule::{Consequent, Hedges, MAX_ANTECEDENT_DEPTH, Node, Rule};
 pub use scratch::Scratch;
 pub use scratch::{Buffers, BuffersRef, FixedScratch, OutputState, Requirements, ScratchSpace};
 pub use seq::{Seq, Text};
+#[cfg(feature = "serde")]
+pub use serde_text::{DefinitionSpec, RuleSpec, RuleTextError};
 pub use system::{DEFAULT_RESOLUTION, Definition, FuzzySystem, Operators};
 pub use variable::{InputVariable, NoRuleFired, OutOfRange, OutputVariable, Term, Universe};

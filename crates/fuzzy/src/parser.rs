@@ -148,6 +148,15 @@ impl<'s> Lexer<'s> {
             Err(self.err(expected))
         }
     }
+    /// Takes a `)`, or gives the error at the token standing where it should be.
+    fn expect_close(&mut self) -> Result<(), FuzzyError> {
+        if self.peek().0 == Tok::Close {
+            self.pos += 1;
+            Ok(())
+        } else {
+            Err(self.err("`)`"))
+        }
+    }
     fn name(&mut self, expected: &'static str) -> Result<&'s str, FuzzyError> {
         match self.peek() {
             (Tok::Word(w), _) if !is_keyword(w) => {
@@ -241,10 +250,7 @@ impl<T: Real> Parser<'_, '_, '_, T> {
         if self.lx.peek().0 == Tok::Open {
             self.lx.bump();
             self.expr(depth + 1)?;
-            if self.lx.bump().0 != Tok::Close {
-                self.lx.pos -= 1;
-                return Err(self.lx.err("`)`"));
-            }
+            self.lx.expect_close()?;
             return Ok(());
         }
         let (_, col) = self.lx.peek();
@@ -253,22 +259,14 @@ impl<T: Real> Parser<'_, '_, '_, T> {
             .inputs
             .iter()
             .position(|v| &*v.name == var)
-            .ok_or(FuzzyError::Parse {
-                column: col,
-                expected: "the name of an input variable",
-                found: Name::new(var),
-            })?;
+            .ok_or_else(|| parse_error(col, "the name of an input variable", var))?;
         self.lx.expect_keyword("is", "`is`")?;
         let hedges = self.lx.hedges();
         let (_, tcol) = self.lx.peek();
         let term = self.lx.name("a term name")?;
         let t = self.inputs[input]
             .term_index(term)
-            .ok_or(FuzzyError::Parse {
-                column: tcol,
-                expected: "a term of that input variable",
-                found: Name::new(term),
-            })?;
+            .ok_or_else(|| parse_error(tcol, "a term of that input variable", term))?;
         self.nodes.push(Node::Is {
             input: input as u8,
             term: t as u8,
@@ -287,39 +285,25 @@ impl<T: Real> Parser<'_, '_, '_, T> {
         if self.lx.peek().0 == Tok::Open && matches!(self.lx.peek2(), Tok::Word(_)) {
             self.lx.bump();
             let c = self.consequent()?;
-            if self.lx.bump().0 != Tok::Close {
-                self.lx.pos -= 1;
-                return Err(self.lx.err("`)`"));
-            }
+            self.lx.expect_close()?;
             return Ok(c);
         }
         let (_, col) = self.lx.peek();
         let var = self.lx.name("an output variable name")?;
-        let output =
-            self.outputs
-                .iter()
-                .position(|v| &*v.name == var)
-                .ok_or(FuzzyError::Parse {
-                    column: col,
-                    expected: "the name of an output variable",
-                    found: Name::new(var),
-                })?;
+        let output = self
+            .outputs
+            .iter()
+            .position(|v| &*v.name == var)
+            .ok_or_else(|| parse_error(col, "the name of an output variable", var))?;
         self.lx.expect_keyword("is", "`is`")?;
         let hedges = self.lx.hedges();
         let (_, tcol) = self.lx.peek();
         let term = self.lx.name("a term name")?;
         let t = self.outputs[output]
             .term_index(term)
-            .ok_or(FuzzyError::Parse {
-                column: tcol,
-                expected: "a term of that output variable",
-                found: Name::new(term),
-            })?;
-        let hedges = Hedges::new(&hedges).ok_or(FuzzyError::Parse {
-            column: tcol,
-            expected: "at most 4 hedges before a consequent term",
-            found: Name::new(term),
-        })?;
+            .ok_or_else(|| parse_error(tcol, "a term of that output variable", term))?;
+        let hedges = Hedges::new(&hedges)
+            .ok_or_else(|| parse_error(tcol, "at most 4 hedges before a consequent term", term))?;
         Ok(Consequent {
             output: output as u8,
             term: t as u8,
@@ -368,10 +352,7 @@ pub fn parse_rule<T: Real>(
     } else if tok == Tok::Open {
         p.lx.bump();
         weight = p.weight()?;
-        if p.lx.bump().0 != Tok::Close {
-            p.lx.pos -= 1;
-            return Err(p.lx.err("`)`"));
-        }
+        p.lx.expect_close()?;
     }
     let _ = col;
     if p.lx.peek().0 != Tok::End {
@@ -384,15 +365,24 @@ pub fn parse_rule<T: Real>(
     })
 }
 
+/// The parse error at `column`: `expected` was wanted there, `found` stands there.
+fn parse_error(column: usize, expected: &'static str, found: &str) -> FuzzyError {
+    FuzzyError::Parse {
+        column,
+        expected,
+        found: Name::new(found),
+    }
+}
+
 fn checked_weight<T: Real>(w: f64, column: usize) -> Result<T, FuzzyError> {
     if (0.0..=1.0).contains(&w) {
         Ok(T::from_f64(w))
     } else {
-        Err(FuzzyError::Parse {
+        Err(parse_error(
             column,
-            expected: "a weight between 0 and 1",
-            found: Name::new("out-of-range weight"),
-        })
+            "a weight between 0 and 1",
+            "out-of-range weight",
+        ))
     }
 }
 

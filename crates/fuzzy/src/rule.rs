@@ -120,6 +120,7 @@ impl<'de> serde::Deserialize<'de> for Hedges {
 /// `output is [hedges] term`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Consequent {
     /// Index of the output variable.
     pub output: u8,
@@ -147,10 +148,13 @@ impl Consequent {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(bound(
-        deserialize = "T: serde::Deserialize<'de>",
-        serialize = "T: serde::Serialize"
-    ))
+    serde(
+        bound(
+            deserialize = "T: serde::Deserialize<'de>",
+            serialize = "T: serde::Serialize"
+        ),
+        deny_unknown_fields
+    )
 )]
 pub struct Rule<'a, T> {
     /// The condition, in postfix order.

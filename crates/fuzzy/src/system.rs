@@ -11,16 +11,36 @@ use crate::seq::{Seq, Text};
 use crate::variable::{InputVariable, NoRuleFired, OutOfRange, OutputVariable};
 
 /// The connectives of a system.
+///
+/// With `serde`, a missing (or null) connective takes its default ([`Operators::MAMDANI`]'s)
+/// and an unknown key is refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(default, deny_unknown_fields))]
 pub struct Operators {
     /// AND in antecedents.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "crate::serde_text::null_is_default")
+    )]
     pub conjunction: TNorm,
     /// OR in antecedents.
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "crate::serde_text::null_is_default")
+    )]
     pub disjunction: SNorm,
     /// How a firing strength shapes its consequent set (Mamdani).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "crate::serde_text::null_is_default")
+    )]
     pub implication: TNorm,
     /// How the implied sets of an output are combined (Mamdani).
+    #[cfg_attr(
+        feature = "serde",
+        serde(deserialize_with = "crate::serde_text::null_is_default")
+    )]
     pub aggregation: SNorm,
 }
 
@@ -38,15 +58,17 @@ impl Operators {
 pub const DEFAULT_RESOLUTION: usize = 1000;
 
 /// Everything that defines a fuzzy system, unchecked.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+///
+/// With `serde` it serialises with its rules in the postfix form and deserialises each rule
+/// from the postfix form or from rule text, parsed against the definition's own variables;
+/// unknown keys are refused and `operators` and `resolution` may be left out.
 #[cfg_attr(
     feature = "serde",
-    serde(bound(
-        deserialize = "T: serde::Deserialize<'de>",
-        serialize = "T: serde::Serialize"
-    ))
+    doc = "\nSee [`DefinitionSpec`](crate::DefinitionSpec) for the two steps and their errors."
 )]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(bound(serialize = "T: serde::Serialize")))]
 pub struct Definition<'a, T> {
     /// Name of the system.
     pub name: Text<'a>,
@@ -57,16 +79,9 @@ pub struct Definition<'a, T> {
     /// Rules.
     pub rules: Seq<'a, Rule<'a, T>>,
     /// Connectives.
-    #[cfg_attr(feature = "serde", serde(default))]
     pub operators: Operators,
     /// Samples over the output universe for sets without a closed-form centroid.
-    #[cfg_attr(feature = "serde", serde(default = "default_resolution"))]
     pub resolution: usize,
-}
-
-#[cfg(feature = "serde")]
-fn default_resolution() -> usize {
-    DEFAULT_RESOLUTION
 }
 
 impl<'a, T> Definition<'a, T> {

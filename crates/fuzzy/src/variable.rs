@@ -11,10 +11,13 @@ use crate::seq::{Seq, Text};
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(bound(
-        deserialize = "T: serde::Deserialize<'de>",
-        serialize = "T: serde::Serialize"
-    ))
+    serde(
+        bound(
+            deserialize = "T: serde::Deserialize<'de>",
+            serialize = "T: serde::Serialize"
+        ),
+        deny_unknown_fields
+    )
 )]
 pub struct Universe<T> {
     /// Lower bound.
@@ -165,10 +168,13 @@ impl<T> Default for NoRuleFired<T> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(bound(
-        deserialize = "T: serde::Deserialize<'de>",
-        serialize = "T: serde::Serialize"
-    ))
+    serde(
+        bound(
+            deserialize = "T: serde::Deserialize<'de>",
+            serialize = "T: serde::Serialize"
+        ),
+        deny_unknown_fields
+    )
 )]
 pub struct InputVariable<'a, T> {
     /// Name, e.g. `"front_left"`.
@@ -210,10 +216,13 @@ impl<'a, T: Real> InputVariable<'a, T> {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(bound(
-        deserialize = "T: serde::Deserialize<'de>",
-        serialize = "T: serde::Serialize"
-    ))
+    serde(
+        bound(
+            deserialize = "T: serde::Deserialize<'de>",
+            serialize = "T: serde::Serialize"
+        ),
+        deny_unknown_fields
+    )
 )]
 pub struct OutputVariable<'a, T> {
     /// Name, e.g. `"steer"`.

@@ -188,6 +188,20 @@ fn rule(nodes: Vec<Node>, cons: Vec<Consequent>, w: f64) -> Rule<'static, f64> {
     }
 }
 
+/// The second input of the all-shapes systems: `y` on `[-1, 1]`, two triangles, clamped.
+fn y_input() -> InputVariable<'static, f64> {
+    input(
+        "y",
+        -1.0,
+        1.0,
+        vec![
+            term("lo", tri(-1.0, -1.0, 0.0)),
+            term("hi", tri(0.0, 1.0, 1.0)),
+        ],
+        OutOfRange::Clamp,
+    )
+}
+
 /// Every MATLAB-named shape on inputs, as one Mamdani system.
 fn all_matlab_shapes() -> Vec<Term<'static, f64>> {
     vec![
@@ -295,16 +309,7 @@ fn mamdani_all_shapes() -> Def {
         name: Text::Owned("shapes".into()),
         inputs: Seq::Owned(vec![
             input("x", 0.0, 10.0, shapes, OutOfRange::Allow),
-            input(
-                "y",
-                -1.0,
-                1.0,
-                vec![
-                    term("lo", tri(-1.0, -1.0, 0.0)),
-                    term("hi", tri(0.0, 1.0, 1.0)),
-                ],
-                OutOfRange::Clamp,
-            ),
+            y_input(),
         ]),
         outputs: Seq::Owned(vec![output(
             "out",
@@ -520,16 +525,7 @@ fn fll_round_trips_every_shape_and_construct() {
     let mut def = mamdani_all_shapes();
     def.inputs = Seq::Owned(vec![
         input("x", 0.0, 10.0, shapes, OutOfRange::Allow),
-        input(
-            "y",
-            -1.0,
-            1.0,
-            vec![
-                term("lo", tri(-1.0, -1.0, 0.0)),
-                term("hi", tri(0.0, 1.0, 1.0)),
-            ],
-            OutOfRange::Clamp,
-        ),
+        y_input(),
     ]);
     let hedges = [
         Node::Not,
@@ -667,10 +663,30 @@ fn err_at(e: &FormatError, line: usize, column: usize) {
     assert_eq!((e.line, e.column), (line, column), "{e}");
 }
 
+/// One edit of a good file, `(from, to)`, and the syntax error it must give: line, column and
+/// a word of the message.
+type SyntaxCase<'a> = (&'a str, &'a str, usize, usize, &'a str);
+
+/// Each case's edit of the file `good` (`data/` path) makes `read` fail with that syntax error.
+fn assert_syntax_errors(
+    good: &str,
+    read: fn(&str) -> Result<Def, FormatError>,
+    cases: &[SyntaxCase<'_>],
+) {
+    let good = std::fs::read_to_string(data(good)).unwrap();
+    for &(from, to, line, column, what) in cases {
+        assert!(good.contains(from), "{from}");
+        let bad = good.replacen(from, to, 1);
+        let e = read(&bad).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
+        err_at(&e, line, column);
+        assert!(e.to_string().contains(what), "{e}");
+    }
+}
+
 #[test]
 fn fis_parse_errors_give_line_and_column() {
-    let good = std::fs::read_to_string(data("examples/tipper.fis")).unwrap();
-    let cases: [(&str, &str, usize, usize, &str); 6] = [
+    let cases: [SyntaxCase<'_>; 6] = [
         ("Range=[0 10]", "Range=[0 ten]", 16, 10, "a number"),
         ("NumMFs=3", "NumMFs=three", 17, 8, "a whole number"),
         (
@@ -684,20 +700,12 @@ fn fis_parse_errors_give_line_and_column() {
         ("2 0, 2 (1) : 1", "2 0, 2 (1.5) : 1", 39, 9, "weight"),
         ("Name='tipper'", "Name=tipper", 2, 6, "quoted"),
     ];
-    for (from, to, line, column, what) in cases {
-        assert!(good.contains(from), "{from}");
-        let bad = good.replacen(from, to, 1);
-        let e = fis::read(&bad).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
-        err_at(&e, line, column);
-        assert!(e.to_string().contains(what), "{e}");
-    }
+    assert_syntax_errors("examples/tipper.fis", fis::read, &cases);
 }
 
 #[test]
 fn fll_parse_errors_give_line_and_column() {
-    let good = std::fs::read_to_string(data("examples/simple_dimmer.fll")).unwrap();
-    let cases: [(&str, &str, usize, usize, &str); 5] = [
+    let cases: [SyntaxCase<'_>; 5] = [
         ("range: 0.000 1.000", "range: 0.000 one", 4, 16, "a number"),
         (
             "term: DARK Triangle 0.000 0.250 0.500",
@@ -728,20 +736,12 @@ fn fll_parse_errors_give_line_and_column() {
             "`true` or `false`",
         ),
     ];
-    for (from, to, line, column, what) in cases {
-        assert!(good.contains(from), "{from}");
-        let bad = good.replacen(from, to, 1);
-        let e = fll::read(&bad).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
-        err_at(&e, line, column);
-        assert!(e.to_string().contains(what), "{e}");
-    }
+    assert_syntax_errors("examples/simple_dimmer.fll", fll::read, &cases);
 }
 
 #[test]
 fn fcl_parse_errors_give_line_and_column() {
-    let good = std::fs::read_to_string(data("examples/tipper.fcl")).unwrap();
-    let cases: [(&str, &str, usize, usize, &str); 4] = [
+    let cases: [SyntaxCase<'_>; 4] = [
         (
             "TERM poor := (0, 1) (4, 0);",
             "TERM poor := (0, 1) (4 0);",
@@ -759,14 +759,7 @@ fn fcl_parse_errors_give_line_and_column() {
             "a term of `tip`",
         ),
     ];
-    for (from, to, line, column, what) in cases {
-        assert!(good.contains(from), "{from}");
-        let bad = good.replacen(from, to, 1);
-        let e = fcl::read(&bad).unwrap_err();
-        assert_eq!(e.kind, ErrorKind::Syntax, "{e}");
-        err_at(&e, line, column);
-        assert!(e.to_string().contains(what), "{e}");
-    }
+    assert_syntax_errors("examples/tipper.fcl", fcl::read, &cases);
 }
 
 #[test]
@@ -850,17 +843,18 @@ fn unknown_or_inexact_constructs_are_named() {
     }
 }
 
+/// A writer refused the definition with an error that names `what`.
+fn assert_refused(written: Result<String, FormatError>, what: &str) {
+    let e = written.unwrap_err();
+    assert!(e.to_string().contains(what), "`{what}` not in: {e}");
+}
+
 #[test]
 fn writers_refuse_what_a_format_cannot_hold() {
     // MATLAB: bounded sum on a Mamdani system, singleton terms, nested rules.
     let mut d = builtin("two_sensor_example").into_definition();
     d.operators.aggregation = SNorm::BoundedSum;
-    assert!(
-        fis::write(&d)
-            .unwrap_err()
-            .to_string()
-            .contains("BoundedSum")
-    );
+    assert_refused(fis::write(&d), "BoundedSum");
     let mut d = builtin("two_sensor_example").into_definition();
     let mut rules = d.rules.to_vec();
     rules[0].antecedent = Seq::Owned(vec![
@@ -871,30 +865,19 @@ fn writers_refuse_what_a_format_cannot_hold() {
         Node::And,
     ]);
     d.rules = Seq::Owned(rules.clone());
-    let e = fis::write(&d).unwrap_err();
-    assert!(e.to_string().contains("rule 1"), "{e}");
+    assert_refused(fis::write(&d), "rule 1");
     // ... which FLL writes with parentheses, and reads back as the same tree.
     let back = fll::read(&fll::write(&d).unwrap()).unwrap();
     assert_eq!(back.rules[0].antecedent, rules[0].antecedent);
     // FLL: the engine's cube hedge, consequent hedges, MeanOfMaximum.
     rules[0].antecedent = Seq::Owned(vec![Node::is(0, 0), Node::Hedge(Hedge::Extremely)]);
     d.rules = Seq::Owned(rules.clone());
-    assert!(
-        fll::write(&d)
-            .unwrap_err()
-            .to_string()
-            .contains("Extremely")
-    );
+    assert_refused(fll::write(&d), "Extremely");
     let mut d = builtin("two_sensor_example").into_definition();
     let mut outs = d.outputs.to_vec();
     outs[0].defuzzifier = Defuzzifier::MeanOfMaximum;
     d.outputs = Seq::Owned(outs);
-    assert!(
-        fll::write(&d)
-            .unwrap_err()
-            .to_string()
-            .contains("MeanOfMaximum")
-    );
+    assert_refused(fll::write(&d), "MeanOfMaximum");
     assert!(
         fis::write(&d).is_ok(),
         "MATLAB's mom is the length-weighted mean"
@@ -903,15 +886,9 @@ fn writers_refuse_what_a_format_cannot_hold() {
     let mut d = mamdani_all_shapes();
     d.operators.aggregation = SNorm::Maximum;
     d.operators.disjunction = SNorm::Maximum;
-    let e = fcl::write(&d).unwrap_err();
-    assert!(e.to_string().contains("point lists"), "{e}");
+    assert_refused(fcl::write(&d), "point lists");
     d.operators.aggregation = SNorm::AlgebraicSum;
-    assert!(
-        fcl::write(&d)
-            .unwrap_err()
-            .to_string()
-            .contains("AlgebraicSum")
-    );
+    assert_refused(fcl::write(&d), "AlgebraicSum");
 }
 
 #[test]

@@ -166,13 +166,7 @@ impl ChassisGeometry {
         for (w, id) in config.wheels.iter().zip(WheelId::ALL) {
             w.validate(id)?;
         }
-        if !(config.frame_mass_kg.is_finite() && config.frame_mass_kg > 0.0) {
-            return Err(RobotError::InvalidParameter {
-                field: "frame_mass_kg",
-                value: config.frame_mass_kg,
-                requirement: "finite and > 0",
-            });
-        }
+        crate::error::check_positive("frame_mass_kg", config.frame_mass_kg)?;
         if let Some(i) = config.frame_yaw_inertia_kgm2
             && !(i.is_finite() && i > 0.0)
         {

@@ -8,7 +8,9 @@ use core::f64::consts::FRAC_PI_2;
 
 use crate::PairMotion;
 use crate::dynamics::{TickMotion, WheelSet, tick_torques_one_dof};
-use crate::error::{check_dt, finite};
+use crate::error::{
+    check_dt, check_non_negative, check_optional_positive, check_positive, check_posture, finite,
+};
 use crate::integrate::{arc, rk4_constant};
 use crate::limits::MotionLimits;
 use crate::math;
@@ -306,8 +308,7 @@ impl Drive for FourWheelSteer {
         self.posture
     }
     fn set_posture(&mut self, posture: Posture) -> Result<(), RobotError> {
-        check_posture(&posture)?;
-        self.posture = posture.wrapped();
+        self.posture = teleported(posture)?;
         Ok(())
     }
     fn wheels(&self) -> [WheelCommand; 4] {
@@ -427,38 +428,56 @@ impl Drive for FourWheelSteer {
     }
 }
 
-fn check_posture(p: &Posture) -> Result<(), RobotError> {
-    crate::error::finite_any("posture.x_m", p.x_m)?;
-    crate::error::finite_any("posture.y_m", p.y_m)?;
-    crate::error::finite_any("posture.heading_rad", p.heading_rad)
+/// The posture a drive takes on [`Drive::set_posture`]: every coordinate finite, heading
+/// wrapped into `[-pi, pi)`.
+fn teleported(posture: Posture) -> Result<Posture, RobotError> {
+    check_posture(&posture)?;
+    Ok(posture.wrapped())
 }
 
-fn check_positive(field: &'static str, value: f64) -> Result<(), RobotError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(RobotError::InvalidParameter {
-            field,
-            value,
-            requirement: "finite and > 0",
-        })
+/// Checks the fields the differential and car-like configurations share (track, wheel radius,
+/// masses, inertias), in their declaration order.
+fn check_body_fields(
+    track_m: f64,
+    wheel_radius_m: f64,
+    frame_mass_kg: f64,
+    wheel_mass_kg: f64,
+    frame_yaw_inertia_kgm2: Option<f64>,
+    wheel_spin_inertia_kgm2: Option<f64>,
+) -> Result<(), RobotError> {
+    check_positive("track_m", track_m)?;
+    check_positive("wheel_radius_m", wheel_radius_m)?;
+    check_positive("frame_mass_kg", frame_mass_kg)?;
+    check_non_negative("wheel_mass_kg", wheel_mass_kg)?;
+    check_optional_positive("frame_yaw_inertia_kgm2", frame_yaw_inertia_kgm2)?;
+    if let Some(i) = wheel_spin_inertia_kgm2 {
+        check_non_negative("wheel_spin_inertia_kgm2", i)?;
     }
+    Ok(())
 }
 
-fn check_optional_positive(field: &'static str, value: Option<f64>) -> Result<(), RobotError> {
-    value.map_or(Ok(()), |v| check_positive(field, v))
+/// Checks the optional speed and torque limits of the differential and car-like
+/// configurations.
+fn check_drive_limits(
+    max_speed_radps: Option<f64>,
+    max_torque_nm: Option<f64>,
+) -> Result<(), RobotError> {
+    check_optional_positive("max_speed_radps", max_speed_radps)?;
+    check_optional_positive("max_torque_nm", max_torque_nm)
 }
 
-fn check_non_negative(field: &'static str, value: f64) -> Result<(), RobotError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(RobotError::InvalidParameter {
-            field,
-            value,
-            requirement: "finite and >= 0",
-        })
+/// The factor in `(0, 1]` that brings every spin rate within `max_speed_radps` (1 without a
+/// limit); scaling all spins by one factor keeps the ICR.
+fn desaturation(spins: impl IntoIterator<Item = f64>, max_speed_radps: Option<f64>) -> f64 {
+    let mut k: f64 = 1.0;
+    if let Some(lim) = max_speed_radps {
+        for s in spins {
+            if s.abs() > lim {
+                k = k.min(lim / s.abs());
+            }
+        }
     }
+    k
 }
 
 /// Geometry and masses of a differential drive (two coaxial driven wheels on body y).
@@ -521,16 +540,15 @@ impl DifferentialDriveConfig {
     /// assert!(c.validate().is_err());
     /// ```
     pub fn validate(&self) -> Result<(), RobotError> {
-        check_positive("track_m", self.track_m)?;
-        check_positive("wheel_radius_m", self.wheel_radius_m)?;
-        check_positive("frame_mass_kg", self.frame_mass_kg)?;
-        check_non_negative("wheel_mass_kg", self.wheel_mass_kg)?;
-        check_optional_positive("frame_yaw_inertia_kgm2", self.frame_yaw_inertia_kgm2)?;
-        if let Some(i) = self.wheel_spin_inertia_kgm2 {
-            check_non_negative("wheel_spin_inertia_kgm2", i)?;
-        }
-        check_optional_positive("max_speed_radps", self.max_speed_radps)?;
-        check_optional_positive("max_torque_nm", self.max_torque_nm)
+        check_body_fields(
+            self.track_m,
+            self.wheel_radius_m,
+            self.frame_mass_kg,
+            self.wheel_mass_kg,
+            self.frame_yaw_inertia_kgm2,
+            self.wheel_spin_inertia_kgm2,
+        )?;
+        check_drive_limits(self.max_speed_radps, self.max_torque_nm)
     }
 }
 
@@ -608,8 +626,7 @@ impl Drive for DifferentialDrive {
         self.posture
     }
     fn set_posture(&mut self, posture: Posture) -> Result<(), RobotError> {
-        check_posture(&posture)?;
-        self.posture = posture.wrapped();
+        self.posture = teleported(posture)?;
         Ok(())
     }
     fn wheels(&self) -> [WheelCommand; 4] {
@@ -648,14 +665,7 @@ impl Drive for DifferentialDrive {
             (t.vx_mps - t.yaw_rate_radps * half) / r,
             (t.vx_mps + t.yaw_rate_radps * half) / r,
         ];
-        let mut k: f64 = 1.0;
-        if let Some(lim) = c.max_speed_radps {
-            for s in &spins {
-                if s.abs() > lim {
-                    k = k.min(lim / s.abs());
-                }
-            }
-        }
+        let k = desaturation(spins, c.max_speed_radps);
         spins = spins.map(|s| s * k);
         let tw = BodyTwist::new(t.vx_mps * k, 0.0, t.yaw_rate_radps * k);
         let m = c.frame_mass_kg + 2.0 * c.wheel_mass_kg;
@@ -780,14 +790,14 @@ impl CarLikeConfig {
     /// ```
     pub fn validate(&self) -> Result<(), RobotError> {
         check_positive("wheelbase_m", self.wheelbase_m)?;
-        check_positive("track_m", self.track_m)?;
-        check_positive("wheel_radius_m", self.wheel_radius_m)?;
-        check_positive("frame_mass_kg", self.frame_mass_kg)?;
-        check_non_negative("wheel_mass_kg", self.wheel_mass_kg)?;
-        check_optional_positive("frame_yaw_inertia_kgm2", self.frame_yaw_inertia_kgm2)?;
-        if let Some(i) = self.wheel_spin_inertia_kgm2 {
-            check_non_negative("wheel_spin_inertia_kgm2", i)?;
-        }
+        check_body_fields(
+            self.track_m,
+            self.wheel_radius_m,
+            self.frame_mass_kg,
+            self.wheel_mass_kg,
+            self.frame_yaw_inertia_kgm2,
+            self.wheel_spin_inertia_kgm2,
+        )?;
         // The inner front wheel must not turn past 90 degrees: tan(d) < 2 L / T.
         let max_ok = math::atan(2.0 * self.wheelbase_m / self.track_m).min(FRAC_PI_2 - 1e-6);
         if !(self.max_steer_rad.is_finite()
@@ -800,8 +810,7 @@ impl CarLikeConfig {
                 requirement: "in (0, atan(2 wheelbase / track)) so no wheel turns past 90 degrees",
             });
         }
-        check_optional_positive("max_speed_radps", self.max_speed_radps)?;
-        check_optional_positive("max_torque_nm", self.max_torque_nm)
+        check_drive_limits(self.max_speed_radps, self.max_torque_nm)
     }
 }
 
@@ -928,8 +937,7 @@ impl Drive for CarLike {
         self.posture
     }
     fn set_posture(&mut self, posture: Posture) -> Result<(), RobotError> {
-        check_posture(&posture)?;
-        self.posture = posture.wrapped();
+        self.posture = teleported(posture)?;
         Ok(())
     }
     fn wheels(&self) -> [WheelCommand; 4] {
@@ -1005,14 +1013,7 @@ impl Drive for CarLike {
             };
             *w = WheelCommand::new(angle, speed * math::hypot(vx, vy) / c.wheel_radius_m);
         }
-        let mut k: f64 = 1.0;
-        if let Some(lim) = c.max_speed_radps {
-            for w in &wheels {
-                if w.wheel_speed_radps.abs() > lim {
-                    k = k.min(lim / w.wheel_speed_radps.abs());
-                }
-            }
-        }
+        let k = desaturation(wheels.map(|w| w.wheel_speed_radps), c.max_speed_radps);
         for w in &mut wheels {
             w.wheel_speed_radps *= k;
         }

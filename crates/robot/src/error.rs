@@ -1,5 +1,6 @@
 //! The one error type of the crate.
 
+use crate::Posture;
 use crate::wheel::WheelId;
 
 /// Everything that can go wrong in this crate, with the values involved and how to fix it.
@@ -194,6 +195,50 @@ pub(crate) fn finite_any(what: &'static str, value: f64) -> Result<(), RobotErro
         Ok(())
     } else {
         Err(RobotError::NonFinite { what, value })
+    }
+}
+
+/// `Ok(())` if every coordinate of `p` is finite (`posture.x_m`, `posture.y_m`,
+/// `posture.heading_rad`; any magnitude).
+pub(crate) fn check_posture(p: &Posture) -> Result<(), RobotError> {
+    finite_any("posture.x_m", p.x_m)?;
+    finite_any("posture.y_m", p.y_m)?;
+    finite_any("posture.heading_rad", p.heading_rad)
+}
+
+/// `Ok(())` if the configuration value `value` is finite and `> 0`, else
+/// [`RobotError::InvalidParameter`] naming `field`.
+pub(crate) fn check_positive(field: &'static str, value: f64) -> Result<(), RobotError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(RobotError::InvalidParameter {
+            field,
+            value,
+            requirement: "finite and > 0",
+        })
+    }
+}
+
+/// `Ok(())` if `value` is absent (no limit) or [`check_positive`].
+pub(crate) fn check_optional_positive(
+    field: &'static str,
+    value: Option<f64>,
+) -> Result<(), RobotError> {
+    value.map_or(Ok(()), |v| check_positive(field, v))
+}
+
+/// `Ok(())` if the configuration value `value` is finite and `>= 0`, else
+/// [`RobotError::InvalidParameter`] naming `field`.
+pub(crate) fn check_non_negative(field: &'static str, value: f64) -> Result<(), RobotError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(RobotError::InvalidParameter {
+            field,
+            value,
+            requirement: "finite and >= 0",
+        })
     }
 }
 

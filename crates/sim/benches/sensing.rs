@@ -46,28 +46,47 @@ fn postures() -> Vec<Posture> {
         .collect()
 }
 
+/// `name`: one tick's sensing, the six-sonar `front` ring and the three `wall` sensors,
+/// at the next of `postures` each iteration.
+fn bench_tick(
+    c: &mut Criterion,
+    name: &str,
+    world: &World,
+    front: &mut SonarRing,
+    wall: &mut SonarRing,
+    postures: &[Posture],
+) {
+    let mut out_front = [SonarEcho::default(); 6];
+    let mut out_wall = [SonarEcho::default(); 3];
+    let mut i = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            let p = &postures[i % postures.len()];
+            i += 1;
+            front
+                .read(world, black_box(p), &mut out_front)
+                .expect("buffer fits");
+            wall.read(world, black_box(p), &mut out_wall)
+                .expect("buffer fits");
+            black_box((&out_front, &out_wall));
+        });
+    });
+}
+
 fn sensing(c: &mut Criterion) {
     let world = thesis_world();
     let mut front = SonarRing::thesis_front();
     let mut wall = SonarRing::thesis_wall_following();
     assert_eq!(front.ray_count() + wall.ray_count(), 51);
     let postures = postures();
-    let mut out_front = [SonarEcho::default(); 6];
-    let mut out_wall = [SonarEcho::default(); 3];
-
-    let mut i = 0;
-    c.bench_function("tick_sonars_51_rays", |b| {
-        b.iter(|| {
-            let p = &postures[i % postures.len()];
-            i += 1;
-            front
-                .read(&world, black_box(p), &mut out_front)
-                .expect("buffer fits");
-            wall.read(&world, black_box(p), &mut out_wall)
-                .expect("buffer fits");
-            black_box((&out_front, &out_wall));
-        });
-    });
+    bench_tick(
+        c,
+        "tick_sonars_51_rays",
+        &world,
+        &mut front,
+        &mut wall,
+        &postures,
+    );
 
     let mut noisy_spec = SonarRingSpec::thesis_front();
     for s in &mut noisy_spec.sonars {
@@ -75,19 +94,14 @@ fn sensing(c: &mut Criterion) {
         s.grazing_limit_rad = Some(1.2);
     }
     let mut noisy = SonarRing::new(noisy_spec).expect("valid ring");
-    let mut i = 0;
-    c.bench_function("tick_sonars_51_rays_noise_grazing", |b| {
-        b.iter(|| {
-            let p = &postures[i % postures.len()];
-            i += 1;
-            noisy
-                .read(&world, black_box(p), &mut out_front)
-                .expect("buffer fits");
-            wall.read(&world, black_box(p), &mut out_wall)
-                .expect("buffer fits");
-            black_box((&out_front, &out_wall));
-        });
-    });
+    bench_tick(
+        c,
+        "tick_sonars_51_rays_noise_grazing",
+        &world,
+        &mut noisy,
+        &mut wall,
+        &postures,
+    );
 
     c.bench_function("cast_ray_single", |b| {
         let mut k = 0u32;

@@ -15,6 +15,7 @@
 
 mod common;
 
+use braitenberg_sim::analysis;
 use braitenberg_sim::batch::{RunOutput, run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::rng::SimRng;
@@ -201,7 +202,7 @@ fn main() -> Result<(), SimError> {
                 goal += 1;
                 0
             }
-            (EndReason::TimeLimit, 0) => {
+            _ if analysis::is_loop_candidate(s) => {
                 loops += 1;
                 println!(
                     "loop: {} | cycles {}, min clearance {:.2} | clear ahead {:?} at {:.1} s, {} contacts",

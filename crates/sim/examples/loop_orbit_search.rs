@@ -4,9 +4,10 @@
 //! the goal, counts how the runs end, and runs every loop again with the clear "ahead".
 //!
 //! A loop is a run that reaches the time limit without touching the obstacle and without
-//! reaching the goal. For each one the example prints how far round the obstacle the robot
-//! went, how far from it it got in the second half of the run, and how often the avoid
-//! behaviour switched on or off per second.
+//! reaching the goal (`analysis::is_loop_candidate`). For each one the example prints how far
+//! round the obstacle the robot went, how far from it it got in the second half of the run,
+//! and how often the avoid behaviour switched on or off per second (`analysis::orbit`,
+//! `analysis::switches_per_s`).
 //!
 //! `cargo run --release -p braitenberg-sim --example loop_orbit_search -- [grid] [dt_s]`,
 //! where `grid` is `wide` (the default: every combination, 3240 runs) or
@@ -15,10 +16,11 @@
 #![allow(clippy::print_stdout)]
 
 use std::collections::BTreeMap;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::path::PathBuf;
 
 use braitenberg_fuzzy::thesis;
+use braitenberg_sim::analysis;
 use braitenberg_sim::batch::{RunOutput, run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::scenario::Scenario;
@@ -123,23 +125,11 @@ impl Setting {
 /// avoid behaviour's on/off switches per second.
 fn loop_shape(r: &RunOutput, ox: f64, oy: f64) -> (f64, f64, f64) {
     let signal = |n: &str| r.recording.signal(n).expect("recorded");
-    let (x, y) = (signal("x_m"), signal("y_m"));
-    let mut laps = 0.0;
-    let mut far: f64 = 0.0;
-    for i in 1..x.len() {
-        let a0 = (y[i - 1] - oy).atan2(x[i - 1] - ox);
-        let a1 = (y[i] - oy).atan2(x[i] - ox);
-        laps += (a1 - a0 + PI).rem_euclid(TAU) - PI;
-        if i >= x.len() / 2 {
-            far = far.max((x[i] - ox).hypot(y[i] - oy));
-        }
-    }
-    let avoid = signal("raw.avoid_obstacle.steer_rad");
-    let switches = avoid
-        .windows(2)
-        .filter(|w| (w[0] != 0.0) != (w[1] != 0.0))
-        .count();
-    (laps / TAU, far, switches as f64 / r.summary.duration_s)
+    let o = analysis::orbit(signal("x_m"), signal("y_m"), [ox, oy]).expect("a run has samples");
+    let switches =
+        analysis::switches_per_s(signal("raw.avoid_obstacle.steer_rad"), r.summary.duration_s)
+            .expect("a run lasts");
+    (o.laps, o.farthest_m, switches)
 }
 
 fn main() {
@@ -205,8 +195,8 @@ fn main() {
         let r = r.expect("every scenario of the search is valid");
         let s = &r.summary;
         let k = match (s.end, s.collisions) {
+            _ if analysis::is_loop_candidate(s) => 1,
             (EndReason::GoalsReached, 0) => 0,
-            (EndReason::TimeLimit, 0) => 1,
             (EndReason::TimeLimit, _) => 2,
             _ => 3,
         };

@@ -8,6 +8,7 @@
 
 mod common;
 
+use braitenberg_sim::analysis;
 use braitenberg_sim::batch::{run_all, with_param};
 use braitenberg_sim::recording::EndReason;
 use braitenberg_sim::rng::SimRng;
@@ -69,11 +70,11 @@ fn main() -> Result<(), braitenberg_sim::SimError> {
         let r = r?;
         let s = &r.summary;
         match (s.end, s.collisions) {
-            (EndReason::GoalsReached, 0) => goal += 1,
-            (EndReason::TimeLimit, 0) => {
+            _ if analysis::is_loop_candidate(s) => {
                 clean_timeout += 1;
                 println!("loop candidate: {}", r.name);
             }
+            (EndReason::GoalsReached, 0) => goal += 1,
             (EndReason::TimeLimit, _) => timeout_after_hit += 1,
             _ => hit += 1,
         }

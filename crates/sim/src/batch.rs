@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use crate::error::SimError;
 use crate::recording::{EndReason, Event, Recording, RunSummary};
-use crate::scenario::Scenario;
+use crate::scenario::{Document, Scenario};
 use crate::simulation::StepOutcome;
 
 /// One finished run.
@@ -358,6 +358,46 @@ pub fn with_param(
     }
 }
 
+/// [`with_param`] with a [`Document`] value (what a Python value deserializes to): a NaN or
+/// infinite number in it is refused naming its path (`path` itself, or `path[1]` inside a
+/// list), as the text formats refuse theirs, instead of becoming a JSON `null`.
+///
+/// ```
+/// use braitenberg_sim::{batch, Scenario, TextFormat};
+/// use braitenberg_sim::scenario::Document;
+/// let base = Scenario::from_str(
+///     "[world]\n[robot]\nstart = { x_m = 1.0, y_m = 1.0 }\n[[behaviors]]\ntype = \"wander\"\n",
+///     TextFormat::Toml,
+/// )?;
+/// assert_eq!(batch::with_document(&base, "dt_s", &Document::from(0.02))?.dt_s, 0.02);
+/// let e = batch::with_document(&base, "dt_s", &Document::from(f64::NAN)).unwrap_err();
+/// assert_eq!(e.to_string(), "dt_s: must be finite (got NaN)");
+/// # Ok::<(), braitenberg_sim::SimError>(())
+/// ```
+///
+/// # Errors
+/// [`SimError::InvalidField`] naming the non-finite number; otherwise as [`with_param`].
+pub fn with_document(base: &Scenario, path: &str, value: &Document) -> Result<Scenario, SimError> {
+    with_param(base, path, value.to_json(path)?)
+}
+
+/// `base` with every `(path, value)` of `overrides` applied in order ([`with_document`]),
+/// then validated ([`Scenario::validate`]): what Python's `Scenario.with_overrides` returns.
+///
+/// # Errors
+/// The first override's error (as [`with_document`]), then the changed scenario's own.
+pub fn with_overrides<'a>(
+    base: &Scenario,
+    overrides: impl IntoIterator<Item = (&'a str, &'a Document)>,
+) -> Result<Scenario, SimError> {
+    let mut s = base.clone();
+    for (path, value) in overrides {
+        s = with_document(&s, path, value)?;
+    }
+    s.validate()?;
+    Ok(s)
+}
+
 fn set_param(base: &Scenario, path: &str, value: serde_json::Value) -> Result<Scenario, SimError> {
     let bad = |why: String| SimError::field(path, why);
     let mut doc = serde_json::to_value(base).map_err(|e| bad(e.to_string()))?;
@@ -399,7 +439,7 @@ fn set_param(base: &Scenario, path: &str, value: serde_json::Value) -> Result<Sc
 /// Whole values also fit integer parameters (`seed`), as in [`with_param`].
 ///
 /// # Errors
-/// As [`with_param`].
+/// As [`with_document`] (a NaN or infinite value is refused naming `path`).
 pub fn sweep_scenarios(
     base: &Scenario,
     path: &str,
@@ -408,7 +448,7 @@ pub fn sweep_scenarios(
     values
         .iter()
         .map(|&v| {
-            let mut s = with_param(base, path, serde_json::Value::from(v))?;
+            let mut s = with_document(base, path, &Document::from(v))?;
             s.name = format!("{} [{path}={v}]", base.name);
             Ok(s)
         })
@@ -537,6 +577,50 @@ mod tests {
             .map(|s| s.seed)
             .collect();
         assert_eq!(names, [1, 2]);
+    }
+
+    #[test]
+    fn documents_refuse_non_finite_numbers_naming_their_path() {
+        use serde::Deserialize;
+        use serde::de::value::{Error, SeqDeserializer};
+        let b = base();
+        // An optional float: NaN used to become a JSON null, read as "not given".
+        let e = with_document(&b, "robot.start.heading_rad", &f64::NAN.into()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "robot.start.heading_rad: must be finite (got NaN)"
+        );
+        let pair = Document::deserialize(SeqDeserializer::<_, Error>::new(
+            [1.5, f64::NEG_INFINITY].into_iter(),
+        ))
+        .unwrap();
+        let e = with_document(&b, "world.obstacles[0].at_m", &pair).unwrap_err();
+        assert!(
+            matches!(&e, SimError::InvalidField { field, reason }
+                if field == "world.obstacles[0].at_m[1]" && reason == "must be finite (got -inf)"),
+            "{e}"
+        );
+        let e = sweep_scenarios(&b, "duration_s", &[1.0, f64::INFINITY]).unwrap_err();
+        assert_eq!(e.to_string(), "duration_s: must be finite (got inf)");
+        // Overrides apply in order, then the result is validated (`base` repeats a name).
+        let (seed, dt) = (Document::from(4.0), Document::from(0.0));
+        let e = with_overrides(&b, [("seed", &seed)]).unwrap_err();
+        assert!(
+            e.to_string().starts_with("behaviors[1].name: duplicate"),
+            "{e}"
+        );
+        let one = Scenario::from_str(
+            "[world]\n[robot]\nstart = { x_m = 1.0, y_m = 1.0 }\n[[behaviors]]\ntype = \"wander\"\n",
+            TextFormat::Toml,
+        )
+        .unwrap();
+        let s = with_overrides(&one, [("seed", &seed)]).unwrap();
+        assert_eq!((s.seed, one.seed), (4, 0));
+        let e = with_overrides(&one, [("seed", &seed), ("dt_s", &dt)]).unwrap_err();
+        assert!(
+            e.to_string().starts_with("dt_s: must be finite and > 0"),
+            "{e}"
+        );
     }
 
     #[test]

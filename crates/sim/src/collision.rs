@@ -18,6 +18,7 @@
 //! # Ok::<(), braitenberg_sim::SimError>(())
 //! ```
 
+use braitenberg_control::validate;
 use braitenberg_robot::Posture;
 use parry2d_f64::query;
 use parry2d_f64::shape::{Ball, ConvexPolygon, Cuboid, Shape};
@@ -135,22 +136,12 @@ impl Footprint {
     /// ```
     /// use braitenberg_sim::collision::{Footprint, FootprintSpec};
     /// let err = Footprint::new(FootprintSpec::Circle { radius_m: -0.1 }).unwrap_err();
-    /// assert_eq!(err.to_string(), "footprint.radius_m: must be > 0 (got -0.1)");
+    /// assert_eq!(err.to_string(), "footprint.radius_m: must be finite and > 0 (got -0.1)");
     /// ```
     pub fn new(spec: FootprintSpec) -> Result<Self, SimError> {
-        let positive = |field: &str, x: f64| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                Err(SimError::field(
-                    format!("footprint.{field}"),
-                    format!("must be > 0 (got {x})"),
-                ))
-            }
-        };
         let shape = match &spec {
             FootprintSpec::Circle { radius_m } => {
-                positive("radius_m", *radius_m)?;
+                validate::positive("footprint.radius_m", *radius_m)?;
                 FootprintShape::Ball(Ball::new(*radius_m))
             }
             FootprintSpec::Rectangle {
@@ -158,34 +149,16 @@ impl Footprint {
                 width_m,
                 offset_x_m,
             } => {
-                positive("length_m", *length_m)?;
-                positive("width_m", *width_m)?;
-                if !offset_x_m.is_finite() {
-                    return Err(SimError::field(
-                        "footprint.offset_x_m",
-                        format!("must be finite (got {offset_x_m})"),
-                    ));
-                }
+                validate::positive("footprint.length_m", *length_m)?;
+                validate::positive("footprint.width_m", *width_m)?;
+                validate::finite("footprint.offset_x_m", *offset_x_m)?;
                 FootprintShape::Cuboid(
                     Cuboid::new(Vec2::new(0.5 * length_m, 0.5 * width_m)),
                     Pose::from_translation(Vec2::new(*offset_x_m, 0.0)),
                 )
             }
             FootprintSpec::Polygon { points_m } => {
-                if points_m.len() < 3 {
-                    return Err(SimError::field(
-                        "footprint.points_m",
-                        format!("needs at least 3 points (got {})", points_m.len()),
-                    ));
-                }
-                for (k, p) in points_m.iter().enumerate() {
-                    if !(p[0].is_finite() && p[1].is_finite()) {
-                        return Err(SimError::field(
-                            format!("footprint.points_m[{k}]"),
-                            "must be finite",
-                        ));
-                    }
-                }
+                validate::points("footprint.points_m", points_m, 3)?;
                 let mut pts: Vec<Vec2> = points_m.iter().copied().map(v2).collect();
                 let area2 = geometry::twice_signed_area(&pts);
                 if area2.abs() <= 2e-12 {
@@ -351,9 +324,7 @@ impl World {
             ("start.y_m", posture.y_m),
             ("start.heading_rad", posture.heading_rad),
         ] {
-            if !x.is_finite() {
-                return Err(SimError::field(field, format!("must be finite (got {x})")));
-            }
+            validate::finite(field, x)?;
         }
         match self.collides(footprint, posture) {
             None => Ok(()),

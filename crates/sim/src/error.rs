@@ -20,7 +20,7 @@ pub enum SimError {
     InvalidField {
         /// Path of the offending value, e.g. `walls[1].points_m[3]`.
         field: String,
-        /// What is wrong with it, e.g. `must be > 0`.
+        /// What is wrong with it, e.g. `must be finite and > 0 (got 0)`.
         reason: String,
     },
     /// A world, ring or footprint text could not be parsed.
@@ -105,6 +105,13 @@ impl From<braitenberg_control::ControlError> for SimError {
                 reason: other.to_string(),
             },
         }
+    }
+}
+
+impl From<braitenberg_control::validate::Invalid> for SimError {
+    fn from(e: braitenberg_control::validate::Invalid) -> Self {
+        let (field, reason) = e.into_parts();
+        Self::InvalidField { field, reason }
     }
 }
 

@@ -13,64 +13,18 @@ use crate::format::TextFormat;
 pub(crate) const MAX_FILE_BYTES: usize = 16 << 20;
 
 /// The text of the regular file at `path`, at most [`MAX_FILE_BYTES`], without a leading
-/// UTF-8 byte-order mark (Excel's and some editors' "UTF-8"). Devices, FIFOs and directories
-/// are refused before they are opened.
+/// UTF-8 byte-order mark (Excel's and some editors' "UTF-8"): braitenberg-fuzzy's
+/// [`read_text`](braitenberg_fuzzy::fs::read_text), the loader of every text file. Devices,
+/// FIFOs and directories are refused before they are opened.
 ///
 /// # Errors
-/// [`SimError::Io`]: the I/O error, not a regular file, too large, or not UTF-8.
+/// [`SimError::Io`]: the I/O error, not a regular file, too large, or not UTF-8 (the offset,
+/// line and column of the first bad byte).
 pub(crate) fn read_text(path: &Path) -> Result<String, SimError> {
-    let io = |source| SimError::Io {
+    braitenberg_fuzzy::fs::read_text(path, MAX_FILE_BYTES).map_err(|source| SimError::Io {
         path: path.to_path_buf(),
         source,
-    };
-    let bytes = read_bounded(path, MAX_FILE_BYTES).map_err(io)?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        io(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            format!(
-                "not UTF-8 text (invalid byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
-        ))
-    })?;
-    Ok(match text.strip_prefix('\u{feff}') {
-        Some(rest) => rest.to_owned(),
-        None => text,
     })
-}
-
-/// At most `limit` bytes of the regular file at `path`; devices, FIFOs, sockets and
-/// directories are refused before they are opened, and the read stops one byte past `limit`
-/// whatever size the file reports. (braitenberg-fuzzy's `formats::read_bounded` does the same
-/// for fuzzy files; the simulator uses that crate without `std`, so it has its own.)
-fn read_bounded(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
-    use std::io::Read as _;
-    let meta = std::fs::metadata(path)?;
-    // a directory fails below with the system's own error (EISDIR); a device or FIFO
-    // must not be opened at all
-    if !meta.is_file() && !meta.is_dir() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or socket); give the path of a file",
-        ));
-    }
-    let too_large = |n: u64| {
-        std::io::Error::new(
-            std::io::ErrorKind::FileTooLarge,
-            format!("{n} bytes or more, over the limit of {limit} bytes"),
-        )
-    };
-    if meta.len() > limit as u64 {
-        return Err(too_large(meta.len()));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(limit as u64 + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() > limit {
-        return Err(too_large(bytes.len() as u64));
-    }
-    Ok(bytes)
 }
 
 /// Loads a fuzzy system from a TOML/JSON/YAML file (format from the extension).

@@ -33,6 +33,7 @@ pub use parry2d_f64 as parry;
 pub use braitenberg_control::motivation::emotions;
 pub use braitenberg_control::{behavior, behaviors, coordination, motivation, rng};
 
+pub mod analysis;
 pub mod batch;
 pub mod collision;
 /// The control stack and the steering stage (the control crate's `stack` and `steering`).
@@ -69,7 +70,7 @@ pub use format::TextFormat;
 pub use motivation::{FixedGains, Motivation, MotivationInput};
 pub use object::ObjectId;
 pub use recording::{EndReason, Event, EventKind, Recording, RunSummary};
-pub use scenario::Scenario;
-pub use simulation::{AfterGoal, SimConfig, SimSetup, Simulation, StepOutcome};
+pub use scenario::{Document, Scenario};
+pub use simulation::{AfterGoal, SimConfig, SimSetup, Simulation, StepOutcome, Stepped, StopAt};
 pub use sonar::{Mount, PointEcho, Sonar, SonarEcho, SonarRing, SonarRingSpec};
 pub use world::{Goal, Obstacle, RayHit, Target, Wall, World, WorldSpec};

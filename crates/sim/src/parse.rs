@@ -176,7 +176,13 @@ fn attempt<T: DeserializeOwned>(format: TextFormat, text: &str) -> Result<T, (Fa
         }
         TextFormat::Yaml => {
             let de = serde_yaml_ng::Deserializer::from_str(text);
-            serde_path_to_error::deserialize(de).map_err(|e| {
+            let direct = serde_path_to_error::deserialize(de);
+            if direct.is_err()
+                && let Some(read) = yaml_without_tags(text)
+            {
+                return Ok(read);
+            }
+            direct.map_err(|e| {
                 let path = segments(e.path());
                 let inner = e.into_inner();
                 let loc = inner.location().map(|l| (l.line(), l.column()));
@@ -197,6 +203,39 @@ fn attempt<T: DeserializeOwned>(format: TextFormat, text: &str) -> Result<T, (Fa
             })
         }
     }
+}
+
+/// `text` read with every YAML tag taken as the one-key map it stands for (`!default 0.0` as
+/// `{default: 0.0}`), through a JSON value; `None` if that fails too. serde_yaml_ng writes an
+/// enum variant with data as a tag, which reads back directly but not where serde buffers
+/// the value first (inside an internally tagged enum: a behaviour spec holding an inline fuzzy
+/// system with a `no_rule_fired` policy). A tag-free document reads the same either way, so
+/// this only runs after the direct read failed; an open shoulder's `.inf` becomes the `null`
+/// that fuzzy terms read as the infinity of their side.
+fn yaml_without_tags<T: DeserializeOwned>(text: &str) -> Option<T> {
+    fn untagged(value: serde_yaml_ng::Value) -> serde_yaml_ng::Value {
+        use serde_yaml_ng::Value;
+        match value {
+            Value::Tagged(t) => {
+                let t = *t;
+                let name = t.tag.to_string();
+                let name = name.strip_prefix('!').unwrap_or(&name).to_owned();
+                let mut map = serde_yaml_ng::Mapping::new();
+                map.insert(Value::String(name), untagged(t.value));
+                Value::Mapping(map)
+            }
+            Value::Sequence(items) => Value::Sequence(items.into_iter().map(untagged).collect()),
+            Value::Mapping(map) => Value::Mapping(
+                map.into_iter()
+                    .map(|(k, v)| (untagged(k), untagged(v)))
+                    .collect(),
+            ),
+            other => other,
+        }
+    }
+    let value: serde_yaml_ng::Value = serde_yaml_ng::from_str(text).ok()?;
+    let json = serde_json::to_value(untagged(value)).ok()?;
+    serde_json::from_value(json).ok()
 }
 
 /// The document as a JSON value, to probe (`None` when the format's value type cannot hold it).

@@ -68,7 +68,7 @@ use crate::motivation::FixedGains;
 use crate::simulation::{AfterGoal, SimConfig, SimSetup, Simulation};
 use crate::sonar::{Sonar, SonarRing, SonarRingSpec, THESIS_MAX_RANGE_M};
 use crate::world::{Goal, Obstacle, Target, Wall, World, WorldSpec};
-use braitenberg_control::CommandFilter;
+use braitenberg_control::{CommandFilter, validate};
 
 /// The four walls of an axis-aligned arena.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -164,7 +164,7 @@ impl StartPosture {
             ("robot.start.y_m", self.y_m),
             ("robot.start.heading", heading_rad),
         ] {
-            finite(f, v)?;
+            validate::finite(f, v)?;
         }
         Ok(Posture::new(self.x_m, self.y_m, heading_rad))
     }
@@ -331,15 +331,12 @@ impl DriveSpec {
                         ChassisConfig::thesis_physical()
                     }
                 });
-                if let Some(rate) = *max_steer_rate_radps {
-                    if !(rate.is_finite() && rate > 0.0) {
-                        return Err(SimError::field(
-                            "robot.drive.max_steer_rate_radps",
-                            format!(
-                                "must be finite and > 0 (got {rate}); omit it for unlimited steering"
-                            ),
-                        ));
-                    }
+                if let Some(rate) = validate::positive_or_none(
+                    "robot.drive.max_steer_rate_radps",
+                    *max_steer_rate_radps,
+                )
+                .map_err(|e| e.with_hint("omit it for unlimited steering"))?
+                {
                     for w in &mut c.wheels {
                         w.steer.max_rate_radps = Some(rate);
                     }
@@ -587,14 +584,11 @@ impl RingChoice {
                         "must be >= 1",
                     ));
                 }
-                finite(&format!("{field}.fan.spread_deg"), fan.spread_deg)?;
-                finite(&format!("{field}.fan.beam_width_deg"), fan.beam_width_deg)?;
-                if fan.spread_deg < 0.0 {
-                    return Err(SimError::field(
-                        format!("{field}.fan.spread_deg"),
-                        format!("must be >= 0 (got {})", fan.spread_deg),
-                    ));
-                }
+                validate::non_negative(format_args!("{field}.fan.spread_deg"), fan.spread_deg)?;
+                validate::finite(
+                    format_args!("{field}.fan.beam_width_deg"),
+                    fan.beam_width_deg,
+                )?;
                 fan_spec(fan)
             }
             RingChoice::Custom(s) => s.clone(),
@@ -753,14 +747,6 @@ pub struct Scenario {
     pub motivation: Option<MotivationSpec>,
 }
 
-fn finite(field: &str, v: f64) -> Result<(), SimError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(SimError::field(field, format!("must be finite (got {v})")))
-    }
-}
-
 fn is_default_filter(f: &CommandFilter) -> bool {
     *f == CommandFilter::default()
 }
@@ -775,7 +761,13 @@ fn prefixed(prefix: &str, e: impl Into<SimError>) -> SimError {
     }
 }
 
-/// Walks a parsed document for non-finite numbers; returns the path of the first.
+/// The key of an inline fuzzy system (`behaviors[i].<type>.system`,
+/// `motivation.fuzzy_emotions.system`): its numbers are the fuzzy crate's to check, which takes
+/// `-inf`/`inf` for open shoulders and refuses every other non-finite parameter.
+const FUZZY_SYSTEM_KEY: &str = "system";
+
+/// Walks a parsed document for non-finite numbers (outside inline fuzzy systems); returns the
+/// path of the first.
 fn find_non_finite_toml(v: &toml::Value, path: &str) -> Option<(String, f64)> {
     match v {
         toml::Value::Float(x) if !x.is_finite() => Some((path.to_string(), *x)),
@@ -784,6 +776,9 @@ fn find_non_finite_toml(v: &toml::Value, path: &str) -> Option<(String, f64)> {
             .enumerate()
             .find_map(|(i, x)| find_non_finite_toml(x, &format!("{path}[{i}]"))),
         toml::Value::Table(t) => t.iter().find_map(|(k, x)| {
+            if k == FUZZY_SYSTEM_KEY {
+                return None;
+            }
             let p = if path.is_empty() {
                 k.clone()
             } else {
@@ -807,6 +802,9 @@ fn find_non_finite_yaml(v: &serde_yaml_ng::Value, path: &str) -> Option<(String,
             .enumerate()
             .find_map(|(i, x)| find_non_finite_yaml(x, &format!("{path}[{i}]"))),
         Value::Mapping(m) => m.iter().find_map(|(k, x)| {
+            if k.as_str() == Some(FUZZY_SYSTEM_KEY) {
+                return None;
+            }
             let key = k.as_str().map_or_else(|| format!("{k:?}"), str::to_string);
             let p = if path.is_empty() {
                 key
@@ -817,6 +815,42 @@ fn find_non_finite_yaml(v: &serde_yaml_ng::Value, path: &str) -> Option<(String,
         }),
         Value::Tagged(t) => find_non_finite_yaml(&t.value, path),
         _ => None,
+    }
+}
+
+/// A scenario, or a value inside one, as any serde source gives it (a Python dict through
+/// `pythonize`, say) before it is read as a scenario. Unlike a [`serde_json::Value`] it keeps
+/// NaN and infinite numbers, so that [`Scenario::from_document`] and
+/// [`crate::batch::with_document`] refuse them naming their path rather than read them as
+/// `null` (a type error, or an unset optional field).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(transparent)]
+pub struct Document(serde_yaml_ng::Value);
+
+impl From<f64> for Document {
+    fn from(x: f64) -> Self {
+        Self(serde_yaml_ng::Value::from(x))
+    }
+}
+
+impl Document {
+    /// The document as a JSON value, once no number in it is NaN or infinite. `path` is where
+    /// the document sits in a scenario (empty for a whole one): the start of the field paths
+    /// in errors.
+    pub(crate) fn to_json(&self, path: &str) -> Result<serde_json::Value, SimError> {
+        if let Some((field, x)) = find_non_finite_yaml(&self.0, path) {
+            return Err(SimError::field(field, format!("must be finite (got {x})")));
+        }
+        serde_json::to_value(&self.0).map_err(|e| {
+            if path.is_empty() {
+                SimError::Parse {
+                    format: TextFormat::Json,
+                    message: format!("the scenario document: {e}"),
+                }
+            } else {
+                SimError::field(path, format!("not a scenario value ({e})"))
+            }
+        })
     }
 }
 
@@ -842,7 +876,7 @@ impl Scenario {
             TextFormat::Json => None,
         };
         if let Some((path, x)) = bad {
-            return Err(SimError::field(path, format!("must be finite (got {x})")));
+            validate::finite(path, x)?;
         }
         format.parse(text)
     }
@@ -865,6 +899,34 @@ impl Scenario {
     /// ```
     pub fn from_value(doc: &serde_json::Value) -> Result<Self, SimError> {
         crate::parse::parse_value(doc)
+    }
+
+    /// Parses a scenario held as a [`Document`] (what a Python dict deserializes to): a NaN
+    /// or infinite number anywhere is refused naming its path, as [`Scenario::from_str`]
+    /// refuses one in text; otherwise as [`Scenario::from_value`].
+    ///
+    /// # Errors
+    /// [`SimError::InvalidField`] naming the field (`must be finite (got NaN)` for a NaN),
+    /// [`SimError::Parse`] when the document is not a table with text keys.
+    ///
+    /// ```
+    /// use braitenberg_sim::scenario::{Document, Scenario};
+    /// use serde::Deserialize;
+    /// use serde::de::value::{Error, MapDeserializer};
+    /// let doc = Document::deserialize(serde_json::json!({"name": "s",
+    ///     "robot": {"start": {"x_m": 1.0, "y_m": 1.0}},
+    ///     "world": {"arena": {"width_m": 5.0, "height_m": 5.0}},
+    ///     "behaviors": [{"type": "wander"}]}))?;
+    /// assert_eq!(Scenario::from_document(&doc)?.name, "s");
+    /// // Any serde source: a map of one NaN, as the Python dict {"dt_s": float("nan")} is.
+    /// let pairs = [("dt_s", f64::NAN)].into_iter();
+    /// let nan = Document::deserialize(MapDeserializer::<_, Error>::new(pairs))?;
+    /// let e = Scenario::from_document(&nan).unwrap_err();
+    /// assert_eq!(e.to_string(), "dt_s: must be finite (got NaN)");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_document(doc: &Document) -> Result<Self, SimError> {
+        Self::from_value(&doc.to_json("")?)
     }
 
     /// Reads and parses a scenario file (format from the extension).

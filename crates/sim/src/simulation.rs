@@ -61,7 +61,7 @@ use crate::recording::{EndReason, Event, EventKind, Recording, Row};
 use crate::sonar::{SonarEcho, SonarRing};
 use crate::world::{Obstacle, World, WorldSpec};
 use braitenberg_control::{
-    Coordinated, GoalView, MotionCommand, Perception, SonarMount, SonarReading,
+    Coordinated, GoalView, MotionCommand, Perception, SonarMount, SonarReading, validate,
 };
 
 /// What happens when the current goal is reached.
@@ -157,12 +157,7 @@ impl SimConfig {
             ("duration_s", self.duration_s),
             ("target_reach_radius_m", self.target_reach_radius_m),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(SimError::field(
-                    field,
-                    format!("must be finite and > 0 (got {v})"),
-                ));
-            }
+            validate::positive(field, v)?;
         }
         if self.dt_s > MAX_SIM_DT_S {
             return Err(SimError::field(
@@ -259,6 +254,38 @@ pub enum StepOutcome {
     Running,
     /// The run has ended (this step or before); further steps do nothing.
     Ended(EndReason),
+}
+
+/// Where [`Simulation::step_many`] stops before its count of ticks, besides the run's end.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StopAt {
+    /// Only at the run's end.
+    #[default]
+    End,
+    /// Also after the first tick that ends in contact ([`Simulation::in_contact`]), so an
+    /// agent can stop at the first contact in one call. The call's first tick always runs,
+    /// even if the robot is in contact when it starts, so that the agent can back off.
+    Contact,
+}
+
+/// What one [`Simulation::step_many`] call did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Stepped {
+    /// Whether the run goes on after the last tick done.
+    pub outcome: StepOutcome,
+    /// The ticks done: the count asked for, fewer when the run ended or a stop was reached.
+    pub ticks: u64,
+    /// Whether the last tick ended in contact under [`StopAt::Contact`] (no tick followed it).
+    pub at_contact: bool,
+}
+
+impl Stepped {
+    /// Whether no further tick belongs to the same stepping: the run ended or the stop was
+    /// reached. A caller that splits one stepping into several [`Simulation::step_many`]
+    /// calls (to check for an interrupt between them, say) stops there.
+    pub fn stopped(&self) -> bool {
+        self.at_contact || matches!(self.outcome, StepOutcome::Ended(_))
+    }
 }
 
 /// The simulator: world, robot, sensors, control stack and recording.
@@ -491,11 +518,61 @@ impl Simulation {
             ("cmd.steer_rad", cmd.steer_rad),
             ("cmd.yaw_rate_radps", cmd.yaw_rate_radps),
         ] {
-            if !v.is_finite() {
-                return Err(SimError::field(field, format!("must be finite (got {v})")));
-            }
+            validate::finite(field, v)?;
         }
         self.advance(Some(cmd))
+    }
+
+    /// Up to `n` ticks, each a [`Simulation::step`] or, with `command`, a
+    /// [`Simulation::step_command`] of that command; fewer when the run ends or, with
+    /// [`StopAt::Contact`], after the first tick that ends in contact. An ended run does no
+    /// tick (`ticks == 0`, the outcome [`StepOutcome::Ended`]).
+    ///
+    /// ```
+    /// use braitenberg_sim::behavior::Coordinated;
+    /// use braitenberg_sim::simulation::{StepOutcome, StopAt};
+    /// use braitenberg_sim::{Scenario, TextFormat};
+    /// let text = r#"
+    /// [world]
+    /// arena = { width_m = 10.0, height_m = 10.0 }
+    /// [robot]
+    /// start = { x_m = 8.5, y_m = 5.0 }
+    /// [[behaviors]]
+    /// type = "move_to_goal"
+    /// "#;
+    /// let mut sim = Scenario::from_str(text, TextFormat::Toml)?.build()?;
+    /// let ahead = Coordinated { speed_mps: 1.0, steer_rad: 0.0, yaw_rate_radps: 0.0 };
+    /// // Ahead at the wall 1.5 m away: the call stops at the first contact.
+    /// let s = sim.step_many(1000, Some(ahead), StopAt::Contact)?;
+    /// assert!(s.at_contact && s.ticks < 1000 && sim.in_contact());
+    /// assert_eq!((s.outcome, sim.ticks()), (StepOutcome::Running, s.ticks));
+    /// # Ok::<(), braitenberg_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Simulation::step_command`] (a non-finite `command` is refused at the first tick,
+    /// which then does nothing) and [`Simulation::step`]; the ticks done before an error
+    /// stay done.
+    pub fn step_many(
+        &mut self,
+        n: u64,
+        command: Option<Coordinated>,
+        stop: StopAt,
+    ) -> Result<Stepped, SimError> {
+        let mut done = Stepped {
+            outcome: self.ended.map_or(StepOutcome::Running, StepOutcome::Ended),
+            ticks: 0,
+            at_contact: false,
+        };
+        while done.ticks < n && !done.stopped() {
+            done.outcome = match command {
+                Some(c) => self.step_command(c)?,
+                None => self.step()?,
+            };
+            done.ticks += 1;
+            done.at_contact = stop == StopAt::Contact && self.in_contact;
+        }
+        Ok(done)
     }
 
     /// Reads the obstacle sonars and the wall sensors at the current posture now, if they
@@ -717,12 +794,7 @@ impl Simulation {
     /// # Ok::<(), braitenberg_sim::SimError>(())
     /// ```
     pub fn ticks_for(&self, seconds: f64) -> Result<u64, SimError> {
-        if !(seconds.is_finite() && seconds >= 0.0) {
-            return Err(SimError::field(
-                "seconds",
-                format!("must be finite and >= 0 (got {seconds})"),
-            ));
-        }
+        let seconds = validate::non_negative("seconds", seconds)?;
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         Ok((seconds / self.config.dt_s).round() as u64)
     }
@@ -734,14 +806,7 @@ impl Simulation {
     /// As [`Simulation::ticks_for`] and [`Simulation::step`].
     pub fn run_for(&mut self, seconds: f64) -> Result<StepOutcome, SimError> {
         let n = self.ticks_for(seconds)?;
-        let mut outcome = StepOutcome::Running;
-        for _ in 0..n {
-            outcome = self.step()?;
-            if matches!(outcome, StepOutcome::Ended(_)) {
-                break;
-            }
-        }
-        Ok(outcome)
+        Ok(self.step_many(n, None, StopAt::End)?.outcome)
     }
 
     /// Steps to the time limit ([`SimConfig::duration_s`]) or until the run ends; returns why
@@ -758,14 +823,19 @@ impl Simulation {
         }
     }
 
-    /// Back to the start: posture, time, goals, control stack, sonar noise and recording.
-    /// The drive's wheel state (angles, spin rates) is kept, since [`Drive`] cannot reset it;
-    /// for a bit-identical rerun build a new simulation (e.g. from the scenario).
+    /// Back to the start: t = 0 at [`Simulation::start`] (the posture the simulation was
+    /// built with, or the last [`Simulation::set_posture`]), with the goals, control stack,
+    /// sonar noise and recording of a new run. Moved obstacles and goals stay where they
+    /// are. The drive's wheel state (angles, spin rates) is kept, since [`Drive`] cannot
+    /// reset it; for a bit-identical rerun build a new simulation (e.g. from the scenario).
     ///
     /// # Errors
-    /// [`SimError::Robot`] if the drive refuses the start posture (it accepted it in
-    /// [`Simulation::new`], so only a drive that changed its limits would).
+    /// [`SimError::StartInCollision`] when a moved obstacle now overlaps the start (nothing
+    /// is reset then: move the obstacle away or [`Simulation::set_posture`] elsewhere);
+    /// [`SimError::Robot`] if the drive refuses the start posture (it accepted it before, so
+    /// only a drive that changed its limits would).
     pub fn reset(&mut self) -> Result<(), SimError> {
+        self.world.check_start(&self.footprint, &self.start)?;
         self.drive.set_posture(self.start)?;
         self.control.reset();
         self.obstacle_sonars.reseed(self.config.seed);
@@ -783,14 +853,16 @@ impl Simulation {
         Ok(())
     }
 
-    /// Teleports the robot (the viewer's drag).
+    /// Teleports the robot (the viewer's drag); `posture` is also the start that
+    /// [`Simulation::reset`] returns to from now on. Time, goals and recording go on.
     ///
     /// # Errors
     /// [`SimError::InvalidField`] for a non-finite posture, [`SimError::StartInCollision`]
-    /// when the footprint would overlap an object there.
+    /// when the footprint would overlap an object there (nothing changes then).
     pub fn set_posture(&mut self, posture: Posture) -> Result<(), SimError> {
         self.world.check_start(&self.footprint, &posture)?;
         self.drive.set_posture(posture)?;
+        self.start = posture;
         self.in_contact = false;
         self.sensed = false;
         self.scanned_at = None;
@@ -841,6 +913,12 @@ impl Simulation {
     /// Simulated time \[s\].
     pub fn time_s(&self) -> f64 {
         self.tick as f64 * self.config.dt_s
+    }
+
+    /// The posture [`Simulation::reset`] returns to: the one the simulation was built with,
+    /// or the last [`Simulation::set_posture`].
+    pub fn start(&self) -> Posture {
+        self.start
     }
 
     /// Ticks done.
@@ -1188,6 +1266,103 @@ mod tests {
         assert_eq!(s.time_s(), 0.0);
         assert_eq!(s.posture(), Posture::new(2.0, 5.0, 0.0));
         assert!(s.recording().is_empty() && s.ended().is_none());
+    }
+
+    #[test]
+    fn reset_returns_to_the_last_set_posture_and_refuses_a_covered_start() {
+        let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0])
+            .with_obstacle(Obstacle::point([6.0, 5.0]));
+        let built = Posture::new(2.0, 5.0, 0.0);
+        let mut s = sim(spec, SimConfig::default(), built);
+        assert_eq!(s.start(), built);
+        s.run_for(0.5).unwrap();
+        s.reset().unwrap();
+        assert_eq!((s.posture(), s.ticks()), (built, 0));
+        // A refused posture changes neither the robot nor the start.
+        assert!(s.set_posture(Posture::new(6.0, 5.0, 0.0)).is_err());
+        assert_eq!((s.posture(), s.start()), (built, built));
+        let dragged = Posture::new(3.0, 3.0, 1.0);
+        s.run_for(0.2).unwrap();
+        s.set_posture(dragged).unwrap();
+        assert_eq!(s.ticks(), 20, "teleporting keeps time");
+        s.run_for(0.3).unwrap();
+        assert_ne!(s.posture(), dragged);
+        s.reset().unwrap();
+        assert_eq!((s.posture(), s.start(), s.ticks()), (dragged, dragged, 0));
+        assert!(s.recording().is_empty());
+        // An obstacle moved onto the start: reset is refused and changes nothing.
+        s.run_for(0.1).unwrap();
+        let before = s.posture();
+        s.move_obstacle(0, [3.0, 3.0]).unwrap();
+        let e = s.reset().unwrap_err();
+        assert!(
+            matches!(e, SimError::StartInCollision { x_m, y_m, .. } if (x_m, y_m) == (3.0, 3.0)),
+            "{e}"
+        );
+        assert_eq!((s.posture(), s.ticks()), (before, 10));
+        s.move_obstacle(0, [6.0, 5.0]).unwrap();
+        s.reset().unwrap();
+        assert_eq!(s.posture(), dragged);
+    }
+
+    #[test]
+    fn step_many_stops_at_the_end_or_the_first_contact() {
+        let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0]);
+        let config = SimConfig {
+            duration_s: 3.0,
+            ..SimConfig::default()
+        };
+        let at = Posture::new(8.5, 5.0, 0.0);
+        let ahead = Some(cmd(1.0, 0.0, 0.0));
+        // In one call and in chunks of 7 (what the Python binding does between Ctrl-C
+        // checks), the stepping stops after the same tick: the first in contact.
+        let mut whole = sim(spec.clone(), config, at);
+        let one = whole.step_many(1000, ahead, StopAt::Contact).unwrap();
+        assert!(one.at_contact && one.stopped() && whole.in_contact());
+        assert_eq!(
+            (one.outcome, one.ticks),
+            (StepOutcome::Running, whole.ticks())
+        );
+        assert!((100..=130).contains(&one.ticks), "{one:?}");
+        let mut chunked = sim(spec.clone(), config, at);
+        let mut total = 0;
+        loop {
+            let c = chunked.step_many(7, ahead, StopAt::Contact).unwrap();
+            total += c.ticks;
+            if c.stopped() {
+                break;
+            }
+            assert_eq!(c.ticks, 7);
+        }
+        assert_eq!((total, chunked.posture()), (one.ticks, whole.posture()));
+        // In contact already: the first tick runs (backing off leaves the contact).
+        let back = whole
+            .step_many(5, Some(cmd(-0.5, 0.0, 0.0)), StopAt::Contact)
+            .unwrap();
+        assert_eq!((back.ticks, back.at_contact), (5, false));
+        // StopAt::End slides along the wall to the time limit (300 ticks).
+        let rest = whole.step_many(1000, ahead, StopAt::End).unwrap();
+        assert_eq!(rest.outcome, StepOutcome::Ended(EndReason::TimeLimit));
+        assert_eq!((rest.ticks, whole.ticks()), (300 - one.ticks - 5, 300));
+        assert!(!rest.at_contact && rest.stopped());
+        // An ended run does no tick.
+        let after = whole.step_many(10, None, StopAt::End).unwrap();
+        assert_eq!((after.ticks, after.outcome), (0, rest.outcome));
+        // A non-finite command is refused before anything moves.
+        let mut fresh = sim(spec, config, at);
+        let e = fresh
+            .step_many(10, Some(cmd(f64::NAN, 0.0, 0.0)), StopAt::End)
+            .unwrap_err();
+        assert!(e.to_string().starts_with("cmd.speed_mps"), "{e}");
+        assert_eq!((fresh.ticks(), fresh.posture()), (0, at));
+        assert_eq!(
+            fresh.step_many(0, None, StopAt::Contact).unwrap(),
+            Stepped {
+                outcome: StepOutcome::Running,
+                ticks: 0,
+                at_contact: false
+            }
+        );
     }
 
     #[test]

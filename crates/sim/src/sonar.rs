@@ -36,6 +36,7 @@ use crate::format::TextFormat;
 use crate::geometry::{self, Vec2};
 use crate::world::{MAX_CANDIDATES, ObjectId, World};
 use braitenberg_control::rng::SimRng;
+use braitenberg_control::validate;
 use parry2d_f64::bounding_volume::Aabb;
 
 /// Where a sensor sits on the body, in the body frame.
@@ -168,36 +169,22 @@ impl Sonar {
     }
 
     fn validate(&self, path: &str) -> Result<(), SimError> {
-        let finite = |field: &str, x: f64| {
-            if x.is_finite() {
-                Ok(())
-            } else {
-                Err(SimError::field(
-                    format!("{path}.{field}"),
-                    format!("must be finite (got {x})"),
-                ))
-            }
-        };
         if self.name.is_empty() {
             return Err(SimError::field(format!("{path}.name"), "must not be empty"));
         }
-        finite("mount_in_body.x_m", self.mount_in_body.x_m)?;
-        finite("mount_in_body.y_m", self.mount_in_body.y_m)?;
-        finite("mount_in_body.yaw_rad", self.mount_in_body.yaw_rad)?;
-        finite("beam_width_rad", self.beam_width_rad)?;
-        if !(0.0..core::f64::consts::PI).contains(&self.beam_width_rad) {
+        let m = &self.mount_in_body;
+        validate::finite(format_args!("{path}.mount_in_body.x_m"), m.x_m)?;
+        validate::finite(format_args!("{path}.mount_in_body.y_m"), m.y_m)?;
+        validate::finite(format_args!("{path}.mount_in_body.yaw_rad"), m.yaw_rad)?;
+        // Half-open ranges, unlike `validate::in_range`'s `[min, max]`.
+        let w = validate::finite(format_args!("{path}.beam_width_rad"), self.beam_width_rad)?;
+        if !(0.0..core::f64::consts::PI).contains(&w) {
             return Err(SimError::field(
                 format!("{path}.beam_width_rad"),
-                format!("must be in [0, pi) (got {})", self.beam_width_rad),
+                format!("must be in [0, pi) (got {w})"),
             ));
         }
-        finite("max_range_m", self.max_range_m)?;
-        if self.max_range_m <= 0.0 {
-            return Err(SimError::field(
-                format!("{path}.max_range_m"),
-                format!("must be > 0 (got {})", self.max_range_m),
-            ));
-        }
+        validate::positive(format_args!("{path}.max_range_m"), self.max_range_m)?;
         if self.rays_per_beam == 0 {
             return Err(SimError::field(
                 format!("{path}.rays_per_beam"),
@@ -205,7 +192,7 @@ impl Sonar {
             ));
         }
         if let Some(g) = self.grazing_limit_rad {
-            finite("grazing_limit_rad", g)?;
+            validate::finite(format_args!("{path}.grazing_limit_rad"), g)?;
             if !(g > 0.0 && g <= core::f64::consts::FRAC_PI_2) {
                 return Err(SimError::field(
                     format!("{path}.grazing_limit_rad"),
@@ -213,13 +200,10 @@ impl Sonar {
                 ));
             }
         }
-        finite("noise_sigma_per_m", self.noise_sigma_per_m)?;
-        if self.noise_sigma_per_m < 0.0 {
-            return Err(SimError::field(
-                format!("{path}.noise_sigma_per_m"),
-                format!("must be >= 0 (got {})", self.noise_sigma_per_m),
-            ));
-        }
+        validate::non_negative(
+            format_args!("{path}.noise_sigma_per_m"),
+            self.noise_sigma_per_m,
+        )?;
         Ok(())
     }
 }
@@ -352,14 +336,8 @@ impl SonarRingSpec {
     /// number, a beam width outside `[0, pi)`, a non-positive range, zero rays, a
     /// grazing limit outside `(0, pi/2]` or negative noise.
     pub fn validate(&self) -> Result<(), SimError> {
-        if let Some(hz) = self.update_hz
-            && !(hz.is_finite() && hz > 0.0)
-        {
-            return Err(SimError::field(
-                "update_hz",
-                format!("must be finite and > 0 (got {hz}); leave it out to read every tick"),
-            ));
-        }
+        validate::positive_or_none("update_hz", self.update_hz)
+            .map_err(|e| e.with_hint("leave it out to read every tick"))?;
         let mut names = std::collections::HashSet::with_capacity(self.sonars.len());
         for (i, s) in self.sonars.iter().enumerate() {
             s.validate(&format!("sonars[{i}]"))?;
@@ -594,9 +572,7 @@ impl SonarRing {
             ("posture.y_m", posture.y_m),
             ("posture.heading_rad", posture.heading_rad),
         ] {
-            if !x.is_finite() {
-                return Err(SimError::field(field, format!("must be finite (got {x})")));
-            }
+            validate::finite(field, x)?;
         }
         let (s, c) = geometry::sin_cos(posture.heading_rad);
         let position = Vec2::new(posture.x_m, posture.y_m);

@@ -20,6 +20,7 @@
 
 use std::path::Path;
 
+use braitenberg_control::validate;
 use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::partitioning::{Bvh, BvhBuildStrategy};
 use parry2d_f64::query::{Ray, RayCast, RayIntersection};
@@ -442,7 +443,7 @@ impl WorldSpec {
     /// let spec = WorldSpec::default()
     ///     .with_obstacle(Obstacle::Circle { center_m: [0.0, 0.0], radius_m: -1.0 });
     /// let err = spec.validate().unwrap_err();
-    /// assert_eq!(err.to_string(), "obstacles[0].radius_m: must be > 0 (got -1)");
+    /// assert_eq!(err.to_string(), "obstacles[0].radius_m: must be finite and > 0 (got -1)");
     /// ```
     pub fn validate(&self) -> Result<(), SimError> {
         for (i, w) in self.walls.iter().enumerate() {
@@ -453,8 +454,8 @@ impl WorldSpec {
         }
         for (i, g) in self.goals.iter().enumerate() {
             let p = format!("goals[{i}]");
-            check_point(&format!("{p}.at_m"), g.at_m)?;
-            check_positive(&format!("{p}.reach_radius_m"), g.reach_radius_m)?;
+            validate::point(format_args!("{p}.at_m"), g.at_m)?;
+            validate::positive(format_args!("{p}.reach_radius_m"), g.reach_radius_m)?;
         }
         for (i, t) in self.targets.iter().enumerate() {
             validate_target(&format!("targets[{i}]"), t)?;
@@ -469,55 +470,11 @@ fn same_point(a: [f64; 2], b: [f64; 2]) -> bool {
     a == b
 }
 
-fn check_finite(field: &str, x: f64) -> Result<(), SimError> {
-    if x.is_finite() {
-        Ok(())
-    } else {
-        Err(SimError::field(field, format!("must be finite (got {x})")))
-    }
-}
-
-fn check_point(field: &str, p: [f64; 2]) -> Result<(), SimError> {
-    check_finite(&format!("{field}[0]"), p[0])?;
-    check_finite(&format!("{field}[1]"), p[1])
-}
-
-fn check_positive(field: &str, x: f64) -> Result<(), SimError> {
-    check_finite(field, x)?;
-    if x > 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::field(field, format!("must be > 0 (got {x})")))
-    }
-}
-
-fn check_non_negative(field: &str, x: f64) -> Result<(), SimError> {
-    check_finite(field, x)?;
-    if x >= 0.0 {
-        Ok(())
-    } else {
-        Err(SimError::field(field, format!("must be >= 0 (got {x})")))
-    }
-}
-
-fn check_points(field: &str, points: &[[f64; 2]], min: usize) -> Result<(), SimError> {
-    if points.len() < min {
-        return Err(SimError::field(
-            field,
-            format!("needs at least {min} points (got {})", points.len()),
-        ));
-    }
-    for (k, p) in points.iter().enumerate() {
-        check_point(&format!("{field}[{k}]"), *p)?;
-    }
-    Ok(())
-}
-
 fn validate_wall(path: &str, wall: &Wall) -> Result<(), SimError> {
     match wall {
         Wall::Segment { a_m, b_m } => {
-            check_point(&format!("{path}.a_m"), *a_m)?;
-            check_point(&format!("{path}.b_m"), *b_m)?;
+            validate::point(format_args!("{path}.a_m"), *a_m)?;
+            validate::point(format_args!("{path}.b_m"), *b_m)?;
             if same_point(*a_m, *b_m) {
                 return Err(SimError::field(
                     format!("{path}.b_m"),
@@ -527,7 +484,7 @@ fn validate_wall(path: &str, wall: &Wall) -> Result<(), SimError> {
         }
         Wall::Polyline { points_m, closed } => {
             let field = format!("{path}.points_m");
-            check_points(&field, points_m, 2)?;
+            validate::points(&field, points_m, 2)?;
             let n = points_m.len();
             let count = if *closed { n } else { n - 1 };
             for k in 0..count {
@@ -544,9 +501,9 @@ fn validate_wall(path: &str, wall: &Wall) -> Result<(), SimError> {
             width_m,
             height_m,
         } => {
-            check_point(&format!("{path}.origin_m"), *origin_m)?;
-            check_positive(&format!("{path}.width_m"), *width_m)?;
-            check_positive(&format!("{path}.height_m"), *height_m)?;
+            validate::point(format_args!("{path}.origin_m"), *origin_m)?;
+            validate::positive(format_args!("{path}.width_m"), *width_m)?;
+            validate::positive(format_args!("{path}.height_m"), *height_m)?;
         }
     }
     Ok(())
@@ -558,16 +515,19 @@ fn validate_obstacle(path: &str, obstacle: &Obstacle) -> Result<(), SimError> {
             at_m,
             collision_radius_m,
         } => {
-            check_point(&format!("{path}.at_m"), *at_m)?;
-            check_positive(&format!("{path}.collision_radius_m"), *collision_radius_m)?;
+            validate::point(format_args!("{path}.at_m"), *at_m)?;
+            validate::positive(
+                format_args!("{path}.collision_radius_m"),
+                *collision_radius_m,
+            )?;
         }
         Obstacle::Circle { center_m, radius_m } => {
-            check_point(&format!("{path}.center_m"), *center_m)?;
-            check_positive(&format!("{path}.radius_m"), *radius_m)?;
+            validate::point(format_args!("{path}.center_m"), *center_m)?;
+            validate::positive(format_args!("{path}.radius_m"), *radius_m)?;
         }
         Obstacle::Polygon { points_m } => {
             let field = format!("{path}.points_m");
-            check_points(&field, points_m, 3)?;
+            validate::points(&field, points_m, 3)?;
             let n = points_m.len();
             for k in 0..n {
                 if same_point(points_m[k], points_m[(k + 1) % n]) {
@@ -602,8 +562,8 @@ fn validate_target(path: &str, target: &Target) -> Result<(), SimError> {
             start_m,
             velocity_mps,
         } => {
-            check_point(&format!("{path}.start_m"), *start_m)?;
-            check_point(&format!("{path}.velocity_mps"), *velocity_mps)?;
+            validate::point(format_args!("{path}.start_m"), *start_m)?;
+            validate::point(format_args!("{path}.velocity_mps"), *velocity_mps)?;
         }
         Target::Circular {
             center_m,
@@ -611,18 +571,21 @@ fn validate_target(path: &str, target: &Target) -> Result<(), SimError> {
             angular_speed_radps,
             phase_rad,
         } => {
-            check_point(&format!("{path}.center_m"), *center_m)?;
-            check_non_negative(&format!("{path}.radius_m"), *radius_m)?;
-            check_finite(&format!("{path}.angular_speed_radps"), *angular_speed_radps)?;
-            check_finite(&format!("{path}.phase_rad"), *phase_rad)?;
+            validate::point(format_args!("{path}.center_m"), *center_m)?;
+            validate::non_negative(format_args!("{path}.radius_m"), *radius_m)?;
+            validate::finite(
+                format_args!("{path}.angular_speed_radps"),
+                *angular_speed_radps,
+            )?;
+            validate::finite(format_args!("{path}.phase_rad"), *phase_rad)?;
         }
         Target::WaypointLoop {
             points_m,
             speed_mps,
         } => {
             let field = format!("{path}.points_m");
-            check_points(&field, points_m, 2)?;
-            check_positive(&format!("{path}.speed_mps"), *speed_mps)?;
+            validate::points(&field, points_m, 2)?;
+            validate::positive(format_args!("{path}.speed_mps"), *speed_mps)?;
             let n = points_m.len();
             let total: f64 = (0..n)
                 .map(|i| (v2(points_m[(i + 1) % n]) - v2(points_m[i])).length())
@@ -790,7 +753,7 @@ impl World {
     /// use braitenberg_sim::TextFormat;
     /// let text = r#"{"obstacles": [{"kind": "circle", "center_m": [1, 1], "radius_m": 0}]}"#;
     /// let err = World::from_str(text, TextFormat::Json).unwrap_err();
-    /// assert_eq!(err.to_string(), "obstacles[0].radius_m: must be > 0 (got 0)");
+    /// assert_eq!(err.to_string(), "obstacles[0].radius_m: must be finite and > 0 (got 0)");
     /// ```
     #[allow(clippy::should_implement_trait)] // takes a format, unlike FromStr
     pub fn from_str(text: &str, format: TextFormat) -> Result<Self, SimError> {
@@ -868,7 +831,7 @@ impl World {
     /// # Ok::<(), braitenberg_sim::SimError>(())
     /// ```
     pub fn move_obstacle_to(&mut self, index: usize, at_m: [f64; 2]) -> Result<(), SimError> {
-        check_point("at_m", at_m)?;
+        validate::point("at_m", at_m)?;
         let obstacle = self
             .spec
             .obstacles
@@ -889,7 +852,7 @@ impl World {
     /// [`SimError::NoSuchObject`] for a bad index, [`SimError::InvalidField`] for a
     /// non-finite position.
     pub fn move_goal_to(&mut self, index: usize, at_m: [f64; 2]) -> Result<(), SimError> {
-        check_point("at_m", at_m)?;
+        validate::point("at_m", at_m)?;
         let count = self.spec.goals.len();
         let goal = self
             .spec

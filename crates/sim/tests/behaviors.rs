@@ -743,9 +743,9 @@ fn layers(goal_above: &str) -> Vec<Layer> {
     }
 }
 
-#[test]
-fn figure_2_29_goal_above_wall_following_subsumes_obstacle_avoidance() {
-    // An obstacle between the robot and the goal, in an open 20 x 10 m arena.
+/// An obstacle between the robot and the goal, in an open 20 x 10 m arena: the world, the
+/// start and the goal.
+fn obstacle_before_goal() -> (World, Posture, [f64; 2]) {
     let world = World::new(
         WorldSpec::rectangular_arena(20.0, 10.0, [0.0, 0.0]).with_obstacle(Obstacle::Circle {
             center_m: [6.0, 5.6],
@@ -753,8 +753,12 @@ fn figure_2_29_goal_above_wall_following_subsumes_obstacle_avoidance() {
         }),
     )
     .unwrap();
-    let start = Posture::new(2.0, 5.0, 0.0);
-    let goal = [12.0, 5.0];
+    (world, Posture::new(2.0, 5.0, 0.0), [12.0, 5.0])
+}
+
+#[test]
+fn figure_2_29_goal_above_wall_following_subsumes_obstacle_avoidance() {
+    let (world, start, goal) = obstacle_before_goal();
     let above = rollout(&world, layers("wall_following"), start, goal, 40.0);
     assert!(above.collided, "go-to-goal on top drives into the obstacle");
     assert!(!above.reached);
@@ -861,15 +865,7 @@ fn cooperative_rollout(
 
 #[test]
 fn adder_with_head_on_and_clear_ahead_reaches_the_goal_around_an_obstacle() {
-    let world = World::new(
-        WorldSpec::rectangular_arena(20.0, 10.0, [0.0, 0.0]).with_obstacle(Obstacle::Circle {
-            center_m: [6.0, 5.6],
-            radius_m: 0.5,
-        }),
-    )
-    .unwrap();
-    let start = Posture::new(2.0, 5.0, 0.0);
-    let goal = [12.0, 5.0];
+    let (world, start, goal) = obstacle_before_goal();
     // Figure 3-16: avoid-obstacle + move-to-goal (clear ahead) + head-on built into the adder.
     let mut behaviors: Vec<Box<dyn Behavior>> = vec![
         Box::new(AvoidObstacle::thesis()),
@@ -1099,9 +1095,42 @@ fn fuzzy_emotions_grow_hungry_with_time_and_shy_after_collisions() {
 
 // ---- specs ---------------------------------------------------------------------------------
 
-#[derive(serde::Deserialize, serde::Serialize)]
+#[derive(Debug, PartialEq, serde::Deserialize, serde::Serialize)]
 struct File {
     behaviors: Vec<BehaviorSpec>,
+}
+
+/// `spec` written as `format` reads back as the same spec.
+fn assert_round_trips<S>(spec: &S, format: TextFormat)
+where
+    S: serde::Serialize + serde::de::DeserializeOwned + PartialEq + std::fmt::Debug,
+{
+    let text = format.write(spec).unwrap();
+    assert_eq!(&format.parse::<S>(&text).unwrap(), spec, "{format}");
+}
+
+/// Each `(toml, field)` parses as a spec `S` whose `build` fails with
+/// `ControlError::InvalidField` naming `field`.
+fn assert_bad_fields<S: serde::de::DeserializeOwned, T>(
+    cases: &[(&str, &str)],
+    build: impl Fn(&S) -> Result<T, ControlError>,
+) {
+    for &(text, field) in cases {
+        let spec: S = toml::from_str(text).unwrap();
+        match build(&spec) {
+            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
+            Err(e) => panic!("{text}: {e}"),
+            Ok(_) => panic!("{text}: built without an error"),
+        }
+    }
+}
+
+/// The coordinator a TOML spec describes, over the behaviours `names`.
+fn coordinator_from(text: &str, names: &[impl AsRef<str>]) -> Box<dyn Coordinator> {
+    toml::from_str::<CoordinatorSpec>(text)
+        .unwrap()
+        .build(names)
+        .unwrap()
 }
 
 #[test]
@@ -1157,8 +1186,7 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
         assert_eq!(s.build().unwrap().name(), s.name());
     }
     for format in [TextFormat::Toml, TextFormat::Json, TextFormat::Yaml] {
-        let again: File = format.parse(&format.write(&file).unwrap()).unwrap();
-        assert_eq!(again.behaviors, file.behaviors, "{format}");
+        assert_round_trips(&file, format);
     }
     // Bad values name their field.
     let cases = [
@@ -1182,13 +1210,7 @@ fn behavior_specs_round_trip_and_name_bad_fields() {
             "braitenberg_vehicle.rear_sensitivity",
         ),
     ];
-    for (text, field) in cases {
-        let spec: BehaviorSpec = toml::from_str(text).unwrap();
-        match spec.build() {
-            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field),
-            other => panic!("{text}: {:?}", other.map(|b| b.name().to_owned())),
-        }
-    }
+    assert_bad_fields(&cases, BehaviorSpec::build);
     // Unknown keys are refused.
     assert!(toml::from_str::<BehaviorSpec>("type = \"wander\"\nperiod = 1.0").is_err());
     // Sonar counts.
@@ -1277,11 +1299,7 @@ fn coordinator_specs_build_every_method_and_name_bad_fields() {
         let spec: CoordinatorSpec = toml::from_str(text).unwrap();
         assert_eq!(spec.type_name(), name);
         assert_eq!(spec.build(&names).unwrap().name(), name);
-        let json = TextFormat::Json.write(&spec).unwrap();
-        assert_eq!(
-            TextFormat::Json.parse::<CoordinatorSpec>(&json).unwrap(),
-            spec
-        );
+        assert_round_trips(&spec, TextFormat::Json);
     }
     let bad = [
         (
@@ -1324,14 +1342,7 @@ fn coordinator_specs_build_every_method_and_name_bad_fields() {
             "vector_sum.limits.steer_limit_rad",
         ),
     ];
-    for (text, field) in bad {
-        let spec: CoordinatorSpec = toml::from_str(text).unwrap();
-        match spec.build(&names) {
-            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
-            Err(e) => panic!("{text}: {e}"),
-            Ok(c) => panic!("{text}: built {}", c.name()),
-        }
-    }
+    assert_bad_fields(&bad, |spec: &CoordinatorSpec| spec.build(&names));
 }
 
 #[test]
@@ -1364,11 +1375,7 @@ fn motivation_specs_build_and_name_bad_fields() {
         if name == "fixed" {
             assert_eq!(gains, [1.0, 2.0, 1.0, 1.0, 1.0]);
         }
-        let yaml = TextFormat::Yaml.write(&spec).unwrap();
-        assert_eq!(
-            TextFormat::Yaml.parse::<MotivationSpec>(&yaml).unwrap(),
-            spec
-        );
+        assert_round_trips(&spec, TextFormat::Yaml);
     }
     let bad = [
         (
@@ -1397,14 +1404,7 @@ fn motivation_specs_build_and_name_bad_fields() {
             "emotions.emotions[0].rule.until_s",
         ),
     ];
-    for (text, field) in bad {
-        let spec: MotivationSpec = toml::from_str(text).unwrap();
-        match spec.build(&NAMES) {
-            Err(ControlError::InvalidField { field: f, .. }) => assert_eq!(f, field, "{text}"),
-            Err(e) => panic!("{text}: {e}"),
-            Ok(m) => panic!("{text}: built {}", m.name()),
-        }
-    }
+    assert_bad_fields(&bad, |spec: &MotivationSpec| spec.build(&NAMES));
 }
 
 #[test]
@@ -1505,12 +1505,7 @@ fn respond_coordinate_and_update_do_not_allocate() {
     ];
     let mut coordinators: Vec<Box<dyn Coordinator>> = coordinator_texts
         .iter()
-        .map(|t| {
-            toml::from_str::<CoordinatorSpec>(t)
-                .unwrap()
-                .build(&names)
-                .unwrap()
-        })
+        .map(|t| coordinator_from(t, &names))
         .collect();
     let mut motivations: Vec<Box<dyn Motivation>> = [
         "type = \"fixed\"",
@@ -1601,12 +1596,7 @@ mod invariants {
             format!("type = \"subsumption\"\nlayers = [{}]", layers.join(", ")),
         ]
         .iter()
-        .map(|t| {
-            toml::from_str::<CoordinatorSpec>(t)
-                .unwrap()
-                .build(&names)
-                .unwrap()
-        })
+        .map(|t| coordinator_from(t, &names))
         .collect()
     }
 

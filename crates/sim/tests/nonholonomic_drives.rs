@@ -48,6 +48,18 @@ fn run(s: &Scenario) -> (RunSummary, Vec<f64>) {
     (rec.summary(), vy)
 }
 
+/// The run of `goal_around_obstacle` ended at its one goal, in a plausible time, without
+/// touching anything.
+fn assert_reached_the_goal_cleanly(sum: &RunSummary) {
+    assert_eq!(sum.end, EndReason::GoalsReached);
+    assert_eq!(sum.collisions, 0);
+    assert_eq!(sum.goals_reached, 1);
+    let t = sum.first_goal_s.expect("goal time");
+    // 14 m straight at <= 1 m/s takes >= 13.5 s (reach radius 0.5 m); the detour adds little.
+    assert!((13.5..30.0).contains(&t), "{t}");
+    assert!(sum.min_obstacle_clearance_m > 0.0);
+}
+
 fn field_of(e: &SimError) -> String {
     match e {
         SimError::InvalidField { field, .. } => field.clone(),
@@ -91,13 +103,7 @@ fn differential_drive_reaches_the_goal_around_the_obstacle_without_sliding() {
         sum.min_obstacle_clearance_m,
         sum.distance_m
     );
-    assert_eq!(sum.end, EndReason::GoalsReached);
-    assert_eq!(sum.collisions, 0);
-    assert_eq!(sum.goals_reached, 1);
-    let t = sum.first_goal_s.expect("goal time");
-    // 14 m straight at <= 1 m/s takes >= 13.5 s (reach radius 0.5 m); the detour adds little.
-    assert!((13.5..30.0).contains(&t), "{t}");
-    assert!(sum.min_obstacle_clearance_m > 0.0);
+    assert_reached_the_goal_cleanly(&sum);
     assert!(sum.final_posture.x_m > 16.0, "{:?}", sum.final_posture);
     assert_eq!(vy.len(), sum.ticks);
     assert!(
@@ -120,12 +126,7 @@ fn car_like_drive_reaches_the_goal_around_the_obstacle() {
         sum.distance_m,
         vy.iter().fold(0.0f64, |m, v| m.max(v.abs()))
     );
-    assert_eq!(sum.end, EndReason::GoalsReached);
-    assert_eq!(sum.collisions, 0);
-    assert_eq!(sum.goals_reached, 1);
-    let t = sum.first_goal_s.expect("goal time");
-    assert!((13.5..30.0).contains(&t), "{t}");
-    assert!(sum.min_obstacle_clearance_m > 0.0);
+    assert_reached_the_goal_cleanly(&sum);
 }
 
 #[test]

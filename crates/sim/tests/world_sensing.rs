@@ -637,7 +637,7 @@ fn moving_an_obstacle_rebuilds_the_bvh() {
         .unwrap_err();
     assert_eq!(
         err.to_string(),
-        "obstacles[0].radius_m: must be > 0 (got 0)"
+        "obstacles[0].radius_m: must be finite and > 0 (got 0)"
     );
     assert!(world.collides(&body, &p).is_some());
     // Goals move too.
@@ -803,7 +803,8 @@ fn sonar_ring_and_footprint_files_round_trip() {
         .parse::<Footprint>(r#"{"kind": "circle", "radius_m": 0}"#)
         .unwrap_err();
     assert!(
-        err.to_string().contains("footprint.radius_m: must be > 0"),
+        err.to_string()
+            .contains("footprint.radius_m: must be finite and > 0"),
         "{err}"
     );
 }
@@ -822,7 +823,7 @@ fn bad_world_values_name_the_field() {
             r#"{"obstacles": [{"kind": "point", "at_m": [1, 1]}, {"kind": "point", "at_m": [2, 2]},
                 {"kind": "circle", "center_m": [3, 3], "radius_m": -0.5}]}"#,
             Json,
-            "obstacles[2].radius_m: must be > 0 (got -0.5)",
+            "obstacles[2].radius_m: must be finite and > 0 (got -0.5)",
         ),
         (
             "[[obstacles]]\nkind = \"point\"\nat_m = [nan, 1.0]\n",
@@ -837,7 +838,7 @@ fn bad_world_values_name_the_field() {
         (
             "[[obstacles]]\nkind = \"point\"\nat_m = [1.0, 1.0]\ncollision_radius_m = -0.01\n",
             Toml,
-            "obstacles[0].collision_radius_m: must be > 0 (got -0.01)",
+            "obstacles[0].collision_radius_m: must be finite and > 0 (got -0.01)",
         ),
         (
             r#"{"obstacles": [{"kind": "polygon", "points_m": [[0, 0], [1, 0]]}]}"#,
@@ -872,22 +873,22 @@ fn bad_world_values_name_the_field() {
         (
             "[[walls]]\nkind = \"rectangle\"\norigin_m = [0.0, 0.0]\nwidth_m = 0.0\nheight_m = 1.0\n",
             Toml,
-            "walls[0].width_m: must be > 0 (got 0)",
+            "walls[0].width_m: must be finite and > 0 (got 0)",
         ),
         (
             "[[goals]]\nat_m = [1.0, 1.0]\nreach_radius_m = -1.0\n",
             Toml,
-            "goals[0].reach_radius_m: must be > 0 (got -1)",
+            "goals[0].reach_radius_m: must be finite and > 0 (got -1)",
         ),
         (
             r#"{"targets": [{"kind": "waypoint_loop", "points_m": [[0, 0], [1, 0]], "speed_mps": 0}]}"#,
             Json,
-            "targets[0].speed_mps: must be > 0 (got 0)",
+            "targets[0].speed_mps: must be finite and > 0 (got 0)",
         ),
         (
             r#"{"targets": [{"kind": "circular", "center_m": [0, 0], "radius_m": -2, "angular_speed_radps": 1}]}"#,
             Json,
-            "targets[0].radius_m: must be >= 0 (got -2)",
+            "targets[0].radius_m: must be finite and >= 0 (got -2)",
         ),
     ];
     for (text, format, expected) in cases {
@@ -951,7 +952,7 @@ fn bad_sonar_values_name_the_field() {
     };
     check(
         &|s| s.sonars[1].max_range_m = 0.0,
-        "sonars[1].max_range_m: must be > 0 (got 0)",
+        "sonars[1].max_range_m: must be finite and > 0 (got 0)",
     );
     check(
         &|s| s.sonars[2].beam_width_rad = f64::NAN,
@@ -971,7 +972,7 @@ fn bad_sonar_values_name_the_field() {
     );
     check(
         &|s| s.sonars[5].noise_sigma_per_m = -0.1,
-        "sonars[5].noise_sigma_per_m: must be >= 0 (got -0.1)",
+        "sonars[5].noise_sigma_per_m: must be finite and >= 0 (got -0.1)",
     );
     check(
         &|s| s.sonars[5].mount_in_body.x_m = f64::INFINITY,
@@ -992,13 +993,19 @@ fn bad_footprints_name_the_field() {
                 width_m: -1.0,
                 offset_x_m: 0.0,
             },
-            "footprint.width_m: must be > 0 (got -1)",
+            "footprint.width_m: must be finite and > 0 (got -1)",
         ),
         (
             FootprintSpec::Polygon {
                 points_m: vec![[0.0, 0.0], [1.0, 0.0]],
             },
             "footprint.points_m: needs at least 3 points (got 2)",
+        ),
+        (
+            FootprintSpec::Polygon {
+                points_m: vec![[0.0, 0.0], [1.0, 0.0], [0.5, f64::NAN]],
+            },
+            "footprint.points_m[2][1]: must be finite (got NaN)",
         ),
         (
             FootprintSpec::Polygon {

@@ -4,12 +4,16 @@ import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any, Literal, final, overload
 
+from typing_extensions import Self, disjoint_base
+
 import numpy as np
 import numpy.typing as npt
 
 __all__ = [
     "ETA_SIGMA_MIN",
     "HOLD_THRESHOLD_MPS",
+    "LOOP_MAX_FARTHEST_M",
+    "LOOP_MIN_LAPS",
     "MAX_DT_S",
     "MAX_INPUT_MAGNITUDE",
     "MIN_WHEEL_SEPARATION_M",
@@ -34,6 +38,7 @@ __all__ = [
     "FuzzySystem",
     "InputError",
     "NoRuleFiredError",
+    "Orbit",
     "ParseError",
     "__version__",
     "barn_metric",
@@ -48,8 +53,10 @@ __all__ = [
     "nav_table",
     "nav_worlds",
     "obstacle_avoidance",
+    "orbit",
     "printed_even_distribution",
     "run_batch_raw",
+    "switches_per_s",
     "two_sensor_example",
     "wall_following",
     "wrap_angle",
@@ -720,28 +727,30 @@ class CarLike:
     def __copy__(self) -> CarLike: ...
     def __deepcopy__(self, memo: Any, /) -> CarLike: ...
 
-# Simulator (wrapped by braitenberg.sim)
+# Simulator (subclassed by braitenberg.sim)
 
 _Format = Literal["toml", "json", "yaml", "yml"] | str
 
-@final
+@disjoint_base
 class Scenario:
-    """A simulation scenario (immutable); wrapped by ``braitenberg.sim.Scenario``."""
+    """A simulation scenario (immutable); subclassed by ``braitenberg.sim.Scenario``."""
 
-    @staticmethod
-    def load(path: str) -> Scenario:
+    def __new__(cls, scenario: Scenario) -> Self:
+        """A copy of ``scenario``."""
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Self:
         """Reads a scenario file (``.toml``, ``.json``, ``.yaml``/``.yml``)."""
-    @staticmethod
-    def from_str(text: str, format: _Format = "toml") -> Scenario:
+    @classmethod
+    def from_str(cls, text: str, format: _Format = "toml") -> Self:
         """Parses scenario text."""
-    @staticmethod
-    def from_dict(d: Mapping[str, Any]) -> Scenario:
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> Self:
         """A scenario from a dict of the TOML structure."""
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a dict."""
     def to_string(self, format: _Format = "toml") -> str:
         """The scenario as text."""
-    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Self:
         """A new, validated scenario with values replaced by path."""
     def validate(self) -> None:
         """Checks everything by building the simulation."""
@@ -767,10 +776,12 @@ class Scenario:
         """The world for drawing."""
     def sensor_layout(self) -> dict[str, list[dict[str, Any]]]:
         """The sonars in the body frame."""
-    def run_raw(self) -> dict[str, Any]:
+    def _run_raw(self) -> dict[str, Any]:
         """Runs the scenario; the raw recording dict."""
     def __eq__(self, other: object, /) -> bool: ...
     def __ne__(self, other: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __reduce__(self) -> tuple[Callable[[str, str], Self], tuple[str, str]]: ...
 
 def run_batch_raw(
     scenarios: Sequence[Scenario],
@@ -817,11 +828,37 @@ def nav_table(runs: Sequence[Mapping[str, Any]]) -> dict[str, float]:
 def barn_metric(success: bool, path_length_m: float, time_s: float) -> float:
     """BARN's metric of one run."""
 
-@final
-class Simulation:
-    """A stepwise simulation; wrapped by ``braitenberg.sim.Simulation``."""
+# Run measures (braitenberg_sim::analysis).
 
-    def __new__(cls, scenario: Scenario, record: bool = True) -> Simulation: ...
+LOOP_MIN_LAPS: float
+LOOP_MAX_FARTHEST_M: float
+
+@final
+class Orbit:
+    """How a run went round a point: see :func:`orbit`."""
+
+    @property
+    def laps(self) -> float:
+        """Turns round the centre over the whole run, positive counter-clockwise [laps]."""
+    @property
+    def nearest_m(self) -> float:
+        """Nearest distance from the centre in the second half of the run [m]."""
+    @property
+    def farthest_m(self) -> float:
+        """Farthest distance from the centre in the second half of the run [m]."""
+
+def orbit(x: _Values, y: _Values, centre: _Values) -> Orbit:
+    """Laps of the path ``(x, y)`` round ``centre`` over the run and its distance band from it
+    over the samples from ``len(x) // 2`` on. Raises ``ScenarioError``."""
+
+def switches_per_s(values: _Values, duration_s: float) -> float:
+    """Switches between 0 and non-zero of ``values`` per second. Raises ``ScenarioError``."""
+
+@disjoint_base
+class Simulation:
+    """A stepwise simulation; subclassed by ``braitenberg.sim.Simulation``."""
+
+    def __new__(cls, scenario: Scenario, record: bool = True) -> Self: ...
     def step(
         self,
         n: int = 1,
@@ -852,7 +889,7 @@ class Simulation:
     def set_gain(self, name: str, value: float) -> None:
         """Sets a behaviour's gain."""
     @property
-    def gains(self) -> list[tuple[str, float]]:
+    def gains(self) -> dict[str, float]:
         """Each behaviour's gain."""
     @property
     def time_s(self) -> float:
@@ -873,5 +910,5 @@ class Simulation:
         """A snapshot of the last tick."""
     def world_geometry(self) -> dict[str, Any]:
         """The current world for drawing."""
-    def recording_raw(self) -> dict[str, Any]:
+    def _recording_raw(self) -> dict[str, Any]:
         """A copy of the recording so far (raw dict)."""

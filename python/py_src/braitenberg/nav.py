@@ -101,7 +101,7 @@ def _run_chunk(text: str, chunk: list[dict[str, Any]], radius: float) -> list[di
     On a pool of its own (rayon's global pool is not usable in a process forked from one that
     started it, as a ``ProcessPoolExecutor`` on Linux does)."""
     preset = sim.Scenario.from_str(text, "toml")
-    return _native.nav_run(preset._native, chunk, _params(radius), os.cpu_count() or 1)
+    return _native.nav_run(preset, chunk, _params(radius), os.cpu_count() or 1)
 
 
 def run(
@@ -130,7 +130,7 @@ def run(
     report = _progress.reporter(progress, len(worlds_), "worlds")
     try:
         if executor is None:
-            return list(_native.nav_run(preset._native, worlds_, _params(footprint_radius_m),
+            return list(_native.nav_run(preset, worlds_, _params(footprint_radius_m),
                                         threads, report))
         if chunk < 1:
             raise ValueError(f"chunk must be >= 1 (got {chunk})")
@@ -150,7 +150,7 @@ def scenario(
     preset: sim.Scenario, world: Mapping[str, Any], *, footprint_radius_m: float = 0.3
 ) -> sim.Scenario:
     """``preset`` placed in ``world`` exactly as :func:`run` runs it (to record and plot)."""
-    return sim.Scenario(_native.nav_scenario(preset._native, dict(world),
+    return sim.Scenario(_native.nav_scenario(preset, dict(world),
                                              _params(footprint_radius_m)))
 
 

@@ -1,8 +1,9 @@
 """The simulator of the thesis: scenarios, runs, recordings, sweeps and stepwise simulation.
 
-The simulator is the Rust crate ``braitenberg-sim``; this module wraps its bindings
-(``braitenberg._native.Scenario`` / ``Simulation``) and adds what Python is good at: numpy
-recordings, files (``.npz``, ``.csv``, ``.parquet``), pandas, and sweeps on any
+The simulator is the Rust crate ``braitenberg-sim``. :class:`Scenario` and
+:class:`Simulation` are its bindings (``braitenberg._native.Scenario`` / ``Simulation``,
+which declare their methods) subclassed with what Python is good at: numpy recordings, files
+(``.npz``, ``.csv``, ``.parquet``), pandas, live logging, and sweeps on any
 :class:`concurrent.futures.Executor`.
 
 - :class:`Scenario`: a scenario file (``.toml`` / ``.json`` / ``.yaml``) or dict, validated;
@@ -38,8 +39,8 @@ import itertools
 import json
 import math
 import os
-from collections.abc import Iterable, Iterator, Mapping, Sequence
-from typing import Any
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -61,58 +62,43 @@ __all__ = [
     "sweep",
 ]
 
+if TYPE_CHECKING:
+    from typing_extensions import Self
+
 _F64 = npt.NDArray[np.float64]
+_Fn = TypeVar("_Fn", bound=Callable[..., Any])
 
 
 def _plain(v: Any) -> Any:
-    """numpy scalars and arrays (also inside dicts and lists) as Python numbers and lists."""
+    """numpy scalars and arrays (also inside mappings and lists) as Python numbers and lists,
+    mappings as dicts."""
     if isinstance(v, np.ndarray):
         return v.tolist()
     if isinstance(v, np.generic):
         return v.item()
-    if isinstance(v, dict):
+    if isinstance(v, Mapping):
         return {k: _plain(x) for k, x in v.items()}
     if isinstance(v, (list, tuple)):
         return [_plain(x) for x in v]
     return v
 
 
-class Scenario:
-    """A validated-on-demand simulation scenario (immutable; changes return a new one).
+def _doc_of(native: Any) -> Callable[[_Fn], _Fn]:
+    """Gives the decorated override the docstring of the native method it extends (declared
+    once, in ``python/src``)."""
+    def apply(f: _Fn) -> _Fn:
+        f.__doc__ = native.__doc__
+        return f
+    return apply
 
-    Build one with :meth:`builtin` (a scenario that ships), :meth:`load`, :meth:`from_str` or
-    :meth:`from_dict`; the structure is that of the scenario files
-    (``braitenberg.data.scenario_text(name)`` shows the built-in ones; the format is
-    documented in ``crates/sim/src/scenario.rs`` of the source repository). Equal
-    scenarios compare equal; scenarios pickle as their TOML text.
-    """
 
-    __slots__ = ("_native",)
+class Scenario(_native.Scenario):
+    __doc__ = _native.Scenario.__doc__
 
-    def __init__(self, native: _native.Scenario) -> None:
-        """Wraps a native scenario (use :meth:`load`, :meth:`from_str` or :meth:`from_dict`)."""
-        if not isinstance(native, _native.Scenario):
-            raise TypeError(
-                "Scenario(...) wraps a native scenario; use Scenario.load(path), "
-                "Scenario.from_str(text) or Scenario.from_dict(d)"
-            )
-        self._native = native
+    __slots__ = ()
 
     @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Reads a scenario file (``.toml``, ``.json``, ``.yaml`` / ``.yml``).
-
-        Raises:
-            FileNotFoundError, PermissionError, IsADirectoryError, OSError: the file cannot be
-                read (``filename`` is the path), as for every file the package reads;
-            ScenarioError: unknown extension (``kind == "unknown_format"``), malformed text or
-                unknown key (``"parse"``), a NaN or infinite number (``"invalid_field"``,
-                ``field`` its path).
-        """
-        return cls(_native.Scenario.load(os.fspath(path)))
-
-    @classmethod
-    def builtin(cls, name: str) -> Scenario:
+    def builtin(cls, name: str) -> Self:
         """A scenario that ships with the package, by name (``"navigate"``, ``"avoid_gain"``,
         ...; a ``.toml`` suffix is allowed): :func:`braitenberg.data.scenario`, which this
         calls; :func:`braitenberg.data.scenarios` lists the names.
@@ -123,131 +109,21 @@ class Scenario:
         """
         from braitenberg import data  # data imports this module
 
-        return cls(data.scenario(name)._native)
+        return cls(data.scenario(name))
 
+    # numpy values (an ``np.float64`` grid, an array of coordinates) as Python numbers.
     @classmethod
-    def from_str(cls, text: str, format: str = "toml") -> Scenario:
-        """Parses scenario text in ``format`` (``"toml"``, ``"json"`` or ``"yaml"``).
+    @_doc_of(_native.Scenario.from_dict)
+    def from_dict(cls, d: Mapping[str, Any]) -> Self:
+        return super().from_dict(_plain(d))
 
-        Raises:
-            ScenarioError: as :meth:`load`.
-        """
-        return cls(_native.Scenario.from_str(text, format))
-
-    @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> Scenario:
-        """A scenario from a dict of the same structure as the TOML file.
-
-        Raises:
-            ScenarioError: an unknown or missing key, a wrong type, a NaN or infinite number
-                (``kind == "invalid_field"``, ``field`` its path).
-            TypeError: ``d`` is not a mapping.
-        """
-        if not isinstance(d, Mapping):
-            raise TypeError(
-                "Scenario.from_dict takes a mapping with the structure of a scenario file, "
-                f"not {type(d).__name__}; for a file use Scenario.load(path)")
-        return cls(_native.Scenario.from_dict(_plain(dict(d))))
-
-    def to_dict(self) -> dict[str, Any]:
-        """The scenario as a dict (the structure of the TOML file, defaults filled in)."""
-        d: dict[str, Any] = self._native.to_dict()
-        return d
-
-    def to_string(self, format: str = "toml") -> str:
-        """The scenario as text in ``format`` (``"toml"``, ``"json"`` or ``"yaml"``)."""
-        return self._native.to_string(format)
-
-    def with_overrides(self, overrides: Mapping[str, Any]) -> Scenario:
-        """A new, validated scenario with values replaced by path.
-
-        Paths are dotted and indexed keys into :meth:`to_dict`: ``"gains.avoid_obstacle"``,
-        ``"seed"``, ``"behaviors[1].variant"``, ``"world.obstacles[0].at_m[1]"``. Missing
-        table keys are created (a gain for a behaviour that had the default 1).
-
-        Raises:
-            ScenarioError: a path through a non-table or past the end of a list, a value of
-                the wrong type, or a scenario that no longer validates; ``field`` names it.
-        """
-        return Scenario(self._native.with_overrides(_plain(dict(overrides))))
-
-    def validate(self) -> None:
-        """Checks everything by building the simulation.
-
-        Raises:
-            ScenarioError: the first problem, ``field`` naming it.
-        """
-        self._native.validate()
-
-    @property
-    def name(self) -> str:
-        """The scenario's name."""
-        return self._native.name
-
-    @property
-    def description(self) -> str:
-        """The scenario's free-text description."""
-        return self._native.description
-
-    @property
-    def dt_s(self) -> float:
-        """The fixed step [s]."""
-        return self._native.dt_s
-
-    @property
-    def duration_s(self) -> float:
-        """The time limit [s]."""
-        return self._native.duration_s
-
-    @property
-    def seed(self) -> int:
-        """The seed (sonar noise, wander behaviours)."""
-        return self._native.seed
-
-    @property
-    def footprint_radius_m(self) -> float:
-        """Radius [m] of the smallest disc around the body origin that holds the footprint."""
-        return self._native.footprint_radius_m
-
-    def world_geometry(self) -> dict[str, Any]:
-        """The world for drawing.
-
-        ``{"walls": [[[x0, y0], [x1, y1]], ...], "obstacles": [{"kind", "center", "radius",
-        "points"}], "goals": [{"at", "radius"}], "targets": [{...description, "position"}],
-        "bounds": [xmin, ymin, xmax, ymax]}``; every wall is given as its segments, targets
-        at t = 0, and the bounds include the robot's start.
-        """
-        return self._native.world_geometry()
-
-    def sensor_layout(self) -> dict[str, list[dict[str, Any]]]:
-        """The sonars in the body frame.
-
-        ``{"obstacle": [...], "wall": [...]}``, each entry ``{"name", "x_m", "y_m",
-        "angle_rad", "beam_rad", "max_range_m"}``.
-        """
-        return self._native.sensor_layout()
+    @_doc_of(_native.Scenario.with_overrides)
+    def with_overrides(self, overrides: Mapping[str, Any]) -> Self:
+        return super().with_overrides(_plain(overrides))
 
     def run(self) -> Recording:
         """Runs the scenario to its end (see :func:`run`)."""
         return run(self)
-
-    def __eq__(self, other: object) -> bool:
-        """Whether two scenarios hold the same values."""
-        if not isinstance(other, Scenario):
-            return NotImplemented
-        return bool(self._native == other._native)
-
-    def __hash__(self) -> int:
-        """Scenarios hash by their JSON text."""
-        return hash(self.to_string("json"))
-
-    def __repr__(self) -> str:
-        """``Scenario(name=..., dt_s=..., ...)``."""
-        return repr(self._native)
-
-    def __reduce__(self) -> tuple[Any, tuple[str, str]]:
-        """Pickles as the TOML text."""
-        return (Scenario.from_str, (self.to_string("toml"), "toml"))
 
 
 class Recording:
@@ -322,7 +198,10 @@ class Recording:
         """The scenario that produced the recording (None if unknown)."""
 
     @classmethod
-    def _from_raw(cls, raw: Mapping[str, Any], scenario: Scenario | None) -> Recording:
+    def _from_raw(cls, raw: Mapping[str, Any],
+                  scenario: _native.Scenario | None) -> Recording:
+        if scenario is not None and not isinstance(scenario, Scenario):
+            scenario = Scenario(scenario)  # a simulation built from a native scenario
         return cls(
             dict(zip(raw["names"], raw["columns"])),
             events=raw["events"],
@@ -550,13 +429,13 @@ def _json_eq(a: Any, b: Any) -> bool:
     return json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
 
 
-def _native_of(scenario: Scenario) -> _native.Scenario:
-    if not isinstance(scenario, Scenario):
+def _checked(scenario: Scenario) -> Scenario:
+    if not isinstance(scenario, _native.Scenario):
         raise TypeError(
             f"expected a braitenberg.sim.Scenario, got {type(scenario).__name__} "
             "(make one with Scenario.load / from_str / from_dict)"
         )
-    return scenario._native
+    return scenario
 
 
 def run(scenario: Scenario) -> Recording:
@@ -566,7 +445,7 @@ def run(scenario: Scenario) -> Recording:
         ScenarioError: the scenario does not validate (``field`` names the problem).
         SimulationError: the drive refused a command.
     """
-    return Recording._from_raw(_native_of(scenario).run_raw(), scenario)
+    return Recording._from_raw(_checked(scenario)._run_raw(), scenario)
 
 
 class Interrupted(KeyboardInterrupt):
@@ -589,7 +468,7 @@ class Interrupted(KeyboardInterrupt):
         self.result = result
 
 
-def _batch_raw(natives: list[Any], threads: int | None, keep: bool,
+def _batch_raw(scenarios: list[Scenario], threads: int | None, keep: bool,
                progress: _progress.ProgressArg, desc: str,
                signals: Sequence[str] | None = None) -> list[Any]:
     """``_native.run_batch_raw`` with a progress reporter; on Ctrl-C, raises
@@ -599,9 +478,9 @@ def _batch_raw(natives: list[Any], threads: int | None, keep: bool,
             raise TypeError(f"signals must be a list of signal names, not the string "
                             f"{signals!r}: write [{signals!r}]")
         signals = [str(x) for x in signals]
-    report = _progress.reporter(progress, len(natives), desc)
+    report = _progress.reporter(progress, len(scenarios), desc)
     try:
-        return list(_native.run_batch_raw(natives, threads, keep, report, signals))
+        return list(_native.run_batch_raw(scenarios, threads, keep, report, signals))
     finally:
         report.close()
 
@@ -624,7 +503,7 @@ def run_batch(scenarios: Iterable[Scenario], threads: int | None = None,
     """
     scns = list(scenarios)
     try:
-        raws = _batch_raw([_native_of(s) for s in scns], threads, True, progress, "runs",
+        raws = _batch_raw([_checked(s) for s in scns], threads, True, progress, "runs",
                           signals)
     except KeyboardInterrupt as e:
         partial = getattr(e, "partial", None)
@@ -751,14 +630,12 @@ def sweep(
         TypeError, ValueError: a grid axis that is not a non-empty list.
         Interrupted: Ctrl-C; ``result`` is the :class:`SweepResult` of the runs that finished.
     """
-    native = _native_of(scenario)
     params = _grid(grid)
-    scenarios = [Scenario(native.with_overrides(p)) for p in params]  # every error up front
+    scenarios = [_checked(scenario).with_overrides(p) for p in params]  # every error up front
     keep = bool(keep_recordings)
     if executor is None:
         try:
-            raws: list[Any] = _batch_raw([s._native for s in scenarios], threads, keep,
-                                         progress, "sweep")
+            raws: list[Any] = _batch_raw(scenarios, threads, keep, progress, "sweep")
         except KeyboardInterrupt as e:
             partial = getattr(e, "partial", None)
             if partial is None:
@@ -807,26 +684,34 @@ def _sweep_result(params: list[dict[str, Any]], results: list[Any],
                        [str(r["end"]) for r in results])
 
 
-class Simulation:
-    """A simulation stepped by the caller (the viewer, the gym environment).
+class Simulation(_native.Simulation):
+    """A simulation of a scenario at its start posture, t = 0, stepped by the caller (the
+    viewer, the gym environment), with live changes (posture, obstacles, goals, gains) and
+    :meth:`state` snapshots for drawing.
 
     ``record=False`` keeps no per-tick signals (events are still kept), so a simulation can
     step forever in constant memory. ``rerun`` logs it live to rerun
     (:class:`braitenberg.logs.RerunLive`; ``True`` opens a viewer, a path saves an ``.rrd``):
     the world, then the state after every ``step``/``run_for``/``run`` call.
 
+    The methods are those of ``braitenberg._native.Simulation`` (the Rust simulator's
+    binding); this class adds :meth:`recording` and the live logging.
+
     Raises:
         ScenarioError: the scenario does not validate.
+        TypeError: ``scenario`` is not a :class:`Scenario`.
         ImportError: ``rerun`` without the rerun-sdk package.
     """
 
-    __slots__ = ("_native", "_scenario", "_live")
+    __slots__ = ("_live",)
+
+    def __new__(cls, scenario: Scenario, record: bool = True,
+                rerun: bool | str | os.PathLike[str] = False) -> Self:
+        return super().__new__(cls, scenario, record)
 
     def __init__(self, scenario: Scenario, record: bool = True,
                  rerun: bool | str | os.PathLike[str] = False) -> None:
-        """Builds the simulation of ``scenario`` at its start posture, t = 0."""
-        self._native = _native.Simulation(_native_of(scenario), record)
-        self._scenario = scenario
+        """Builds the simulation of ``scenario``; with ``rerun``, starts the live log."""
         self._live: Any = None
         if rerun is not False:
             from braitenberg.logs import RerunLive
@@ -838,165 +723,24 @@ class Simulation:
             self._live.log(self)
         return outcome
 
+    # The stepping methods, logged when live.
+    @_doc_of(_native.Simulation.step)
     def step(
         self,
         n: int = 1,
         command: Sequence[float] | npt.NDArray[Any] | Mapping[str, float] | None = None,
         until_contact: bool = False,
     ) -> str:
-        """``n`` ticks (fewer if the run ends), without the GIL: ``"running"`` or ``"ended"``
-        (why: :attr:`ended`). With ``until_contact`` no tick follows one that ends in contact
-        (:attr:`in_contact`), so an agent can stop at the first contact in one call.
+        return self._logged(super().step(n, command, until_contact))
 
-        ``command`` lets the caller (a learning agent, a replay) drive instead of the
-        behaviours: ``(speed_mps, steer_rad[, yaw_rate_radps])`` or a dict of those keys
-        (yaw rate 0 when left out) is the coordinated command of every one of the ``n``
-        ticks. The simulator senses, steers, moves, checks collisions and goals and records
-        as usual; the behaviour, gain and emotion columns of those ticks are NaN and the
-        ``cmd.*`` columns hold the command. The coordinator's limits are not applied.
-
-        Raises:
-            ScenarioError: a command of the wrong length, an unknown or missing key, a
-                non-number, NaN or an infinite value (``field`` names the entry).
-            SimulationError: the drive refused a command.
-        """
-        return self._logged(self._native.step(n, command, until_contact))
-
-    def obstacle_ranges(self) -> npt.NDArray[np.float64]:
-        """The obstacle sonar ranges [m] at the current posture, in the ring's order (``inf``
-        for no echo where the sonar model reports that). Read now if not yet read at this
-        posture; the next tick uses the same reading, so looking changes no run. Much
-        cheaper than :meth:`state`.
-        """
-        return self._native.obstacle_ranges()
-
-    def wall_ranges(self) -> npt.NDArray[np.float64]:
-        """The wall sensor ranges [m] at the current posture (as :meth:`obstacle_ranges`)."""
-        return self._native.wall_ranges()
-
-    @property
-    def in_contact(self) -> bool:
-        """Whether the footprint touched an object on the last tick (the contact episode
-        marked by one ``"collision"`` event at its start is going on). Without
-        ``stop_on_collision`` the robot slides along the contact instead of entering it."""
-        return self._native.in_contact
-
+    @_doc_of(_native.Simulation.run_for)
     def run_for(self, seconds: float) -> str:
-        """Steps for ``seconds`` (whole ticks; not limited by the scenario's time limit) or
-        until the run ends: ``"running"`` or ``"ended"``.
+        return self._logged(super().run_for(seconds))
 
-        Raises:
-            ScenarioError: ``seconds`` negative, NaN or infinite.
-            SimulationError: the drive refused a command.
-        """
-        return self._logged(self._native.run_for(seconds))
-
+    @_doc_of(_native.Simulation.run)
     def run(self) -> str:
-        """Steps to the time limit or the end; why it ended (``"time_limit"``,
-        ``"collision"``, ``"goals_reached"``).
-
-        Raises:
-            SimulationError: the drive refused a command.
-        """
-        return self._logged(self._native.run())
-
-    def reset(self) -> None:
-        """Back to t = 0 at the initial posture (the scenario's start, or the last
-        :meth:`set_posture`); moved obstacles and goals stay moved.
-
-        Raises:
-            ScenarioError: the initial posture now overlaps a moved obstacle.
-        """
-        self._native.reset()
-
-    def set_posture(self, x_m: float, y_m: float, heading_rad: float) -> None:
-        """Places the robot; also the posture :meth:`reset` returns to.
-
-        Raises:
-            ScenarioError: NaN/infinite, or the footprint would overlap an object
-                (``kind == "start_in_collision"``).
-        """
-        self._native.set_posture(x_m, y_m, heading_rad)
-
-    def move_obstacle(self, index: int, x_m: float, y_m: float) -> None:
-        """Moves obstacle ``index`` (its centre; a polygon's vertex average) to ``(x_m, y_m)``.
-
-        Raises:
-            ScenarioError: no such obstacle (``kind == "no_such_object"``) or NaN.
-        """
-        self._native.move_obstacle(index, x_m, y_m)
-
-    def move_goal(self, index: int, x_m: float, y_m: float) -> None:
-        """Moves goal ``index`` to ``(x_m, y_m)``.
-
-        Raises:
-            ScenarioError: no such goal (``kind == "no_such_object"``) or NaN.
-        """
-        self._native.move_goal(index, x_m, y_m)
-
-    def set_gain(self, name: str, value: float) -> None:
-        """Sets behaviour ``name``'s gain from the next tick on (fixed gains only).
-
-        Raises:
-            ScenarioError: unknown behaviour, NaN/infinite gain, or emotions own the gains.
-        """
-        self._native.set_gain(name, value)
-
-    @property
-    def gains(self) -> dict[str, float]:
-        """Each behaviour's current gain."""
-        return dict(self._native.gains)
-
-    @property
-    def time_s(self) -> float:
-        """Simulated time [s]."""
-        return self._native.time_s
-
-    @property
-    def ticks(self) -> int:
-        """Ticks done."""
-        return self._native.ticks
-
-    @property
-    def posture(self) -> tuple[float, float, float]:
-        """The robot's posture ``(x_m, y_m, heading_rad)``."""
-        return self._native.posture
-
-    @property
-    def ended(self) -> str | None:
-        """Why the run ended (``"time_limit"``, ``"collision"``, ``"goals_reached"``), or
-        None while it runs."""
-        return self._native.ended
-
-    @property
-    def scenario(self) -> Scenario:
-        """The scenario this simulation was built from."""
-        return self._scenario
-
-    def state(self) -> dict[str, Any]:
-        """A snapshot of the last tick for drawing.
-
-        Keys: ``t_s``, ``ticks``, ``posture`` ``(x, y, heading)``, ``steer_angles_rad`` [4],
-        ``wheel_speeds_radps`` [4], ``wheel_torques_nm`` [4], ``twist``,
-        ``obstacle_sonars`` / ``wall_sonars`` (``[{"name", "range_m", "no_echo", "x_m",
-        "y_m", "angle_rad" (world), "beam_rad", "max_range_m"}]``), ``goal_index`` and
-        ``goal`` (position; None without goals), ``gains``, ``emotions``, ``behaviors``
-        (``{name: {"raw": {...}, "gained": {...}}}``, components None where the behaviour
-        commands nothing; ``"raw"``/``"gained"`` None before the first tick and after
-        :meth:`reset`; the same with ``record=False``), ``cmd`` (the coordinated command),
-        ``events_since_last_state`` and ``ended``. Every number is finite (JSON-ready) except infinite sonar ranges.
-        """
-        return self._native.state()
-
-    def world_geometry(self) -> dict[str, Any]:
-        """The current world for drawing (see :meth:`Scenario.world_geometry`): moved
-        obstacles and goals, targets at the current time."""
-        return self._native.world_geometry()
+        return self._logged(super().run())
 
     def recording(self) -> Recording:
         """A copy of what was recorded so far."""
-        return Recording._from_raw(self._native.recording_raw(), self._scenario)
-
-    def __repr__(self) -> str:
-        """``Simulation(scenario=..., t_s=..., ended=...)``."""
-        return repr(self._native)
+        return Recording._from_raw(self._recording_raw(), self.scenario)

@@ -1036,14 +1036,13 @@ def _exp_goal_around(ctx: _Ctx) -> rp.Experiment:
 
 def _orbit(rec: Any) -> tuple[float, float, float, float]:
     """Laps round the obstacle, its nearest and farthest distance in the second half [m] and
-    the avoid behaviour's on/off switches per second."""
-    ox, oy = rec.scenario.to_dict()["world"]["obstacles"][0]["at_m"]
-    x, y = np.asarray(rec["x_m"]), np.asarray(rec["y_m"])
-    laps = float(np.sum(np.diff(np.unwrap(np.arctan2(y - oy, x - ox))))) / (2.0 * math.pi)
-    d = np.hypot(x - ox, y - oy)[len(x) // 2:]
-    on = np.asarray(rec["raw.avoid_obstacle.steer_rad"]) != 0.0
-    switches = float(np.count_nonzero(on[1:] != on[:-1])) / float(rec.summary["duration_s"])
-    return laps, float(d.min()), float(d.max()), switches
+    the avoid behaviour's on/off switches per second (the definitions of the sim crate's
+    ``analysis`` module)."""
+    centre = rec.scenario.to_dict()["world"]["obstacles"][0]["at_m"]
+    o = _native.orbit(rec["x_m"], rec["y_m"], centre)
+    switches = _native.switches_per_s(rec["raw.avoid_obstacle.steer_rad"],
+                                      float(rec.summary["duration_s"]))
+    return o.laps, o.nearest_m, o.farthest_m, switches
 
 
 def _loop_stats(rec: Any) -> dict[str, Any]:
@@ -1062,8 +1061,10 @@ def _loop_stats(rec: Any) -> dict[str, Any]:
 
 
 def _loops(m: Mapping[str, Any]) -> bool:
+    """The sim crate's ``analysis::is_loop`` on :func:`_loop_stats`'s numbers."""
     return (m["goals_reached"] == 0 and m["end"] == "time_limit" and m["collisions"] == 0
-            and abs(m["laps"]) > 1.0 / 3.0 and m["band_m"][1] < 4.0)
+            and abs(m["laps"]) > _native.LOOP_MIN_LAPS
+            and m["band_m"][1] < _native.LOOP_MAX_FARTHEST_M)
 
 
 def _chatters(m: Mapping[str, Any]) -> bool:

@@ -4,6 +4,7 @@ use crate::prelude::*;
 use braitenberg_fuzzy::{FuzzySystem, thesis};
 
 use super::fuzzy_core::FuzzyCore;
+use super::{Ring, check_ring};
 use crate::behavior::{Behavior, MotionCommand, Perception};
 use crate::error::ControlError;
 
@@ -63,14 +64,7 @@ impl AvoidObstacle {
     /// # Errors
     /// [`ControlError::InvalidField`] naming `avoid_obstacle.obstacle_sonars`.
     pub fn check_ring(sonars: usize) -> Result<(), ControlError> {
-        if sonars == Self::SONARS {
-            Ok(())
-        } else {
-            Err(ControlError::field(
-                "avoid_obstacle.obstacle_sonars",
-                format!("the obstacle ring has {sonars} sonars but avoid_obstacle needs 6"),
-            ))
-        }
+        check_ring("avoid_obstacle", Ring::Obstacle, sonars, Self::SONARS)
     }
 
     /// The fuzzy system.
@@ -80,9 +74,7 @@ impl AvoidObstacle {
 
     /// The steer for six ranges \[m\], `None` if the system cannot be evaluated.
     pub fn steer_for(&mut self, ranges_m: [f64; 6]) -> Option<f64> {
-        let mut out = [0.0];
-        self.core.eval(&ranges_m, &mut out)?;
-        Some(out[0])
+        self.core.eval1(&ranges_m)
     }
 }
 

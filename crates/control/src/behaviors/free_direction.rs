@@ -122,25 +122,25 @@ impl FreeDirectionParams {
     /// [`ControlError::InvalidField`] naming the first bad field.
     pub fn validate(&self, prefix: &str) -> Result<(), ControlError> {
         let f = |n: &str| format!("{prefix}.{n}");
-        positive(&f("robot_radius_m"), self.robot_radius_m)?;
-        non_negative(&f("hard_margin_m"), self.hard_margin_m)?;
+        positive(f("robot_radius_m"), self.robot_radius_m)?;
+        non_negative(f("hard_margin_m"), self.hard_margin_m)?;
         in_range(
-            &f("soft_margin_m"),
+            f("soft_margin_m"),
             self.soft_margin_m,
             self.hard_margin_m,
             1e3,
         )?;
-        non_negative(&f("stop_m"), self.stop_m)?;
-        in_range(&f("clear_m"), self.clear_m, self.stop_m + 1e-6, 1e3)?;
-        in_range(&f("soft_weight"), self.soft_weight, 0.0, 1.0)?;
-        in_range(&f("goal_weight"), self.goal_weight, 0.0, 1.0)?;
-        in_range(&f("steady_weight"), self.steady_weight, 0.0, 1.0)?;
-        positive(&f("max_speed_mps"), self.max_speed_mps)?;
-        positive(&f("brake_mps2"), self.brake_mps2)?;
-        in_range(&f("memory_s"), self.memory_s, 0.0, 60.0)?;
-        positive(&f("progress_m"), self.progress_m)?;
-        positive(&f("patience_s"), self.patience_s)?;
-        positive(&f("follow_max_s"), self.follow_max_s)?;
+        non_negative(f("stop_m"), self.stop_m)?;
+        in_range(f("clear_m"), self.clear_m, self.stop_m + 1e-6, 1e3)?;
+        in_range(f("soft_weight"), self.soft_weight, 0.0, 1.0)?;
+        in_range(f("goal_weight"), self.goal_weight, 0.0, 1.0)?;
+        in_range(f("steady_weight"), self.steady_weight, 0.0, 1.0)?;
+        positive(f("max_speed_mps"), self.max_speed_mps)?;
+        positive(f("brake_mps2"), self.brake_mps2)?;
+        in_range(f("memory_s"), self.memory_s, 0.0, 60.0)?;
+        positive(f("progress_m"), self.progress_m)?;
+        positive(f("patience_s"), self.patience_s)?;
+        positive(f("follow_max_s"), self.follow_max_s)?;
         Ok(())
     }
 }
@@ -731,17 +731,12 @@ impl Behavior for FreeDirection {
             self.hard[k]
         }
         .min(3.0);
-        let mut out = [0.0];
         let speed = if blocked || !self.seen[k] {
             // Turn to look before driving into a direction not covered now.
             0.0
-        } else if self
-            .speed
-            .eval(&[free_m, steer.abs(), goal_m.min(5.0)], &mut out)
-            .is_some()
-        {
+        } else if let Some(fraction) = self.speed.eval1(&[free_m, steer.abs(), goal_m.min(5.0)]) {
             let envelope = libm::sqrt(2.0 * prm.brake_mps2 * free_m);
-            (out[0].clamp(0.0, 1.0) * prm.max_speed_mps).min(envelope)
+            (fraction.clamp(0.0, 1.0) * prm.max_speed_mps).min(envelope)
         } else {
             0.0
         };

@@ -22,25 +22,20 @@ impl FuzzyCore {
         outputs: usize,
     ) -> Result<Self, ControlError> {
         let req = system.requirements();
-        if req.inputs != inputs {
-            return Err(ControlError::field(
+        let wrong_count = |what: &str, has: usize, needs: usize| {
+            ControlError::field(
                 format!("{behavior}.system"),
                 format!(
-                    "system {:?} has {} inputs but {behavior} needs {inputs}",
-                    system.name(),
-                    req.inputs
+                    "system {:?} has {has} {what} but {behavior} needs {needs}",
+                    system.name()
                 ),
-            ));
+            )
+        };
+        if req.inputs != inputs {
+            return Err(wrong_count("inputs", req.inputs, inputs));
         }
         if req.outputs != outputs {
-            return Err(ControlError::field(
-                format!("{behavior}.system"),
-                format!(
-                    "system {:?} has {} outputs but {behavior} needs {outputs}",
-                    system.name(),
-                    req.outputs
-                ),
-            ));
+            return Err(wrong_count("outputs", req.outputs, outputs));
         }
         let scratch = Scratch::new(&system);
         Ok(Self { system, scratch })
@@ -56,6 +51,13 @@ impl FuzzyCore {
         self.system
             .evaluate(inputs, &mut self.scratch, outputs)
             .ok()
+    }
+
+    /// The one output of a one-output system; `None` on any evaluation error.
+    pub(crate) fn eval1(&mut self, inputs: &[f64]) -> Option<f64> {
+        let mut out = [0.0];
+        self.eval(inputs, &mut out)?;
+        Some(out[0])
     }
 
     /// The index of output `name`, or `fallback` when the system has no output of that name.

@@ -122,6 +122,39 @@ fn resolve_fuzzy(
     Ok(system)
 }
 
+/// The robot's two sonar rings, as a behaviour's needs name them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Ring {
+    /// The obstacle ring (`obstacle_sonars`).
+    Obstacle,
+    /// The wall-following sensors (`wall_sonars`).
+    Wall,
+}
+
+/// Checks that `ring` has the `needed` sonars `behavior` reads; the error names
+/// `<behavior>.obstacle_sonars` or `<behavior>.wall_sonars`.
+pub(crate) fn check_ring(
+    behavior: &str,
+    ring: Ring,
+    sonars: usize,
+    needed: usize,
+) -> Result<(), ControlError> {
+    if sonars == needed {
+        return Ok(());
+    }
+    let (key, has) = match ring {
+        Ring::Obstacle => (
+            "obstacle_sonars",
+            format!("the obstacle ring has {sonars} sonars"),
+        ),
+        Ring::Wall => ("wall_sonars", format!("the wall ring has {sonars} sensors")),
+    };
+    Err(ControlError::field(
+        format!("{behavior}.{key}"),
+        format!("{has} but {behavior} needs {needed}"),
+    ))
+}
+
 /// Which thesis move-to-goal system to use when no system is given.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -550,17 +583,11 @@ impl BehaviorSpec {
     ) -> Result<(), ControlError> {
         let (o, w) = self.required_sonars();
         let name = self.name();
-        if let Some(n) = o.filter(|&n| n != obstacle_sonars) {
-            return Err(ControlError::field(
-                format!("{name}.obstacle_sonars"),
-                format!("the obstacle ring has {obstacle_sonars} sonars but {name} needs {n}"),
-            ));
+        if let Some(n) = o {
+            check_ring(name, Ring::Obstacle, obstacle_sonars, n)?;
         }
-        if let Some(n) = w.filter(|&n| n != wall_sonars) {
-            return Err(ControlError::field(
-                format!("{name}.wall_sonars"),
-                format!("the wall ring has {wall_sonars} sensors but {name} needs {n}"),
-            ));
+        if let Some(n) = w {
+            check_ring(name, Ring::Wall, wall_sonars, n)?;
         }
         Ok(())
     }
@@ -606,7 +633,7 @@ impl BehaviorSpec {
                 Box::new(b.with_name(name))
             }
             Self::MoveToGoal(s) => {
-                let scale = non_negative(&f("speed_scale"), s.speed_scale)?;
+                let scale = non_negative(f("speed_scale"), s.speed_scale)?;
                 let b = match resolve_system(t, s.system.as_ref(), s.system_file.as_ref())? {
                     Some(sys) => MoveToGoal::new(sys)?,
                     None => match s.variant {
@@ -617,10 +644,10 @@ impl BehaviorSpec {
                 Box::new(b.with_name(name).with_speed_scale(scale))
             }
             Self::Track(s) => {
-                let scale = non_negative(&f("speed_scale"), s.speed_scale)?;
-                let lead = non_negative(&f("lead_time_s"), s.lead_time_s)?;
-                let cap = non_negative(&f("max_lead_m"), s.max_lead_m)?;
-                let filt = non_negative(&f("velocity_filter_s"), s.velocity_filter_s)?;
+                let scale = non_negative(f("speed_scale"), s.speed_scale)?;
+                let lead = non_negative(f("lead_time_s"), s.lead_time_s)?;
+                let cap = non_negative(f("max_lead_m"), s.max_lead_m)?;
+                let filt = non_negative(f("velocity_filter_s"), s.velocity_filter_s)?;
                 let system = match resolve_system(t, s.system.as_ref(), s.system_file.as_ref())? {
                     Some(sys) => sys,
                     None => match s.variant {
@@ -637,22 +664,22 @@ impl BehaviorSpec {
                 )
             }
             Self::HeadOn(s) => {
-                let k = non_negative(&f("gain_per_s"), s.gain_per_s)?;
+                let k = non_negative(f("gain_per_s"), s.gain_per_s)?;
                 Box::new(HeadOn::new(k).with_name(name))
             }
             Self::Wander(s) => {
                 let params = WanderParams {
                     seed: s.seed,
-                    period_s: positive(&f("period_s"), s.period_s)?,
-                    time_constant_s: non_negative(&f("time_constant_s"), s.time_constant_s)?,
+                    period_s: positive(f("period_s"), s.period_s)?,
+                    time_constant_s: non_negative(f("time_constant_s"), s.time_constant_s)?,
                     max_steer_rad: in_range(
-                        &f("max_steer_rad"),
+                        f("max_steer_rad"),
                         s.max_steer_rad,
                         0.0,
                         core::f64::consts::PI,
                     )?,
-                    min_speed_mps: positive(&f("min_speed_mps"), s.min_speed_mps)?,
-                    max_speed_mps: finite(&f("max_speed_mps"), s.max_speed_mps)?,
+                    min_speed_mps: positive(f("min_speed_mps"), s.min_speed_mps)?,
+                    max_speed_mps: finite(f("max_speed_mps"), s.max_speed_mps)?,
                 };
                 if params.max_speed_mps < params.min_speed_mps {
                     return Err(ControlError::field(
@@ -666,23 +693,23 @@ impl BehaviorSpec {
                 Box::new(Wander::new(params).with_name(name))
             }
             Self::BackUp(s) => {
-                let v = positive(&f("speed_mps"), s.speed_mps)?;
+                let v = positive(f("speed_mps"), s.speed_mps)?;
                 Box::new(BackUp::new(v).with_name(name))
             }
             Self::PotentialMoveToGoal(s) => {
-                let k = positive(&f("gain_per_s"), s.gain_per_s)?;
-                let cap = positive(&f("max_speed_mps"), s.max_speed_mps)?;
-                let dz = non_negative(&f("dead_zone_m"), s.dead_zone_m)?;
+                let k = positive(f("gain_per_s"), s.gain_per_s)?;
+                let cap = positive(f("max_speed_mps"), s.max_speed_mps)?;
+                let dz = non_negative(f("dead_zone_m"), s.dead_zone_m)?;
                 Box::new(PotentialMoveToGoal::new(k, cap, dz).with_name(name))
             }
             Self::PotentialAvoidObstacle(s) => {
-                let infl = positive(&f("influence_m"), s.influence_m)?;
-                let cap = positive(&f("max_speed_mps"), s.max_speed_mps)?;
+                let infl = positive(f("influence_m"), s.influence_m)?;
+                let cap = positive(f("max_speed_mps"), s.max_speed_mps)?;
                 let mut b = PotentialAvoidObstacle::new(infl, cap, s.source).with_name(name);
                 if let Some(axes) = &s.sonar_axes_rad {
                     for (i, &a) in axes.iter().enumerate() {
                         in_range(
-                            &f(&format!("sonar_axes_rad[{i}]")),
+                            f(&format!("sonar_axes_rad[{i}]")),
                             a,
                             -core::f64::consts::PI,
                             core::f64::consts::PI,

@@ -138,22 +138,22 @@ impl VehicleParams {
     /// [`ControlError::InvalidField`] for the first value out of its range (see the fields).
     pub fn validate(&self) -> Result<(), ControlError> {
         let f = |field: &str| format!("braitenberg_vehicle.{field}");
-        finite(&f("sensor_x_m"), self.sensor_x_m)?;
-        positive(&f("sensor_y_m"), self.sensor_y_m)?;
+        finite(f("sensor_x_m"), self.sensor_x_m)?;
+        positive(f("sensor_y_m"), self.sensor_y_m)?;
         in_range(
-            &f("sensor_yaw_rad"),
+            f("sensor_yaw_rad"),
             self.sensor_yaw_rad,
             0.0,
             core::f64::consts::FRAC_PI_2,
         )?;
-        positive(&f("half_distance_m"), self.half_distance_m)?;
-        non_negative(&f("directivity"), self.directivity)?;
-        in_range(&f("rear_sensitivity"), self.rear_sensitivity, 0.0, 1.0)?;
-        non_negative(&f("base_speed_mps"), self.base_speed_mps)?;
-        non_negative(&f("excitation_mps"), self.excitation_mps)?;
-        positive(&f("max_speed_mps"), self.max_speed_mps)?;
-        non_negative(&f("inhibition_mps"), self.inhibition_mps)?;
-        positive(&f("track_m"), self.track_m)?;
+        positive(f("half_distance_m"), self.half_distance_m)?;
+        non_negative(f("directivity"), self.directivity)?;
+        in_range(f("rear_sensitivity"), self.rear_sensitivity, 0.0, 1.0)?;
+        non_negative(f("base_speed_mps"), self.base_speed_mps)?;
+        non_negative(f("excitation_mps"), self.excitation_mps)?;
+        positive(f("max_speed_mps"), self.max_speed_mps)?;
+        non_negative(f("inhibition_mps"), self.inhibition_mps)?;
+        positive(f("track_m"), self.track_m)?;
         if self.base_speed_mps > self.max_speed_mps {
             return Err(ControlError::field(
                 f("base_speed_mps"),
@@ -717,9 +717,9 @@ mod tests {
             serde_json::from_str(r#"{"type": "braitenberg_vehicle", "half_distance_m": -1}"#)
                 .unwrap();
         let e = spec.build().map(|_| ()).unwrap_err().to_string();
-        assert!(
-            e.starts_with("braitenberg_vehicle.half_distance_m: must be > 0"),
-            "{e}"
+        assert_eq!(
+            e,
+            "braitenberg_vehicle.half_distance_m: must be finite and > 0 (got -1)"
         );
         let spec: crate::BehaviorSpec = serde_json::from_str(
             r#"{"type": "braitenberg_vehicle", "name": "love", "kind": "3a"}"#,

@@ -4,6 +4,7 @@ use crate::prelude::*;
 use braitenberg_fuzzy::{FuzzySystem, Seq, Universe, thesis};
 
 use super::fuzzy_core::FuzzyCore;
+use super::{Ring, check_ring};
 use crate::behavior::{Behavior, MotionCommand, Perception};
 use crate::error::ControlError;
 
@@ -111,14 +112,7 @@ impl WallFollowing {
     /// # Errors
     /// [`ControlError::InvalidField`] naming `wall_following.wall_sonars`.
     pub fn check_ring(sonars: usize) -> Result<(), ControlError> {
-        if sonars == Self::SONARS {
-            Ok(())
-        } else {
-            Err(ControlError::field(
-                "wall_following.wall_sonars",
-                format!("the wall ring has {sonars} sensors but wall_following needs 3"),
-            ))
-        }
+        check_ring("wall_following", Ring::Wall, sonars, Self::SONARS)
     }
 
     /// The fuzzy system.
@@ -128,9 +122,7 @@ impl WallFollowing {
 
     /// The steer for `[front, left, right]` ranges \[m\].
     pub fn steer_for(&mut self, ranges_m: [f64; 3]) -> Option<f64> {
-        let mut out = [0.0];
-        self.core.eval(&ranges_m, &mut out)?;
-        Some(out[0])
+        self.core.eval1(&ranges_m)
     }
 }
 

@@ -167,8 +167,7 @@ impl ActionSelection {
                 });
             }
         }
-        let [v, s, w] = out.map(|c| c.unwrap_or(0.0));
-        self.limits.apply(v, s, w)
+        self.limits.apply_channels(out)
     }
 }
 

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::behavior::Coordinated;
 use crate::error::ControlError;
-use crate::validate::{finite, positive};
+use crate::validate::{finite, positive, positive_or_none};
 
 /// Limits applied to a coordinated command ("the resulting response may need to be limited,
 /// normalized or modified to avoid extreme conditions", section 2.2.1.2).
@@ -52,8 +52,8 @@ impl Limits {
     /// # Errors
     /// [`ControlError::InvalidField`] naming the first bad field.
     pub fn validate(&self, prefix: &str) -> Result<(), ControlError> {
-        positive(&format!("{prefix}.max_speed_mps"), self.max_speed_mps)?;
-        finite(&format!("{prefix}.min_speed_mps"), self.min_speed_mps)?;
+        positive(format_args!("{prefix}.max_speed_mps"), self.max_speed_mps)?;
+        finite(format_args!("{prefix}.min_speed_mps"), self.min_speed_mps)?;
         if self.min_speed_mps > self.max_speed_mps {
             return Err(ControlError::field(
                 format!("{prefix}.min_speed_mps"),
@@ -63,16 +63,20 @@ impl Limits {
                 ),
             ));
         }
-        let s = positive(&format!("{prefix}.steer_limit_rad"), self.steer_limit_rad)?;
+        let s = positive(
+            format_args!("{prefix}.steer_limit_rad"),
+            self.steer_limit_rad,
+        )?;
         if s > core::f64::consts::PI {
             return Err(ControlError::field(
                 format!("{prefix}.steer_limit_rad"),
                 format!("must be <= pi (got {s})"),
             ));
         }
-        if let Some(y) = self.max_yaw_rate_radps {
-            positive(&format!("{prefix}.max_yaw_rate_radps"), y)?;
-        }
+        positive_or_none(
+            format_args!("{prefix}.max_yaw_rate_radps"),
+            self.max_yaw_rate_radps,
+        )?;
         Ok(())
     }
 
@@ -103,5 +107,12 @@ impl Limits {
                 None => yaw,
             },
         }
+    }
+
+    /// [`apply`](Self::apply) to the channels `[speed, steer, yaw rate]` a channel-wise
+    /// coordinator chose; a channel no response claimed is 0.
+    pub(crate) fn apply_channels(&self, channels: [Option<f64>; 3]) -> Coordinated {
+        let [v, s, w] = channels.map(|c| c.unwrap_or(0.0));
+        self.apply(v, s, w)
     }
 }

@@ -80,7 +80,7 @@ pub use voting::Voting;
 
 use crate::behavior::{Coordinator, MotionCommand};
 use crate::error::ControlError;
-use crate::validate::{non_negative, positive, resolve_name};
+use crate::validate::{Invalid, non_negative, positive, resolve_name};
 
 /// The channels of a command: `[speed, steer, yaw rate]`.
 pub(crate) fn channels(cmd: &MotionCommand) -> [Option<f64>; 3] {
@@ -310,32 +310,32 @@ impl Default for CoordinatorSpec {
     }
 }
 
-fn check_urgency(field: &str, u: &Urgency) -> Result<(), ControlError> {
+fn check_urgency(field: &str, u: &Urgency) -> Result<(), Invalid> {
     match *u {
-        Urgency::Constant { value } => non_negative(&format!("{field}.value"), value).map(drop),
+        Urgency::Constant { value } => non_negative(format_args!("{field}.value"), value).map(drop),
         Urgency::ObstacleProximity { influence_m } | Urgency::WallProximity { influence_m } => {
-            positive(&format!("{field}.influence_m"), influence_m).map(drop)
+            positive(format_args!("{field}.influence_m"), influence_m).map(drop)
         }
         Urgency::GoalDistance { full_at_m } => {
-            positive(&format!("{field}.full_at_m"), full_at_m).map(drop)
+            positive(format_args!("{field}.full_at_m"), full_at_m).map(drop)
         }
         Urgency::SteerMagnitude { full_at_rad } => {
-            positive(&format!("{field}.full_at_rad"), full_at_rad).map(drop)
+            positive(format_args!("{field}.full_at_rad"), full_at_rad).map(drop)
         }
     }
 }
 
-fn check_trigger(field: &str, t: &Trigger) -> Result<(), ControlError> {
+fn check_trigger(field: &str, t: &Trigger) -> Result<(), Invalid> {
     match *t {
         Trigger::Always {} | Trigger::GoalPresent {} => Ok(()),
         Trigger::ObstacleWithin { range_m } | Trigger::WallWithin { range_m } => {
-            positive(&format!("{field}.range_m"), range_m).map(drop)
+            positive(format_args!("{field}.range_m"), range_m).map(drop)
         }
         Trigger::NearestWithin { distance_m } => {
-            positive(&format!("{field}.distance_m"), distance_m).map(drop)
+            positive(format_args!("{field}.distance_m"), distance_m).map(drop)
         }
         Trigger::ResponseActive { min_abs_steer_rad } => {
-            non_negative(&format!("{field}.min_abs_steer_rad"), min_abs_steer_rad).map(drop)
+            non_negative(format_args!("{field}.min_abs_steer_rad"), min_abs_steer_rad).map(drop)
         }
     }
 }
@@ -369,7 +369,7 @@ impl CoordinatorSpec {
         Ok(match self {
             Self::Adder(s) => {
                 s.limits.validate(&f("limits"))?;
-                let k = non_negative(&f("head_on_gain_per_s"), s.head_on_gain_per_s)?;
+                let k = non_negative(f("head_on_gain_per_s"), s.head_on_gain_per_s)?;
                 let idx = match &s.head_on_behavior {
                     Some(name) => {
                         if k == 0.0 {
@@ -390,12 +390,12 @@ impl CoordinatorSpec {
             }
             Self::VectorSum(s) => {
                 s.limits.validate(&f("limits"))?;
-                let m = non_negative(&f("steer_only_speed_mps"), s.steer_only_speed_mps)?;
+                let m = non_negative(f("steer_only_speed_mps"), s.steer_only_speed_mps)?;
                 Box::new(VectorSum::new(s.limits, m))
             }
             Self::FuzzyFusion(s) => {
                 s.limits.validate(&f("limits"))?;
-                let w = positive(&f("half_width_rad"), s.half_width_rad)?;
+                let w = positive(f("half_width_rad"), s.half_width_rad)?;
                 if s.resolution < 3 {
                     return Err(ControlError::field(f("resolution"), "must be >= 3"));
                 }
@@ -412,11 +412,11 @@ impl CoordinatorSpec {
                         levels.push(PriorityLevel {
                             behavior: resolve_name(&p("behavior"), &l.behavior, behavior_names)?,
                             min_abs_steer_rad: non_negative(
-                                &p("min_abs_steer_rad"),
+                                p("min_abs_steer_rad"),
                                 l.min_abs_steer_rad,
                             )?,
                             min_abs_speed_mps: non_negative(
-                                &p("min_abs_speed_mps"),
+                                p("min_abs_speed_mps"),
                                 l.min_abs_speed_mps,
                             )?,
                         });
@@ -441,7 +441,7 @@ impl CoordinatorSpec {
                 if s.angles < 2 {
                     return Err(ControlError::field(f("angles"), "must be >= 2"));
                 }
-                let sp = positive(&f("spread_rad"), s.spread_rad)?;
+                let sp = positive(f("spread_rad"), s.spread_rad)?;
                 Box::new(Voting::new(s.limits, s.angles, sp))
             }
             Self::Subsumption(s) => {
@@ -457,7 +457,7 @@ impl CoordinatorSpec {
                         behavior: resolve_name(&p("behavior"), &l.behavior, behavior_names)?,
                         trigger: l.trigger,
                         wire: l.wire,
-                        hold_s: non_negative(&p("hold_s"), l.hold_s)?,
+                        hold_s: non_negative(p("hold_s"), l.hold_s)?,
                     });
                 }
                 Box::new(Subsumption::new(layers, s.limits))

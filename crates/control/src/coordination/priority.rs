@@ -124,8 +124,7 @@ impl PriorityArbiter {
                 break;
             }
         }
-        let [v, s, w] = out.map(|c| c.unwrap_or(0.0));
-        self.limits.apply(v, s, w)
+        self.limits.apply_channels(out)
     }
 }
 

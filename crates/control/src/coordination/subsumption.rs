@@ -206,8 +206,7 @@ impl Subsumption {
             }
         }
         self.sources = src;
-        let [v, s, w] = out.map(|c| c.unwrap_or(0.0));
-        self.limits.apply(v, s, w)
+        self.limits.apply_channels(out)
     }
 }
 

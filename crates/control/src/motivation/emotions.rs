@@ -96,13 +96,13 @@ impl Emotion {
                 "must not be empty",
             ));
         }
-        in_range(&format!("{field}.initial"), self.initial, 0.0, 1.0)?;
+        in_range(format_args!("{field}.initial"), self.initial, 0.0, 1.0)?;
         match self.rule {
             EmotionRule::Constant {} => {}
             EmotionRule::Window { from_s, until_s } => {
-                non_negative(&format!("{field}.rule.from_s"), from_s)?;
+                non_negative(format_args!("{field}.rule.from_s"), from_s)?;
                 if let Some(u) = until_s {
-                    positive(&format!("{field}.rule.until_s"), u)?;
+                    positive(format_args!("{field}.rule.until_s"), u)?;
                     if u <= from_s {
                         return Err(ControlError::field(
                             format!("{field}.rule.until_s"),
@@ -116,17 +116,17 @@ impl Emotion {
                 on_goal,
                 on_collision,
             } => {
-                crate::validate::finite(&format!("{field}.rule.rate_per_s"), rate_per_s)?;
+                crate::validate::finite(format_args!("{field}.rule.rate_per_s"), rate_per_s)?;
                 if let Some(v) = on_goal {
-                    in_range(&format!("{field}.rule.on_goal"), v, 0.0, 1.0)?;
+                    in_range(format_args!("{field}.rule.on_goal"), v, 0.0, 1.0)?;
                 }
                 if let Some(v) = on_collision {
-                    in_range(&format!("{field}.rule.on_collision"), v, 0.0, 1.0)?;
+                    in_range(format_args!("{field}.rule.on_collision"), v, 0.0, 1.0)?;
                 }
             }
         }
         for (b, &g) in &self.gains {
-            crate::validate::finite(&format!("{field}.gains.{b}"), g)?;
+            crate::validate::finite(format_args!("{field}.gains.{b}"), g)?;
         }
         Ok(())
     }
@@ -194,6 +194,22 @@ impl Dominance {
         self.current = next;
         if switched { next } else { None }
     }
+}
+
+/// The end of an update of either motivation: `levels` copied to `emotions`, the gains
+/// `table` makes of them written to `gains`; `Some(new)` when the dominant emotion changed.
+fn publish(
+    levels: &[f64],
+    table: &GainTable,
+    dominance: &mut Dominance,
+    emotions: &mut [f64],
+    gains: &mut [f64],
+) -> Option<usize> {
+    for (o, &l) in emotions.iter_mut().zip(levels) {
+        *o = l;
+    }
+    table.write(levels, gains);
+    dominance.update(levels)
 }
 
 /// Emotions as data (see the module docs).
@@ -459,11 +475,13 @@ impl Motivation for EmotionGainer {
                 }
             }
         }
-        for (o, &l) in emotions.iter_mut().zip(&self.levels) {
-            *o = l;
-        }
-        self.table.write(&self.levels, gains);
-        self.dominance.update(&self.levels)
+        publish(
+            &self.levels,
+            &self.table,
+            &mut self.dominance,
+            emotions,
+            gains,
+        )
     }
 
     fn reset(&mut self) {
@@ -627,7 +645,7 @@ impl FuzzyEmotions {
                 ));
             };
             for (b, &g) in table {
-                crate::validate::finite(&format!("{field}.{b}"), g)?;
+                crate::validate::finite(format_args!("{field}.{b}"), g)?;
                 match resolve_name(&format!("{field}.{b}"), b, behavior_names) {
                     Ok(i) => rows[e * nb + i] = g,
                     Err(_) if skip_unknown => {}
@@ -715,11 +733,13 @@ impl Motivation for FuzzyEmotions {
             self.goal_origin_s = input.t_s;
         }
         self.evaluate((input.t_s - self.goal_origin_s).max(0.0));
-        for (o, &l) in emotions.iter_mut().zip(&self.levels) {
-            *o = l;
-        }
-        self.table.write(&self.levels, gains);
-        self.dominance.update(&self.levels)
+        publish(
+            &self.levels,
+            &self.table,
+            &mut self.dominance,
+            emotions,
+            gains,
+        )
     }
 
     fn reset(&mut self) {
@@ -913,12 +933,13 @@ impl MotivationSpec {
         };
         Ok(match self {
             Self::Fixed(s) => {
-                let d = crate::validate::finite("default_gain", s.default_gain).map_err(prefix)?;
+                let d = crate::validate::finite("default_gain", s.default_gain)
+                    .map_err(|e| prefix(e.into()))?;
                 let mut gains = vec![d; behavior_names.len()];
                 for (b, &g) in &s.gains {
                     let field = format!("gains.{b}");
                     let i = resolve_name(&field, b, behavior_names).map_err(prefix)?;
-                    gains[i] = crate::validate::finite(&field, g).map_err(prefix)?;
+                    gains[i] = crate::validate::finite(&field, g).map_err(|e| prefix(e.into()))?;
                 }
                 Box::new(FixedGains::new(gains))
             }

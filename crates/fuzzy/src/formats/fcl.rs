@@ -83,8 +83,9 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
 
+use super::rule_text::{self, rule_text};
 use super::shapes::{self, ShapeError, Vocabulary};
-use super::{Expr, FormatError, MAX_ITEMS, check_text, excerpt, num, tree, validate, without_bom};
+use super::{FormatError, MAX_ITEMS, check_text, excerpt, num, validate, without_bom};
 use crate::defuzz::Defuzzifier;
 use crate::membership::MembershipFunction as Mf;
 use crate::operators::{SNorm, TNorm};
@@ -502,7 +503,12 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// # Errors
 /// As [`read`].
 pub fn read_as<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatError> {
-    let text = without_bom(text);
+    read_unmarked(without_bom(text))
+}
+
+/// [`read_as`] of text whose byte-order mark, if it had one, is skipped already
+/// ([`Format::load`](super::Format::load)).
+pub(crate) fn read_unmarked<R: Real>(text: &str) -> Result<Definition<'static, R>, FormatError> {
     check_text(F, text)?;
     let (p, name, raw) = function_block(text)?;
     let declared = merged_operators(&raw.blocks)?;
@@ -1878,53 +1884,6 @@ fn clamp_is_identity<R: Real>(m: &Mf<'_, R>, u: Universe<R>) -> bool {
     }
 }
 
-fn cond_text<R: Real>(
-    e: &Expr,
-    def: &Definition<'_, R>,
-    r: usize,
-) -> Result<(String, u8), FormatError> {
-    Ok(match e {
-        Expr::Is { input, term } => {
-            let v = &def.inputs[*input as usize];
-            (format!("{} IS {}", v.name, v.terms[*term as usize].name), 0)
-        }
-        Expr::Not(inner) => {
-            if let Expr::Is { input, term } = **inner {
-                let v = &def.inputs[input as usize];
-                (
-                    format!("{} IS NOT {}", v.name, v.terms[term as usize].name),
-                    0,
-                )
-            } else {
-                let (s, _) = cond_text(inner, def, r)?;
-                (format!("NOT ({s})"), 0)
-            }
-        }
-        Expr::Hedge(..) => {
-            return Err(wunsup(
-                format!("rule {}: hedge", r + 1),
-                "FCL has no hedges",
-            ));
-        }
-        Expr::And(a, b) | Expr::Or(a, b) => {
-            let (word, me) = if matches!(e, Expr::And(..)) {
-                ("AND", 1)
-            } else {
-                ("OR", 2)
-            };
-            let (sa, pa) = cond_text(a, def, r)?;
-            let (sb, pb) = cond_text(b, def, r)?;
-            let sa = if pa != 0 && pa != me {
-                format!("({sa})")
-            } else {
-                sa
-            };
-            let sb = if pb != 0 { format!("({sb})") } else { sb };
-            (format!("{sa} {word} {sb}"), me)
-        }
-    })
-}
-
 /// The FCL dialect a file is written in.
 ///
 /// Every dialect writes only what its tool reads with the same meaning; what it cannot hold
@@ -2018,7 +1977,7 @@ pub fn write_dialect<R: Real>(
         let _ = writeln!(s, "    {line}");
     }
     for (r, rule) in def.rules.iter().enumerate() {
-        let _ = writeln!(s, "    {}", rule_text(def, r, rule, dialect)?);
+        let _ = writeln!(s, "    {}", rule_line(def, r, rule, dialect)?);
     }
     let _ = writeln!(s, "END_RULEBLOCK\n\nEND_FUNCTION_BLOCK");
     Ok(s)
@@ -2354,51 +2313,20 @@ fn defuzzify_text<R: Real>(
 }
 
 /// One `RULE n : ...;` line.
-fn rule_text<R: Real>(
+fn rule_line<R: Real>(
     def: &Definition<'_, R>,
     r: usize,
     rule: &Rule<'_, R>,
     dialect: Dialect,
 ) -> Result<String, FormatError> {
-    use core::fmt::Write;
-    let e = tree(&rule.antecedent).ok_or_else(|| {
-        wunsup(
-            format!("rule {}", r + 1),
-            "an antecedent of more than 1024 nodes (or a malformed one)",
-        )
-    })?;
-    let fuzzylite = dialect == Dialect::Fuzzylite;
-    let (c, _) = if fuzzylite {
-        // fuzzylite's own rule text: `and` binds tighter than `or`, hedges, lower case.
-        super::fll::infix(&e, def, r).map_err(|mut e| {
-            e.format = F;
-            e
-        })?
+    let syntax = if dialect == Dialect::Fuzzylite {
+        &rule_text::FCL_FUZZYLITE
     } else {
-        cond_text(&e, def, r)?
+        &rule_text::FCL_IEC
     };
-    let (kif, kthen, kis, kand, kwith) = if fuzzylite {
-        ("if", "then", "is", " and ", "with")
-    } else {
-        ("IF", "THEN", "IS", ", ", "WITH")
-    };
-    let mut line = format!("RULE {} : {kif} {c} {kthen} ", r + 1);
-    for (k, cs) in rule.consequents.iter().enumerate() {
-        if !cs.hedges.is_empty() {
-            return Err(wunsup(
-                format!("rule {}: consequent hedges", r + 1),
-                "FCL conclusions name a term",
-            ));
-        }
-        let o = &def.outputs[cs.output as usize];
-        if k > 0 {
-            line.push_str(kand);
-        }
-        let _ = write!(line, "{} {kis} {}", o.name, o.terms[cs.term as usize].name);
-    }
-    if rule.weight != R::ONE {
-        let _ = write!(line, " {kwith} {}", n(rule.weight));
-    }
-    line.push(';');
-    Ok(line)
+    Ok(format!(
+        "RULE {} : {};",
+        r + 1,
+        rule_text(syntax, def, r, rule)?
+    ))
 }

@@ -396,7 +396,12 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// # Errors
 /// As [`read`].
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
-    let text = without_bom(text);
+    read_unmarked(without_bom(text))
+}
+
+/// [`read_as`] of text whose byte-order mark, if it had one, is skipped already
+/// ([`Format::load`](super::Format::load)).
+pub(crate) fn read_unmarked<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     check_text(F, text)?;
     parse(text).map_err(|e| with_char_columns(e, text))
 }

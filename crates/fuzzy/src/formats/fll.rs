@@ -68,9 +68,9 @@ use alloc::string::String;
 use alloc::vec::Vec;
 use alloc::{format, vec};
 
+use super::rule_text::{self, rule_text};
 use super::{
-    Expr, FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, tree, validate,
-    without_bom, words,
+    FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, validate, without_bom, words,
 };
 use crate::defuzz::Defuzzifier;
 use crate::membership::MembershipFunction as Mf;
@@ -514,7 +514,12 @@ pub fn read(text: &str) -> Result<Definition<'static, f64>, FormatError> {
 /// # Errors
 /// As [`read`].
 pub fn read_as<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
-    let text = without_bom(text);
+    read_unmarked(without_bom(text))
+}
+
+/// [`read_as`] of text whose byte-order mark, if it had one, is skipped already
+/// ([`Format::load`](super::Format::load)).
+pub(crate) fn read_unmarked<T: Real>(text: &str) -> Result<Definition<'static, T>, FormatError> {
     check_text(F, text)?;
     let kvs = lines(text)?;
     let mut file = Sections::<T>::read(&kvs)?;
@@ -1434,80 +1439,6 @@ fn name_ok(s: &str, what: &dyn Fn() -> String) -> Result<(), FormatError> {
     }
 }
 
-fn prop<T: Real>(e: &Expr, def: &Definition<'_, T>, r: usize) -> Result<String, FormatError> {
-    // Collect the hedge chain down to a proposition: outermost first.
-    let mut words_: Vec<&str> = Vec::new();
-    let mut cur = e;
-    loop {
-        match cur {
-            Expr::Not(inner) => {
-                words_.push("not");
-                cur = inner;
-            }
-            Expr::Hedge(h, inner) => {
-                words_.push(match h {
-                    Hedge::Not => "not",
-                    Hedge::Very => "very",
-                    Hedge::Somewhat => "somewhat",
-                    Hedge::Intensify => "extremely",
-                    Hedge::Seldom => "seldom",
-                    Hedge::Any => "any",
-                    Hedge::Extremely => return Err(wunsup(format!("rule {}: hedge Extremely (cube)", r + 1), "fuzzylite's `extremely` is contrast intensification (the engine's Intensify); it has no cube")),
-                });
-                cur = inner;
-            }
-            Expr::Is { input, term } => {
-                let v = &def.inputs[*input as usize];
-                if let Some(pos) = words_.iter().position(|w| *w == "any") {
-                    if pos + 1 != words_.len() {
-                        return Err(wunsup(
-                            format!("rule {}", r + 1),
-                            "`any` must be the innermost hedge in FLL",
-                        ));
-                    }
-                    return Ok(format!("{} is {}", v.name, words_.join(" ")));
-                }
-                let mut s = format!("{} is ", v.name);
-                for w in &words_ {
-                    s.push_str(w);
-                    s.push(' ');
-                }
-                s.push_str(&v.terms[*term as usize].name);
-                return Ok(s);
-            }
-            Expr::And(..) | Expr::Or(..) => {
-                return Err(wunsup(
-                    format!("rule {}", r + 1),
-                    "FLL has no NOT or hedge over a parenthesised expression",
-                ));
-            }
-        }
-    }
-}
-
-/// Infix text and precedence (3 atom, 2 and, 1 or).
-pub(crate) fn infix<T: Real>(
-    e: &Expr,
-    def: &Definition<'_, T>,
-    r: usize,
-) -> Result<(String, u8), FormatError> {
-    match e {
-        Expr::And(a, b) | Expr::Or(a, b) => {
-            let (word, prec) = if matches!(e, Expr::And(..)) {
-                ("and", 2)
-            } else {
-                ("or", 1)
-            };
-            let (sa, pa) = infix(a, def, r)?;
-            let (sb, pb) = infix(b, def, r)?;
-            let sa = if pa < prec { format!("({sa})") } else { sa };
-            let sb = if pb <= prec { format!("({sb})") } else { sb };
-            Ok((format!("{sa} {word} {sb}"), prec))
-        }
-        _ => Ok((prop(e, def, r)?, 3)),
-    }
-}
-
 /// Writes a definition as an FLL file.
 ///
 /// # Errors
@@ -1622,30 +1553,7 @@ pub fn write<T: Real>(def: &Definition<'_, T>) -> Result<String, FormatError> {
     );
     let _ = writeln!(s, "  activation: General");
     for (r, rule) in def.rules.iter().enumerate() {
-        let e = tree(&rule.antecedent).ok_or_else(|| {
-            wunsup(
-                format!("rule {}", r + 1),
-                "an antecedent of more than 1024 nodes (or a malformed one)",
-            )
-        })?;
-        let (ante, _) = infix(&e, def, r)?;
-        let mut line = format!("if {ante} then ");
-        for (k, c) in rule.consequents.iter().enumerate() {
-            if !c.hedges.is_empty() {
-                return Err(wunsup(
-                    format!("rule {}: consequent hedges", r + 1),
-                    "fuzzylite applies consequent hedges to the activation degree, the engine to the term's membership",
-                ));
-            }
-            let o = &def.outputs[c.output as usize];
-            if k > 0 {
-                line.push_str(" and ");
-            }
-            let _ = write!(line, "{} is {}", o.name, o.terms[c.term as usize].name);
-        }
-        if rule.weight != T::ONE {
-            let _ = write!(line, " with {}", n(rule.weight));
-        }
+        let line = rule_text(&rule_text::FLL, def, r, rule)?;
         let _ = writeln!(s, "  rule: {line}");
     }
     Ok(s)

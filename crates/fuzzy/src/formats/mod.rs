@@ -7,7 +7,8 @@
 //! | IEC 61131-7 Fuzzy Control Language `.fcl`, with fuzzylite's and jFuzzyLogic's extensions | [`fcl`] | yes | yes, in a [`Dialect`]: standard (point lists), `fuzzylite`, `jfuzzylogic` |
 //!
 //! [`load`] and [`save`] pick the format by the file extension; [`Format`] does the same for
-//! text in memory. Every reader has a generic `read_as::<T>` for `f32` definitions.
+//! text in memory, and [`Format::load`] reads a file keeping the system's I/O error (a
+//! [`LoadError`]). Every reader has a generic `read_as::<T>` for `f32` definitions.
 //!
 //! ```no_run
 //! use braitenberg_fuzzy::{formats, FuzzySystem};
@@ -49,15 +50,17 @@
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
 use core::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::error::FuzzyError;
+use crate::fs::NotUtf8;
 use crate::real::Real;
 use crate::system::{Definition, FuzzySystem};
 
 pub mod fcl;
 pub mod fis;
 pub mod fll;
+mod rule_text;
 mod shapes;
 
 pub use fcl::Dialect;
@@ -206,6 +209,60 @@ impl core::error::Error for FormatError {
     }
 }
 
+/// An error of [`Format::load`]: the file could not be read (the system's error, kept whole),
+/// or its content is not a system in the format.
+#[derive(Debug)]
+pub enum LoadError {
+    /// The file could not be read: `source` is the I/O error with its kind and `errno`
+    /// (missing, a folder, no permission, ...) or, with no `errno`, a device, FIFO or socket
+    /// refused before it was opened ([`std::io::ErrorKind::InvalidInput`]).
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
+    /// The content: over [`MAX_INPUT_BYTES`], not UTF-8 text, or the format's errors.
+    Format(FormatError),
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            Self::Format(e) => e.fmt(f),
+        }
+    }
+}
+
+impl core::error::Error for LoadError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            Self::Io { source, .. } => Some(source),
+            // The message is the format error's own: its source is the next in the chain.
+            Self::Format(e) => core::error::Error::source(e),
+        }
+    }
+}
+
+impl From<FormatError> for LoadError {
+    fn from(e: FormatError) -> Self {
+        Self::Format(e)
+    }
+}
+
+/// The I/O error as text: an [`ErrorKind::Io`] error with the same message.
+impl From<LoadError> for FormatError {
+    fn from(e: LoadError) -> Self {
+        match e {
+            LoadError::Io { path, source } => {
+                Self::io(path.display().to_string(), source.to_string())
+            }
+            LoadError::Format(e) => e,
+        }
+    }
+}
+
 /// A file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
@@ -239,6 +296,44 @@ impl Format {
             Self::Fll => fll::read(text),
             Self::Fcl => fcl::read(text),
         }
+    }
+
+    /// Reads a definition from the file at `path` in this format, whatever its extension:
+    /// at most [`MAX_INPUT_BYTES`] of a regular file ([`fs::read_text`](crate::fs::read_text),
+    /// one leading byte-order mark skipped), then [`read`](Self::read). [`load`] is this
+    /// with the format picked by the extension and the error as a [`FormatError`].
+    ///
+    /// # Errors
+    /// [`LoadError::Io`] with the system's error if the file cannot be read (or is not a
+    /// regular file); [`LoadError::Format`] for a file over [`MAX_INPUT_BYTES`] (unsupported
+    /// `input`), bytes that are not UTF-8 (a syntax error at the first bad byte), or the
+    /// format's errors.
+    pub fn load(self, path: impl AsRef<Path>) -> Result<Definition<'static, f64>, LoadError> {
+        let path = path.as_ref();
+        let name = format_name(self);
+        let text = crate::fs::read_text(path, MAX_INPUT_BYTES).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::FileTooLarge {
+                return LoadError::Format(too_large(name, MAX_INPUT_BYTES + 1));
+            }
+            match e
+                .get_ref()
+                .and_then(|inner| inner.downcast_ref::<NotUtf8>())
+            {
+                Some(bad) => LoadError::Format(not_utf8(name, bad)),
+                None => LoadError::Io {
+                    path: path.to_path_buf(),
+                    source: e,
+                },
+            }
+        })?;
+        // `read_text` skipped the mark; the readers of text in memory skip one too, and a
+        // second mark is a stray character either way.
+        match self {
+            Self::Fis => fis::read_unmarked(&text),
+            Self::Fll => fll::read_unmarked(&text),
+            Self::Fcl => fcl::read_unmarked(&text),
+        }
+        .map_err(LoadError::Format)
     }
 
     /// Writes a definition as text in this format.
@@ -285,61 +380,15 @@ fn format_of(path: &Path) -> Result<Format, FormatError> {
     })
 }
 
-/// Reads at most `limit` bytes of the regular file at `path`.
-///
-/// A device, FIFO, socket or directory is refused before it is opened (reading `/dev/zero`
-/// would never end, opening a FIFO waits for a writer), and the read stops one byte past
-/// `limit` whatever size the file reports (some report 0).
+/// Reads a file, picking the format by its extension (`.fis`, `.fll`, `.fcl`): [`Format::load`]
+/// with the error as a [`FormatError`] (use [`Format::load`] for the system's I/O error).
 ///
 /// # Errors
-/// The I/O error, or [`std::io::ErrorKind::InvalidInput`] ("not a regular file ...") or
-/// [`std::io::ErrorKind::FileTooLarge`] ("... over the limit of `limit` bytes").
-pub fn read_bounded(path: &Path, limit: usize) -> std::io::Result<Vec<u8>> {
-    use std::io::Read as _;
-    let meta = std::fs::metadata(path)?;
-    // a directory fails below with the system's own error (EISDIR); a device or FIFO
-    // must not be opened at all
-    if !meta.is_file() && !meta.is_dir() {
-        return Err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a regular file (a device, FIFO or socket); give the path of a file",
-        ));
-    }
-    let too_large = |n: u64| {
-        std::io::Error::new(
-            std::io::ErrorKind::FileTooLarge,
-            alloc::format!("{n} bytes or more, over the limit of {limit} bytes"),
-        )
-    };
-    if meta.len() > limit as u64 {
-        return Err(too_large(meta.len()));
-    }
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(limit as u64 + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() > limit {
-        return Err(too_large(bytes.len() as u64));
-    }
-    Ok(bytes)
-}
-
-/// Reads a file, picking the format by its extension (`.fis`, `.fll`, `.fcl`).
-///
-/// # Errors
-/// I/O errors, an unknown extension, a file over [`MAX_INPUT_BYTES`], or the format's errors.
+/// I/O errors (as text, [`ErrorKind::Io`]), an unknown extension, a file over
+/// [`MAX_INPUT_BYTES`], or the format's errors.
 pub fn load(path: impl AsRef<Path>) -> Result<Definition<'static, f64>, FormatError> {
     let path = path.as_ref();
-    let format = format_of(path)?;
-    let bytes = read_bounded(path, MAX_INPUT_BYTES).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::FileTooLarge {
-            too_large(format_name(format), MAX_INPUT_BYTES + 1)
-        } else {
-            FormatError::io(path.display().to_string(), e.to_string())
-        }
-    })?;
-    let text = text_of(format_name(format), &bytes)?;
-    format.read(text)
+    Ok(format_of(path)?.load(path)?)
 }
 
 /// Writes a definition to a file, picking the format by its extension.
@@ -384,7 +433,8 @@ fn too_large(format: &'static str, len: usize) -> FormatError {
     )
 }
 
-/// Checks raw bytes: size, no NUL, valid UTF-8 (the error gives the line and column).
+/// Checks raw bytes: size, no NUL, valid UTF-8 (the error gives the line and column). A
+/// leading byte-order mark stays in the text (the readers skip it).
 ///
 /// # Errors
 /// A [`FormatError`] naming the problem.
@@ -392,32 +442,31 @@ pub fn text_of<'b>(format: &'static str, bytes: &'b [u8]) -> Result<&'b str, For
     if bytes.len() > MAX_INPUT_BYTES {
         return Err(too_large(format, bytes.len()));
     }
-    let valid = match core::str::from_utf8(bytes) {
-        Ok(s) => s,
-        Err(e) => {
-            let good = &bytes[..e.valid_up_to()];
-            let (line, column) = position(core::str::from_utf8(good).unwrap_or(""), good.len());
-            return Err(FormatError::syntax(
-                format,
-                line,
-                column,
-                "input",
-                "UTF-8 text",
-                "binary data (invalid UTF-8)",
-            ));
-        }
-    };
+    let valid = core::str::from_utf8(bytes)
+        .map_err(|e| not_utf8(format, &NotUtf8::at(bytes, e.valid_up_to(), 0)))?;
     check_text(format, valid)?;
     Ok(valid)
 }
 
-/// Size and NUL checks on text already in memory.
+/// The syntax error of bytes that are not UTF-8, at the first bad byte.
+fn not_utf8(format: &'static str, bad: &NotUtf8) -> FormatError {
+    FormatError::syntax(
+        format,
+        bad.line,
+        bad.column,
+        "input",
+        "UTF-8 text",
+        "binary data (invalid UTF-8)",
+    )
+}
+
 /// `text` without a leading UTF-8 byte-order mark (Excel's and Notepad's "UTF-8" files start
 /// with one); the mark is not part of any format.
 pub(crate) fn without_bom(text: &str) -> &str {
     text.strip_prefix('\u{FEFF}').unwrap_or(text)
 }
 
+/// Size and NUL checks on text already in memory.
 pub(crate) fn check_text(format: &'static str, text: &str) -> Result<(), FormatError> {
     if text.len() > MAX_INPUT_BYTES {
         return Err(too_large(format, text.len()));
@@ -594,4 +643,96 @@ pub(crate) fn tree(nodes: &[crate::rule::Node]) -> Option<Expr> {
         }
     }
     if stack.len() == 1 { stack.pop() } else { None }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::ErrorKind as IoKind;
+
+    fn dir() -> PathBuf {
+        let d = std::env::temp_dir().join(alloc::format!("fuzzy-load-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn fll_text() -> String {
+        let def = crate::thesis::obstacle_avoidance::<f64>()
+            .unwrap()
+            .into_definition();
+        fll::write(&def).unwrap()
+    }
+
+    #[test]
+    fn load_keeps_the_io_error_of_the_system() {
+        let missing = dir().join("missing.fll");
+        let Err(LoadError::Io { path, source }) = Format::Fll.load(&missing) else {
+            panic!("a missing file is an I/O error");
+        };
+        assert_eq!(
+            (path.as_path(), source.kind()),
+            (missing.as_path(), IoKind::NotFound)
+        );
+        assert!(source.raw_os_error().is_some());
+        // `load` says the same as text, as before.
+        let e = load(&missing).unwrap_err();
+        assert_eq!(e.kind, ErrorKind::Io);
+        assert_eq!(
+            e.to_string(),
+            alloc::format!("{}: {source}", missing.display())
+        );
+        let folder = dir().join("folder.fis");
+        std::fs::create_dir_all(&folder).unwrap();
+        let Err(LoadError::Io { source, .. }) = Format::Fis.load(&folder) else {
+            panic!("a folder is an I/O error");
+        };
+        assert_eq!(source.kind(), IoKind::IsADirectory);
+    }
+
+    #[test]
+    fn load_refuses_content_as_a_format_error() {
+        let big = dir().join("big.fcl");
+        std::fs::File::create(&big)
+            .unwrap()
+            .set_len(MAX_INPUT_BYTES as u64 + 1)
+            .unwrap();
+        let Err(LoadError::Format(e)) = Format::Fcl.load(&big) else {
+            panic!("too large is a format error");
+        };
+        assert_eq!((e.kind, e.format), (ErrorKind::Unsupported, "fcl"));
+        assert_eq!(
+            e.expected,
+            alloc::format!(
+                "{} bytes is over the limit of {MAX_INPUT_BYTES} bytes",
+                MAX_INPUT_BYTES + 1
+            )
+        );
+        let _ = std::fs::remove_file(&big);
+        let bin = dir().join("bin.fll");
+        std::fs::write(&bin, b"\xEF\xBB\xBFEngine: x\nab\xFF").unwrap();
+        let Err(LoadError::Format(e)) = Format::Fll.load(&bin) else {
+            panic!("invalid UTF-8 is a format error");
+        };
+        assert_eq!((e.kind, e.line, e.column), (ErrorKind::Syntax, 2, 3));
+        assert_eq!(e.found, "binary data (invalid UTF-8)");
+    }
+
+    #[test]
+    fn load_skips_one_byte_order_mark() {
+        let text = fll_text();
+        let p = dir().join("bom.fll");
+        std::fs::write(&p, alloc::format!("\u{FEFF}{text}")).unwrap();
+        assert_eq!(load(&p).unwrap(), fll::read(&text).unwrap());
+        // A second mark is a stray character, as in `fll::read`.
+        std::fs::write(&p, alloc::format!("\u{FEFF}\u{FEFF}{text}")).unwrap();
+        let Err(LoadError::Format(e)) = Format::Fll.load(&p) else {
+            panic!("a second mark is an error");
+        };
+        assert_eq!(
+            Some(&e),
+            fll::read(&alloc::format!("\u{FEFF}\u{FEFF}{text}"))
+                .err()
+                .as_ref()
+        );
+    }
 }

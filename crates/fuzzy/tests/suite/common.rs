@@ -1,9 +1,138 @@
 //! Helpers shared by the test modules.
 
 use braitenberg_fuzzy::{
-    Defuzzifier, FuzzySystem, MembershipFunction as Mf, NoRuleFired, SNorm, Scratch, SystemBuilder,
-    TNorm,
+    Defuzzifier, FuzzySystem, MembershipFunction as Mf, NoRuleFired, Real, SNorm, Scratch, Seq,
+    SystemBuilder, TNorm, thesis,
 };
+
+/// `Triangle(left, peak, right)`.
+pub fn tri(left: f64, peak: f64, right: f64) -> Mf<'static, f64> {
+    Mf::Triangle { left, peak, right }
+}
+
+/// `Trapezoid(a, b, c, d)`.
+pub fn trap(a: f64, b: f64, c: f64, d: f64) -> Mf<'static, f64> {
+    Mf::Trapezoid { a, b, c, d }
+}
+
+/// `Rectangle(start, end)`.
+pub fn rect(start: f64, end: f64) -> Mf<'static, f64> {
+    Mf::Rectangle { start, end }
+}
+
+/// `Ramp(start -> end)`.
+pub fn ramp<T: Real>(start: T, end: T) -> Mf<'static, T> {
+    Mf::Ramp { start, end }
+}
+
+/// The f32 copy of a shape (every parameter rounded to f32).
+pub fn to_f32(mf: &Mf<'static, f64>) -> Mf<'static, f32> {
+    let c = |v: f64| v as f32;
+    match *mf {
+        Mf::Triangle { left, peak, right } => Mf::Triangle {
+            left: c(left),
+            peak: c(peak),
+            right: c(right),
+        },
+        Mf::Trapezoid { a, b, c: cc, d } => Mf::Trapezoid {
+            a: c(a),
+            b: c(b),
+            c: c(cc),
+            d: c(d),
+        },
+        Mf::Gaussian { mean, sigma } => Mf::Gaussian {
+            mean: c(mean),
+            sigma: c(sigma),
+        },
+        Mf::Gaussian2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } => Mf::Gaussian2 {
+            mean1: c(mean1),
+            sigma1: c(sigma1),
+            mean2: c(mean2),
+            sigma2: c(sigma2),
+        },
+        Mf::Bell {
+            center,
+            width,
+            slope,
+        } => Mf::Bell {
+            center: c(center),
+            width: c(width),
+            slope: c(slope),
+        },
+        Mf::Sigmoid { center, slope } => Mf::Sigmoid {
+            center: c(center),
+            slope: c(slope),
+        },
+        Mf::SigmoidDifference {
+            slope1,
+            center1,
+            slope2,
+            center2,
+        } => Mf::SigmoidDifference {
+            slope1: c(slope1),
+            center1: c(center1),
+            slope2: c(slope2),
+            center2: c(center2),
+        },
+        Mf::SigmoidProduct {
+            slope1,
+            center1,
+            slope2,
+            center2,
+        } => Mf::SigmoidProduct {
+            slope1: c(slope1),
+            center1: c(center1),
+            slope2: c(slope2),
+            center2: c(center2),
+        },
+        Mf::SShape { start, end } => Mf::SShape {
+            start: c(start),
+            end: c(end),
+        },
+        Mf::ZShape { start, end } => Mf::ZShape {
+            start: c(start),
+            end: c(end),
+        },
+        Mf::PiShape { a, b, c: cc, d } => Mf::PiShape {
+            a: c(a),
+            b: c(b),
+            c: c(cc),
+            d: c(d),
+        },
+        Mf::Rectangle { start, end } => Mf::Rectangle {
+            start: c(start),
+            end: c(end),
+        },
+        Mf::Ramp { start, end } => Mf::Ramp {
+            start: c(start),
+            end: c(end),
+        },
+        Mf::Singleton { value } => Mf::Singleton { value: c(value) },
+        Mf::PiecewiseLinear { ref points } => Mf::PiecewiseLinear {
+            points: Seq::Owned(points.iter().map(|&(x, y)| (c(x), c(y))).collect()),
+        },
+        Mf::Constant { value } => Mf::Constant { value: c(value) },
+        Mf::Linear { ref coefficients } => Mf::Linear {
+            coefficients: Seq::Owned(coefficients.iter().map(|&k| c(k)).collect()),
+        },
+    }
+}
+
+/// The five thesis systems, in the order of chapter 5.
+pub fn thesis_systems() -> [FuzzySystem<'static, f64>; 5] {
+    [
+        thesis::two_sensor_example().unwrap(),
+        thesis::obstacle_avoidance().unwrap(),
+        thesis::move_to_goal().unwrap(),
+        thesis::move_to_goal_clear_ahead().unwrap(),
+        thesis::wall_following().unwrap(),
+    ]
+}
 
 /// `|a - b| <= tol`, with a message.
 #[track_caller]
@@ -67,25 +196,19 @@ pub fn gap_system(policy: NoRuleFired<f64>) -> FuzzySystem<'static, f64> {
 /// A Mamdani system whose firing strengths are set directly: input `in{i}` on `[0, 1]` has the
 /// one term `t = Ramp(0 -> 1)`, so rule `i` (`if in{i} is t then out is [hedges] term`) fires at
 /// exactly the value given to input `i`.
-pub fn direct_system(
-    universe: (f64, f64),
-    terms: &[Mf<'static, f64>],
+pub fn direct_system<T: Real>(
+    universe: (T, T),
+    terms: &[Mf<'static, T>],
     rules: &[(usize, &str)],
     implication: TNorm,
     aggregation: SNorm,
     defuzzifier: Defuzzifier,
     resolution: usize,
-) -> FuzzySystem<'static, f64> {
-    let mut b = SystemBuilder::<f64>::new("direct");
+) -> FuzzySystem<'static, T> {
+    let mut b = SystemBuilder::<T>::new("direct");
     for i in 0..rules.len() {
-        b.input(&format!("in{i}"), 0.0, 1.0)
-            .term(
-                "t",
-                Mf::Ramp {
-                    start: 0.0,
-                    end: 1.0,
-                },
-            )
+        b.input(&format!("in{i}"), T::ZERO, T::ONE)
+            .term("t", ramp(T::ZERO, T::ONE))
             .unwrap();
     }
     let mut out = b.output("out", universe.0, universe.1);
@@ -93,7 +216,7 @@ pub fn direct_system(
         out = out.term(&format!("s{k}"), t.clone()).unwrap();
     }
     out.defuzzifier(defuzzifier)
-        .no_rule_fired(NoRuleFired::Default(-1.0));
+        .no_rule_fired(NoRuleFired::Default(-T::ONE));
     for (i, (term, hedges)) in rules.iter().enumerate() {
         b.rule(&format!("if in{i} is t then out is {hedges} s{term}"))
             .unwrap();

@@ -7,16 +7,12 @@ use braitenberg_fuzzy::{
     Scratch, Seq, SystemBuilder, Term, Universe,
 };
 
-use super::common::gap_system;
+use super::common::{gap_system, tri};
 
 const NAN: f64 = f64::NAN;
 static ANTE: [Node; 1] = [Node::is(0, 0)];
 static CONS: [Consequent; 1] = [Consequent::new(0, 0)];
 const INF: f64 = f64::INFINITY;
-
-fn tri(left: f64, peak: f64, right: f64) -> Mf<'static, f64> {
-    Mf::Triangle { left, peak, right }
-}
 
 /// Bad parameters for every shape; each must be refused naming the variable and the term.
 fn bad_shapes() -> Vec<(&'static str, Mf<'static, f64>)> {

@@ -1,11 +1,11 @@
 //! The exact centroid, bisector and maxima against numerical integration and known answers.
 
 use braitenberg_fuzzy::{
-    Defuzzifier, FuzzySystem, MembershipFunction as Mf, SNorm, Scratch, Seq, TNorm,
+    Defuzzifier, FuzzySystem, MembershipFunction as Mf, Real, SNorm, Scratch, Seq, TNorm,
 };
 use proptest::prelude::*;
 
-use super::common::{assert_close, direct_system, eval1};
+use super::common::{assert_close, direct_system, eval1, rect, to_f32, trap, tri};
 
 const N: usize = 100_000;
 
@@ -195,21 +195,30 @@ fn many_sets_case() -> impl Strategy<Value = Case> {
         })
 }
 
-fn build(case: &Case, defuzzifier: Defuzzifier) -> FuzzySystem<'static, f64> {
+/// The case's system on `[0, 10]` with `terms` (the case's shapes in `T`).
+fn build_with<T: Real>(
+    case: &Case,
+    terms: &[Mf<'static, T>],
+    defuzzifier: Defuzzifier,
+) -> FuzzySystem<'static, T> {
     let rules: Vec<(usize, &str)> = case
         .rules
         .iter()
         .map(|&(t, neg, _)| (t, if neg { "not" } else { "" }))
         .collect();
     direct_system(
-        (0.0, 10.0),
-        &case.terms,
+        (T::ZERO, T::from_f64(10.0)),
+        terms,
         &rules,
         IMPLICATIONS[case.implication],
         AGGREGATIONS[case.aggregation],
         defuzzifier,
         1000,
     )
+}
+
+fn build(case: &Case, defuzzifier: Defuzzifier) -> FuzzySystem<'static, f64> {
+    build_with(case, &case.terms, defuzzifier)
 }
 
 proptest! {
@@ -268,18 +277,6 @@ proptest! {
         let num = numeric_bisector(&s, &sc, 0.0, 10.0, N);
         prop_assert!((b - num).abs() <= 1e-9 * 10.0, "bisector {b} vs {num} (diff {:e})", (b - num).abs());
     }
-}
-
-fn tri(left: f64, peak: f64, right: f64) -> Mf<'static, f64> {
-    Mf::Triangle { left, peak, right }
-}
-
-fn trap(a: f64, b: f64, c: f64, d: f64) -> Mf<'static, f64> {
-    Mf::Trapezoid { a, b, c, d }
-}
-
-fn rect(start: f64, end: f64) -> Mf<'static, f64> {
-    Mf::Rectangle { start, end }
 }
 
 /// Evaluates a direct system (rule i fires at `levels[i]` on term `rules[i]`).
@@ -489,19 +486,12 @@ fn curved_sets_fall_back_to_sampling() {
         for imp in IMPLICATIONS {
             for agg in AGGREGATIONS {
                 let r: Vec<(usize, &str)> = vec![(0, ""), (1, ""), (2, "")];
+                let system = |d| direct_system((0.0, 10.0), &terms, &r, imp, agg, d, res);
                 let levels = [0.7, 0.4, 0.9];
                 let dx = 10.0 / res as f64;
                 let xs: Vec<f64> = (0..res).map(|i| (i as f64 + 0.5) * dx).collect();
                 // Centroid.
-                let s = direct_system(
-                    (0.0, 10.0),
-                    &terms,
-                    &r,
-                    imp,
-                    agg,
-                    Defuzzifier::Centroid,
-                    res,
-                );
+                let s = system(Defuzzifier::Centroid);
                 let (c, sc) = eval1(&s, &levels);
                 let ys: Vec<f64> = xs
                     .iter()
@@ -527,15 +517,7 @@ fn curved_sets_fall_back_to_sampling() {
                     );
                 }
                 // Bisector: first sample where the running sum passes half, interpolated in it.
-                let s = direct_system(
-                    (0.0, 10.0),
-                    &terms,
-                    &r,
-                    imp,
-                    agg,
-                    Defuzzifier::Bisector,
-                    res,
-                );
+                let s = system(Defuzzifier::Bisector);
                 let (b, _) = eval1(&s, &levels);
                 let half = a / 2.0;
                 let mut cum = 0.0;
@@ -556,40 +538,16 @@ fn curved_sets_fall_back_to_sampling() {
                     .filter(|(_, y)| **y >= max * (1.0 - 1e-12))
                     .map(|(x, _)| *x)
                     .collect();
-                let s = direct_system(
-                    (0.0, 10.0),
-                    &terms,
-                    &r,
-                    imp,
-                    agg,
-                    Defuzzifier::SmallestOfMaximum,
-                    res,
-                );
+                let s = system(Defuzzifier::SmallestOfMaximum);
                 assert_close(eval1(&s, &levels).0, at_max[0], 1e-12, "sampled som");
-                let s = direct_system(
-                    (0.0, 10.0),
-                    &terms,
-                    &r,
-                    imp,
-                    agg,
-                    Defuzzifier::LargestOfMaximum,
-                    res,
-                );
+                let s = system(Defuzzifier::LargestOfMaximum);
                 assert_close(
                     eval1(&s, &levels).0,
                     *at_max.last().unwrap(),
                     1e-12,
                     "sampled lom",
                 );
-                let s = direct_system(
-                    (0.0, 10.0),
-                    &terms,
-                    &r,
-                    imp,
-                    agg,
-                    Defuzzifier::MeanOfMaximum,
-                    res,
-                );
+                let s = system(Defuzzifier::MeanOfMaximum);
                 let mean = at_max.iter().sum::<f64>() / at_max.len() as f64;
                 assert_close(eval1(&s, &levels).0, mean, 1e-12, "sampled mom");
             }
@@ -617,12 +575,8 @@ fn other_norms_are_sampled() {
             500,
         );
         let (c, sc) = eval1(&s, &[0.6, 0.9]);
-        let dx = 10.0 / 500.0;
-        let (a, m) = (0..500).fold((0.0, 0.0), |(a, m), i| {
-            let x = (f64::from(i) + 0.5) * dx;
-            let y = s.aggregated_degree(&sc, 0, x).unwrap();
-            (a + y, m + x * y)
-        });
+        // The midpoint rule on the 500 sampling points.
+        let (a, m) = integrate(&s, &sc, 0.0, 10.0, 500);
         assert_close(c, m / a, 1e-12, &format!("{imp:?} {agg:?}"));
     }
 }
@@ -655,63 +609,9 @@ fn singletons_are_point_masses() {
     assert_close(r(Defuzzifier::Bisector), 4.0, 1e-12, "bisector");
 }
 
-/// The f32 copy of a direct system's shape.
-fn shape_f32(mf: &Mf<'static, f64>) -> Mf<'static, f32> {
-    let c = |v: f64| v as f32;
-    match mf {
-        Mf::Triangle { left, peak, right } => Mf::Triangle {
-            left: c(*left),
-            peak: c(*peak),
-            right: c(*right),
-        },
-        Mf::Trapezoid { a, b, c: cc, d } => Mf::Trapezoid {
-            a: c(*a),
-            b: c(*b),
-            c: c(*cc),
-            d: c(*d),
-        },
-        Mf::Ramp { start, end } => Mf::Ramp {
-            start: c(*start),
-            end: c(*end),
-        },
-        Mf::Rectangle { start, end } => Mf::Rectangle {
-            start: c(*start),
-            end: c(*end),
-        },
-        Mf::PiecewiseLinear { points } => Mf::PiecewiseLinear {
-            points: Seq::Owned(points.iter().map(|&(x, y)| (c(x), c(y))).collect()),
-        },
-        other => panic!("not generated: {other:?}"),
-    }
-}
-
 fn build_f32(case: &Case, defuzzifier: Defuzzifier) -> FuzzySystem<'static, f32> {
-    let mut b = braitenberg_fuzzy::SystemBuilder::<f32>::new("direct32");
-    for i in 0..case.rules.len() {
-        b.input(&format!("in{i}"), 0.0, 1.0)
-            .term(
-                "t",
-                Mf::Ramp {
-                    start: 0.0,
-                    end: 1.0,
-                },
-            )
-            .unwrap();
-    }
-    let mut out = b.output("out", 0.0, 10.0);
-    for (k, t) in case.terms.iter().enumerate() {
-        out = out.term(&format!("s{k}"), shape_f32(t)).unwrap();
-    }
-    out.defuzzifier(defuzzifier)
-        .no_rule_fired(braitenberg_fuzzy::NoRuleFired::Default(-1.0));
-    for (i, &(t, neg, _)) in case.rules.iter().enumerate() {
-        let not = if neg { "not" } else { "" };
-        b.rule(&format!("if in{i} is t then out is {not} s{t}"))
-            .unwrap();
-    }
-    b.implication(IMPLICATIONS[case.implication])
-        .aggregation(AGGREGATIONS[case.aggregation]);
-    b.build().unwrap()
+    let terms: Vec<Mf<'static, f32>> = case.terms.iter().map(to_f32).collect();
+    build_with(case, &terms, defuzzifier)
 }
 
 proptest! {

@@ -3,6 +3,8 @@
 
 use braitenberg_fuzzy::{MembershipFunction as Mf, Seq};
 
+use super::common::to_f32;
+
 // ---- Independent reference implementations -----------------------------------------------
 // Each one transcribes the MATLAB source literally: start from zeros (or ones) and apply the
 // index assignments in MATLAB's order, so the last assignment wins on ties.
@@ -314,6 +316,17 @@ fn every_matlab_shape_matches_its_reference_on_a_grid_and_at_its_parameters() {
     assert!(checked > 10_000);
 }
 
+/// Each `(shape, x, degree)`: the shape's degree at `x` is that degree within 1e-12.
+fn assert_degrees(table: &[(Mf<'_, f64>, f64, f64)]) {
+    for (mf, x, want) in table {
+        assert!(
+            (mf.degree(*x) - want).abs() < 1e-12,
+            "{mf:?} at {x}: {} != {want}",
+            mf.degree(*x)
+        );
+    }
+}
+
 #[test]
 fn ties_and_vertical_edges_by_hand() {
     // (shape, x, degree by hand)
@@ -581,13 +594,7 @@ fn ties_and_vertical_edges_by_hand() {
             1.0,
         ),
     ];
-    for (mf, x, want) in table {
-        assert!(
-            (mf.degree(*x) - want).abs() < 1e-12,
-            "{mf:?} at {x}: {} != {want}",
-            mf.degree(*x)
-        );
-    }
+    assert_degrees(table);
 }
 
 #[test]
@@ -725,13 +732,7 @@ fn non_matlab_shapes_by_hand() {
         (pwl.clone(), 9.0, 0.0),
         (Mf::Constant { value: 3.0 }, 3.0, 0.0),
     ];
-    for (mf, x, want) in table {
-        assert!(
-            (mf.degree(*x) - want).abs() < 1e-12,
-            "{mf:?} at {x}: {} != {want}",
-            mf.degree(*x)
-        );
-    }
+    assert_degrees(table);
 }
 
 /// Values printed by scikit-fuzzy 0.5.0 (numpy 1.26.4), `repr(float(y))`, at
@@ -1104,88 +1105,6 @@ fn f32_degrees_agree_with_f64() {
                 case.name
             );
         }
-    }
-}
-
-fn to_f32(mf: &Mf<'static, f64>) -> Mf<'static, f32> {
-    let c = |v: f64| v as f32;
-    match *mf {
-        Mf::Triangle { left, peak, right } => Mf::Triangle {
-            left: c(left),
-            peak: c(peak),
-            right: c(right),
-        },
-        Mf::Trapezoid { a, b, c: cc, d } => Mf::Trapezoid {
-            a: c(a),
-            b: c(b),
-            c: c(cc),
-            d: c(d),
-        },
-        Mf::Gaussian { mean, sigma } => Mf::Gaussian {
-            mean: c(mean),
-            sigma: c(sigma),
-        },
-        Mf::Gaussian2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => Mf::Gaussian2 {
-            mean1: c(mean1),
-            sigma1: c(sigma1),
-            mean2: c(mean2),
-            sigma2: c(sigma2),
-        },
-        Mf::Bell {
-            center,
-            width,
-            slope,
-        } => Mf::Bell {
-            center: c(center),
-            width: c(width),
-            slope: c(slope),
-        },
-        Mf::Sigmoid { center, slope } => Mf::Sigmoid {
-            center: c(center),
-            slope: c(slope),
-        },
-        Mf::SigmoidDifference {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => Mf::SigmoidDifference {
-            slope1: c(slope1),
-            center1: c(center1),
-            slope2: c(slope2),
-            center2: c(center2),
-        },
-        Mf::SigmoidProduct {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => Mf::SigmoidProduct {
-            slope1: c(slope1),
-            center1: c(center1),
-            slope2: c(slope2),
-            center2: c(center2),
-        },
-        Mf::SShape { start, end } => Mf::SShape {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::ZShape { start, end } => Mf::ZShape {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::PiShape { a, b, c: cc, d } => Mf::PiShape {
-            a: c(a),
-            b: c(b),
-            c: c(cc),
-            d: c(d),
-        },
-        _ => unreachable!("not a MATLAB shape"),
     }
 }
 

@@ -5,19 +5,15 @@ use braitenberg_fuzzy::{
 };
 use proptest::prelude::*;
 
+use super::common::thesis_systems;
+
 fn avoid() -> braitenberg_fuzzy::FuzzySystem<'static, f64> {
     thesis::obstacle_avoidance::<f64>().unwrap()
 }
 
 #[test]
 fn every_thesis_rule_round_trips() {
-    let systems = [
-        thesis::two_sensor_example::<f64>().unwrap(),
-        thesis::obstacle_avoidance::<f64>().unwrap(),
-        thesis::move_to_goal::<f64>().unwrap(),
-        thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
-        thesis::wall_following::<f64>().unwrap(),
-    ];
+    let systems = thesis_systems();
     let mut n = 0;
     for s in &systems {
         for rule in s.rules() {

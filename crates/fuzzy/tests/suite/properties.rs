@@ -6,6 +6,8 @@ use braitenberg_fuzzy::{
 };
 use proptest::prelude::*;
 
+use super::common::thesis_systems;
+
 /// Any finite f64, weighted towards the interesting range.
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -328,13 +330,7 @@ proptest! {
 /// Each thesis system as its static definition and rebuilt by name with `SystemBuilder` (rules
 /// going through `format_rule` / the parser).
 fn static_and_owned() -> Vec<(FuzzySystem<'static, f64>, FuzzySystem<'static, f64>)> {
-    let systems = [
-        thesis::two_sensor_example::<f64>().unwrap(),
-        thesis::obstacle_avoidance::<f64>().unwrap(),
-        thesis::move_to_goal::<f64>().unwrap(),
-        thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
-        thesis::wall_following::<f64>().unwrap(),
-    ];
+    let systems = thesis_systems();
     systems
         .into_iter()
         .map(|s| {

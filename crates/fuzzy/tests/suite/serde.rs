@@ -1,8 +1,8 @@
 //! serde round trips of definitions through `serde_json` (feature `serde`).
 
 use braitenberg_fuzzy::{
-    Definition, Defuzzifier, FuzzySystem, MembershipFunction as Mf, NoRuleFired, OutOfRange, SNorm,
-    Seq, SystemBuilder, TNorm, thesis,
+    Definition, DefinitionSpec, Defuzzifier, FuzzyError, FuzzySystem, MembershipFunction as Mf,
+    NoRuleFired, Operators, OutOfRange, SNorm, Seq, SystemBuilder, TNorm, format_rule, thesis,
 };
 
 fn every_shape_system() -> FuzzySystem<'static, f64> {
@@ -215,4 +215,260 @@ fn defaults_and_validation_on_deserialize() {
         r#""term": 0, "hedges": ["very", "very", "very", "very", "very"]}], "weight""#,
     );
     assert!(serde_json::from_str::<Definition<'static, f64>>(&bad).is_err());
+}
+
+/// Two inputs with hedges, NOT, OR, parentheses and weights: every construct of rule text.
+fn nested_system() -> FuzzySystem<'static, f64> {
+    let mut b = SystemBuilder::<f64>::new("nested");
+    for name in ["a", "b"] {
+        b.input(name, 0.0, 1.0)
+            .term(
+                "lo",
+                Mf::Ramp {
+                    start: 1.0,
+                    end: 0.0,
+                },
+            )
+            .unwrap()
+            .term(
+                "hi",
+                Mf::Ramp {
+                    start: 0.0,
+                    end: 1.0,
+                },
+            )
+            .unwrap();
+    }
+    b.output("y", 0.0, 1.0)
+        .term(
+            "n",
+            Mf::Triangle {
+                left: 0.0,
+                peak: 0.0,
+                right: 1.0,
+            },
+        )
+        .unwrap()
+        .term(
+            "p",
+            Mf::Triangle {
+                left: 0.0,
+                peak: 1.0,
+                right: 1.0,
+            },
+        )
+        .unwrap();
+    b.rule("if (a is lo or b is very lo) and not a is hi then y is n with 0.5")
+        .unwrap();
+    b.rule("if a is somewhat hi then y is not very p").unwrap();
+    b.rule("if very (a is hi or b is hi) then y is p with 0.25")
+        .unwrap();
+    b.build().unwrap()
+}
+
+fn systems_with_every_rule_form() -> Vec<FuzzySystem<'static, f64>> {
+    vec![
+        thesis::two_sensor_example::<f64>().unwrap(),
+        thesis::obstacle_avoidance::<f64>().unwrap(),
+        thesis::move_to_goal::<f64>().unwrap(),
+        thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
+        thesis::wall_following::<f64>().unwrap(),
+        every_shape_system(),
+        nested_system(),
+    ]
+}
+
+/// The definition as JSON with its rules as text (every rule, or every other one).
+fn with_text_rules(s: &FuzzySystem<'static, f64>, every: usize) -> serde_json::Value {
+    let mut v = serde_json::to_value(s.definition()).unwrap();
+    let rules = v["rules"].as_array_mut().unwrap();
+    for (i, r) in rules.iter_mut().enumerate() {
+        if i % every == 0 {
+            *r = format_rule(&s.rules()[i], s.inputs(), s.outputs()).into();
+        }
+    }
+    v
+}
+
+#[test]
+fn rule_text_written_by_format_rule_reads_back_like_the_postfix_form() {
+    for s in &systems_with_every_rule_form() {
+        for every in [1, 2] {
+            let v = with_text_rules(s, every);
+            assert!(v["rules"][0].is_string(), "{v}");
+            let back: Definition<'static, f64> = serde_json::from_value(v.clone()).unwrap();
+            assert_eq!(&back, s.definition(), "{}: {v}", s.name());
+            // The two-step form reads the same.
+            let spec: DefinitionSpec<'static, f64> = serde_json::from_value(v.clone()).unwrap();
+            assert_eq!(&spec.resolve().unwrap(), s.definition());
+            let sys: FuzzySystem<'static, f64> = serde_json::from_value(v).unwrap();
+            for k in 0..20 {
+                let x: Vec<f64> = s
+                    .inputs()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, var)| {
+                        let t = f64::from(((k * 7 + i * 3) % 11) as u8) / 10.0;
+                        var.universe.min + t * var.universe.width()
+                    })
+                    .collect();
+                assert_eq!(sys.evaluate_to_vec(&x), s.evaluate_to_vec(&x), "{x:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_bad_rule_text_is_refused_with_its_index_and_column() {
+    let s = nested_system();
+    let mut v = with_text_rules(&s, 1);
+    v["rules"][2] = "if a is nearby then y is n".into();
+    let e = serde_json::from_value::<FuzzySystem<'static, f64>>(v.clone())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("rules[2] `if a is nearby then y is n`: rule text, column 9: expected a term of that input variable, found `nearby`"),
+        "{e}"
+    );
+    // The same, as values.
+    let spec: DefinitionSpec<'static, f64> = serde_json::from_value(v).unwrap();
+    let e = spec.resolve().unwrap_err();
+    assert_eq!(
+        (e.index, e.text.as_str()),
+        (2, "if a is nearby then y is n")
+    );
+    assert_eq!(
+        e.error,
+        FuzzyError::Parse {
+            column: 9,
+            expected: "a term of that input variable",
+            found: "nearby".into()
+        }
+    );
+    // An output named where an input belongs; a weight out of range.
+    let mut v = with_text_rules(&s, 1);
+    v["rules"][0] = "if y is n then y is n".into();
+    let e = serde_json::from_value::<Definition<'static, f64>>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("rules[0] ") && e.contains("column 4") && e.contains("input variable"),
+        "{e}"
+    );
+    // A rule that is neither text nor a table says what a rule is.
+    let mut v = with_text_rules(&s, 1);
+    v["rules"][1] = 3.into();
+    let e = serde_json::from_value::<Definition<'static, f64>>(v)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("expected a rule: its text") && e.contains("postfix form"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unknown_keys_are_refused_with_the_expected_ones() {
+    let s = nested_system();
+    let v = with_text_rules(&s, 2);
+    let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v = v.clone();
+        edit(&mut v);
+        serde_json::from_value::<Definition<'static, f64>>(v)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = refused(&|v| v["resolutoin"] = 10.into());
+    assert!(
+        e.starts_with("unknown field `resolutoin`, expected one of `name`, `inputs`, `outputs`, `rules`, `operators`, `resolution`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["operators"]["and"] = "minimum".into());
+    assert!(
+        e.contains("unknown field `and`, expected one of `conjunction`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["inputs"][0]["out_of_rnage"] = "reject".into());
+    assert!(
+        e.contains("unknown field `out_of_rnage`") && e.contains("`out_of_range`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["outputs"][0]["defuzifier"] = "bisector".into());
+    assert!(
+        e.contains("unknown field `defuzifier`") && e.contains("`defuzzifier`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["inputs"][0]["universe"]["mid"] = 0.5.into());
+    assert!(
+        e.contains("unknown field `mid`, expected `min` or `max`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["rules"][1]["wieght"] = 0.5.into());
+    assert!(
+        e.contains("unknown field `wieght`") && e.contains("`weight`"),
+        "{e}"
+    );
+    let e = refused(&|v| v["rules"][1]["consequents"][0]["hedge"] = serde_json::json!([]));
+    assert!(
+        e.contains("unknown field `hedge`") && e.contains("`hedges`"),
+        "{e}"
+    );
+    let e = refused(&|v| {
+        v.as_object_mut().unwrap().remove("rules");
+    });
+    assert_eq!(e, "missing field `rules`");
+}
+
+#[test]
+fn operators_and_resolution_default_when_absent_or_null() {
+    let s = nested_system();
+    let mut v = with_text_rules(&s, 1);
+    v["operators"] = serde_json::Value::Null;
+    v["resolution"] = serde_json::Value::Null;
+    let d: Definition<'static, f64> = serde_json::from_value(v.clone()).unwrap();
+    assert_eq!(d.operators, Operators::MAMDANI);
+    assert_eq!(d.resolution, braitenberg_fuzzy::DEFAULT_RESOLUTION);
+    // One connective given, another null: the rest take their defaults.
+    v["operators"] = serde_json::json!({"conjunction": "algebraic_product", "aggregation": null});
+    v["resolution"] = 77.into();
+    let d: Definition<'static, f64> = serde_json::from_value(v).unwrap();
+    assert_eq!(
+        d.operators,
+        Operators {
+            conjunction: TNorm::AlgebraicProduct,
+            ..Operators::MAMDANI
+        }
+    );
+    assert_eq!(d.resolution, 77);
+}
+
+#[test]
+fn rule_text_before_the_variables_reads_the_same() {
+    // Text is parsed as it is read when the variables come first; rules written before
+    // them are parsed once the whole table is read, with the same result and errors.
+    let s = nested_system();
+    let v = with_text_rules(&s, 2);
+    let keys = ["rules", "name", "outputs", "inputs"];
+    let text = format!(
+        "{{{}}}",
+        keys.map(|k| format!("{k:?}: {}", v[k])).join(", ")
+    );
+    assert!(text.starts_with(r#"{"rules": ["if "#), "{text}");
+    let back: Definition<'static, f64> = serde_json::from_str(&text).unwrap();
+    assert_eq!(&back, s.definition());
+    let bad = text.replacen("a is lo", "a is low", 1);
+    let e = serde_json::from_str::<Definition<'static, f64>>(&bad)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("rules[0] `if (a is low or "), "{e}");
+    assert!(
+        e.contains("column 10: expected a term of that input variable, found `low`"),
+        "{e}"
+    );
+    // A key given twice is refused.
+    let twice = text.replacen(r#""name": "nested""#, r#""name": "a", "name": "b""#, 1);
+    let e = serde_json::from_str::<Definition<'static, f64>>(&twice)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("duplicate field `name`"), "{e}");
 }

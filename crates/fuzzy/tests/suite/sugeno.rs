@@ -5,7 +5,7 @@ use braitenberg_fuzzy::{
     SystemBuilder, TNorm,
 };
 
-use super::common::assert_close;
+use super::common::{assert_close, ramp};
 
 /// Two inputs on [0, 10]: `low = Ramp(10 -> 0)` (degree (10 - v) / 10) and
 /// `high = Ramp(0 -> 10)` (degree v / 10). Output `z` on [-50, 20] with `c = 2` and
@@ -14,21 +14,9 @@ fn two_input(d: Defuzzifier, conjunction: TNorm, clamp: bool) -> FuzzySystem<'st
     let mut b = SystemBuilder::<f64>::new("sugeno");
     for v in ["x", "y"] {
         b.input(v, 0.0, 10.0)
-            .term(
-                "low",
-                Mf::Ramp {
-                    start: 10.0,
-                    end: 0.0,
-                },
-            )
+            .term("low", ramp(10.0, 0.0))
             .unwrap()
-            .term(
-                "high",
-                Mf::Ramp {
-                    start: 0.0,
-                    end: 10.0,
-                },
-            )
+            .term("high", ramp(0.0, 10.0))
             .unwrap();
     }
     b.output("z", -50.0, 20.0)
@@ -117,15 +105,7 @@ fn clamping_the_output_and_the_inputs() {
 fn sugeno_no_rule_fired() {
     // One rule on a ramp that is 0 at x = 0.
     let mut b = SystemBuilder::<f64>::new("s");
-    b.input("x", 0.0, 1.0)
-        .term(
-            "t",
-            Mf::Ramp {
-                start: 0.0,
-                end: 1.0,
-            },
-        )
-        .unwrap();
+    b.input("x", 0.0, 1.0).term("t", ramp(0.0, 1.0)).unwrap();
     b.output("z", 0.0, 1.0)
         .term("c", Mf::Constant { value: 0.5 })
         .unwrap()
@@ -144,15 +124,7 @@ fn sugeno_no_rule_fired() {
 #[test]
 fn mixed_outputs() {
     let mut b = SystemBuilder::<f64>::new("mixed");
-    b.input("x", 0.0, 10.0)
-        .term(
-            "up",
-            Mf::Ramp {
-                start: 0.0,
-                end: 10.0,
-            },
-        )
-        .unwrap();
+    b.input("x", 0.0, 10.0).term("up", ramp(0.0, 10.0)).unwrap();
     b.output("m", 0.0, 10.0)
         .term(
             "mid",

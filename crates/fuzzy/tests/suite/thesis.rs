@@ -2,7 +2,7 @@
 
 use braitenberg_fuzzy::{FixedScratch, FuzzySystem, Scratch, thesis};
 
-use super::common::assert_close;
+use super::common::{assert_close, thesis_systems};
 
 fn eval(s: &FuzzySystem<'static, f64>, inputs: &[f64]) -> Vec<f64> {
     s.evaluate_to_vec(inputs).unwrap()
@@ -162,13 +162,7 @@ fn wall_following_keeps_its_distance() {
 /// The same answers with a `FixedScratch` sized by the requirements.
 #[test]
 fn fixed_scratch_fits_every_thesis_system() {
-    let systems = [
-        thesis::two_sensor_example::<f64>().unwrap(),
-        thesis::obstacle_avoidance::<f64>().unwrap(),
-        thesis::move_to_goal::<f64>().unwrap(),
-        thesis::move_to_goal_clear_ahead::<f64>().unwrap(),
-        thesis::wall_following::<f64>().unwrap(),
-    ];
+    let systems = thesis_systems();
     for s in &systems {
         let req = s.requirements();
         assert!(

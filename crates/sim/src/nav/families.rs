@@ -7,6 +7,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::grid::{ClearanceGrid, GridPath};
+use braitenberg_control::validate;
+
 use crate::error::SimError;
 use crate::rng::SimRng;
 use crate::scenario::{StartPosture, WorldSection};
@@ -95,12 +97,7 @@ impl NavParams {
             ("grid_cell_m", self.grid_cell_m, 0.005, 0.2),
             ("goal_radius_m", self.goal_radius_m, 0.05, 5.0),
         ] {
-            if !(v.is_finite() && v >= lo && v <= hi) {
-                return Err(SimError::field(
-                    f,
-                    format!("must be in [{lo}, {hi}] (got {v})"),
-                ));
-            }
+            validate::in_range(f, v, lo, hi)?;
         }
         Ok(())
     }

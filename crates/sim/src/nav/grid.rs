@@ -8,6 +8,8 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+use braitenberg_control::validate;
+
 use crate::error::SimError;
 use crate::world::{Obstacle, WorldSpec};
 
@@ -160,12 +162,7 @@ impl ClearanceGrid {
         cell_m: f64,
         cap_m: f64,
     ) -> Result<Self, SimError> {
-        if !(cell_m.is_finite() && cell_m > 0.0) {
-            return Err(SimError::field(
-                "cell_m",
-                format!("must be > 0 (got {cell_m})"),
-            ));
-        }
+        validate::positive("cell_m", cell_m)?;
         let w = hi[0] - lo[0];
         let h = hi[1] - lo[1];
         if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
