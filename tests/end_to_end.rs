@@ -273,8 +273,9 @@ fn fig_3_14_on_the_physical_drive_the_loop_is_gone() {
 /// the robot drives into the obstacle or reaches the goal. Earlier searches with instant
 /// steering found no loop either (`--example loop_search -- 3000 1`: 3000 runs over obstacle
 /// offsets, goals 0.8..6 m behind, starts, head-on gains 0.3..8 /s, avoid gains 1..3.5 and goal
-/// speed scales: 2645 reach the goal cleanly, 54 touch the obstacle and still reach it, 301
-/// stay stuck against it, 0 loop; `--example loop_barrier_search -- 1200 6` and `-- 1200 7`:
+/// speed scales: 1950 reach the goal cleanly, 480 touch the obstacle and still reach it, 533
+/// stay stuck against it, 37 time out without touching it, none of them circling it (at most
+/// 0.33 of a lap within 4 m of it; two drift off 11-13 m after 0.4 of a lap), 0 loop; `--example loop_barrier_search -- 1200 6` and `-- 1200 7`:
 /// 2400 runs round circles, bars and cups, 0 loops). With a steering-rate limit of 0.5..8
 /// rad/s and an avoid behaviour that overrides move to goal the loop appears, and persists
 /// as the step shrinks (`--example loop_orbit_search -- placements [dt]`: 80, 80 and 82 of
@@ -495,6 +496,19 @@ fn every_scenario_file_builds() {
     assert!(n >= 8, "{n}");
 }
 
+/// The text of `scenarios/<name>.toml`, after checking that it writes out every key of `spec`
+/// (a spec serialized, as `key = ` at the start of a line).
+fn assert_spells_out(name: &str, spec: &serde_json::Value) -> String {
+    let text = std::fs::read_to_string(scenario_path(name)).unwrap();
+    for key in spec.as_object().unwrap().keys() {
+        assert!(
+            text.contains(&format!("\n{key} = ")),
+            "{name}.toml lacks {key}"
+        );
+    }
+    text
+}
+
 fn field_of(e: &SimError) -> String {
     match e {
         SimError::InvalidField { field, .. } => field.clone(),
@@ -694,14 +708,10 @@ fn the_navigate_preset_file_holds_the_defaults_in_full() {
     assert_eq!(f.params(), FreeDirectionParams::default());
     assert!(f.system.is_none() && f.system_file.is_none());
     // Written out, not left to the defaults: every key of the spec but the optional ones.
-    let text = std::fs::read_to_string(scenario_path("navigate")).unwrap();
-    let spec = serde_json::to_value(FreeDirectionSpec::default()).unwrap();
-    for key in spec.as_object().unwrap().keys() {
-        assert!(
-            text.contains(&format!("\n{key} = ")),
-            "navigate.toml lacks {key}"
-        );
-    }
+    let text = assert_spells_out(
+        "navigate",
+        &serde_json::to_value(FreeDirectionSpec::default()).unwrap(),
+    );
     // The speed system's terms and rules as the comments give them.
     let fmt = |x: f64| {
         if (x - core::f64::consts::PI).abs() < 1e-12 {
@@ -822,14 +832,10 @@ fn sec_2_1_2_1_braitenberg_vehicles_fear_aggression_love_explore() {
         panic!("behaviour 0 is {}", base.behaviors[0].type_name());
     };
     assert_eq!(*spec, BraitenbergVehicleSpec::default());
-    let text = std::fs::read_to_string(scenario_path("vehicles")).unwrap();
-    let keys = serde_json::to_value(BraitenbergVehicleSpec::default()).unwrap();
-    for key in keys.as_object().unwrap().keys() {
-        assert!(
-            text.contains(&format!("\n{key} = ")),
-            "vehicles.toml lacks {key}"
-        );
-    }
+    assert_spells_out(
+        "vehicles",
+        &serde_json::to_value(BraitenbergVehicleSpec::default()).unwrap(),
+    );
     let source = base.world.goals[0].at_m;
     let start = base.robot.start.posture().unwrap();
     let start_m = (source[0] - start.x_m).hypot(source[1] - start.y_m);

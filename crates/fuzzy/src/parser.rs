@@ -117,11 +117,7 @@ impl<'s> Lexer<'s> {
         let (tok, column) = self.peek();
         let found = match tok {
             Tok::Word(w) => Name::new(w),
-            Tok::Number(_) => {
-                let start = self.toks.get(self.pos).map_or(0, |t| t.1);
-                let _ = start;
-                Name::new("number")
-            }
+            Tok::Number(_) => Name::new("number"),
             Tok::Open => Name::new("("),
             Tok::Close => Name::new(")"),
             Tok::End => Name::new(""),
@@ -346,7 +342,7 @@ pub fn parse_rule<T: Real>(
         consequents.push(p.consequent()?);
     }
     let mut weight = T::ONE;
-    let (tok, col) = p.lx.peek();
+    let (tok, _) = p.lx.peek();
     if p.lx.keyword("with") {
         weight = p.weight()?;
     } else if tok == Tok::Open {
@@ -354,7 +350,6 @@ pub fn parse_rule<T: Real>(
         weight = p.weight()?;
         p.lx.expect_close()?;
     }
-    let _ = col;
     if p.lx.peek().0 != Tok::End {
         return Err(p.lx.err("`and`, `with` or the end of the rule"));
     }

@@ -1141,11 +1141,12 @@ mod tests {
 
     #[test]
     fn names_must_be_usable_in_rule_text() {
-        for bad in ["front left", "1st", "then", "", "é"] {
+        // One input named `input` with one term named `term`, and one output.
+        let system = |input: &str, term: &str| {
             let mut b = SystemBuilder::<f64>::new("n");
-            b.input(bad, 0.0, 1.0)
+            b.input(input, 0.0, 1.0)
                 .term(
-                    "t",
+                    term,
                     Mf::Rectangle {
                         start: 0.0,
                         end: 1.0,
@@ -1162,7 +1163,10 @@ mod tests {
                     },
                 )
                 .unwrap();
-            let err = b.build().unwrap_err();
+            b.build()
+        };
+        for bad in ["front left", "1st", "then", "", "é"] {
+            let err = system(bad, "t").unwrap_err();
             assert!(
                 matches!(
                     err,
@@ -1172,26 +1176,6 @@ mod tests {
                 "{bad:?}: {err}"
             );
         }
-        let mut b = SystemBuilder::<f64>::new("n");
-        b.input("front-left.v2", 0.0, 1.0)
-            .term(
-                "very_near",
-                Mf::Rectangle {
-                    start: 0.0,
-                    end: 1.0,
-                },
-            )
-            .unwrap();
-        b.output("out", 0.0, 1.0)
-            .term(
-                "u",
-                Mf::Triangle {
-                    left: 0.0,
-                    peak: 0.5,
-                    right: 1.0,
-                },
-            )
-            .unwrap();
-        assert!(b.build().is_ok());
+        assert!(system("front-left.v2", "very_near").is_ok());
     }
 }

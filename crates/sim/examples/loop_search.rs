@@ -1,7 +1,9 @@
 //! Looks for the loop of figure 3-14: runs `scenarios/goal_loop.toml` (narrow "ahead", head-on
 //! on, run not stopped by a collision) over random obstacle, goal, start, head-on gain, avoid
-//! gain, goal speed and avoid hard-turn settings, and counts how the runs end. A loop would be
-//! a run that reaches the time limit without touching the obstacle.
+//! gain, goal speed and avoid hard-turn settings, and counts how the runs end. A loop
+//! candidate is a run that reaches the time limit without touching the obstacle; it loops if
+//! it also circles the obstacle ([`analysis::is_loop`]: more than a third of a lap, staying
+//! within 4 m); the others stop short of it (stalled in front).
 //!
 //! `cargo run --release -p braitenberg-sim --example loop_search -- [RUNS] [SEED]`
 #![allow(clippy::print_stdout)]
@@ -21,7 +23,7 @@ fn pick<T: Copy>(rng: &mut SimRng, xs: &[T]) -> T {
     xs[i.min(xs.len() - 1)]
 }
 
-fn main() -> Result<(), braitenberg_sim::SimError> {
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let runs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(2000);
     let seed: u64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1);
@@ -66,13 +68,25 @@ fn main() -> Result<(), braitenberg_sim::SimError> {
         list.push(s);
     }
     let (mut goal, mut hit, mut clean_timeout, mut timeout_after_hit) = (0, 0, 0, 0);
-    for r in run_all(&list) {
+    let mut loops = 0;
+    for (i, r) in run_all(&list).into_iter().enumerate() {
         let r = r?;
         let s = &r.summary;
         match (s.end, s.collisions) {
             _ if analysis::is_loop_candidate(s) => {
                 clean_timeout += 1;
-                println!("loop candidate: {}", r.name);
+                let at = list[i].world.obstacles[0].reference_point_m();
+                let signal = |name| r.recording.signal(name).unwrap_or(&[]);
+                let orbit = analysis::orbit(signal("x_m"), signal("y_m"), at)?;
+                let looped = analysis::is_loop(s, &orbit);
+                loops += usize::from(looped);
+                println!(
+                    "loop candidate {i}: {:.2} laps, {:.2}..{:.2} m from the obstacle{}",
+                    orbit.laps,
+                    orbit.nearest_m,
+                    orbit.farthest_m,
+                    if looped { ": a loop" } else { "" }
+                );
             }
             (EndReason::GoalsReached, 0) => goal += 1,
             (EndReason::TimeLimit, _) => timeout_after_hit += 1,
@@ -82,7 +96,7 @@ fn main() -> Result<(), braitenberg_sim::SimError> {
     println!(
         "{runs} narrow-ahead runs: {goal} reached the goal cleanly, {hit} touched the obstacle and \
          still reached it, {timeout_after_hit} got stuck against it, {clean_timeout} timed out \
-         without touching it (loops)"
+         without touching it, of which {loops} loop round it"
     );
     Ok(())
 }

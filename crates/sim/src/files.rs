@@ -27,6 +27,16 @@ pub(crate) fn read_text(path: &Path) -> Result<String, SimError> {
     })
 }
 
+/// The text of the file at `path` and its format (from the extension): what every loader of a
+/// scenario, world or fuzzy-system file reads first.
+///
+/// # Errors
+/// [`SimError::UnknownFormat`] (before the file is opened), then those of [`read_text`].
+pub(crate) fn read_document(path: &Path) -> Result<(String, TextFormat), SimError> {
+    let format = TextFormat::from_path(path)?;
+    Ok((read_text(path)?, format))
+}
+
 /// Loads a fuzzy system from a TOML/JSON/YAML file (format from the extension).
 ///
 /// # Errors
@@ -37,8 +47,7 @@ pub fn load_fuzzy_system(
     field: &str,
 ) -> Result<FuzzySystem<'static, f64>, SimError> {
     let path = path.as_ref();
-    let format = TextFormat::from_path(path)?;
-    let text = read_text(path)?;
+    let (text, format) = read_document(path)?;
     format
         .parse::<FuzzySystem<'static, f64>>(&text)
         .map_err(|e| SimError::field(field, format!("{}: {e}", path.display())))

@@ -206,7 +206,7 @@ fn attempt<T: DeserializeOwned>(format: TextFormat, text: &str) -> Result<T, (Fa
 }
 
 /// `text` read with every YAML tag taken as the one-key map it stands for (`!default 0.0` as
-/// `{default: 0.0}`), through a JSON value; `None` if that fails too. serde_yaml_ng writes an
+/// `{default: 0.0}`), through a JSON value; `None` if that fails too. `serde_yaml_ng` writes an
 /// enum variant with data as a tag, which reads back directly but not where serde buffers
 /// the value first (inside an internally tagged enum: a behaviour spec holding an inline fuzzy
 /// system with a `no_rule_fired` policy). A tag-free document reads the same either way, so

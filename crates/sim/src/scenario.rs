@@ -934,9 +934,7 @@ impl Scenario {
     /// # Errors
     /// [`SimError::Io`], [`SimError::UnknownFormat`], and those of [`Scenario::from_str`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let path = path.as_ref();
-        let format = TextFormat::from_path(path)?;
-        let text = crate::files::read_text(path)?;
+        let (text, format) = crate::files::read_document(path.as_ref())?;
         Self::from_str(&text, format)
     }
 

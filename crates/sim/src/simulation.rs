@@ -1168,14 +1168,19 @@ mod tests {
         }
     }
 
-    fn sim(spec: WorldSpec, config: SimConfig, start: Posture) -> Simulation {
-        let control = ControlStack::with_fixed_gains(
+    /// [`Seek`] alone, summed, steering with `steering`.
+    fn seek_stack(steering: Steering) -> ControlStack {
+        ControlStack::with_fixed_gains(
             vec![Box::new(Seek)],
             Box::new(Sum),
             FixedGains::new(vec![1.0]),
-            Steering::BodyTwist,
+            steering,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    fn sim(spec: WorldSpec, config: SimConfig, start: Posture) -> Simulation {
+        let control = seek_stack(Steering::BodyTwist);
         Simulation::new(
             SimSetup::thesis(World::new(spec).unwrap(), control)
                 .with_start(start)
@@ -1424,13 +1429,7 @@ mod tests {
             track_target: Some(1),
             ..config
         };
-        let control = ControlStack::with_fixed_gains(
-            vec![Box::new(Seek)],
-            Box::new(Sum),
-            FixedGains::new(vec![1.0]),
-            Steering::ThesisSteerPair,
-        )
-        .unwrap();
+        let control = seek_stack(Steering::ThesisSteerPair);
         assert!(
             Simulation::new(
                 SimSetup::thesis(World::new(spec.clone()).unwrap(), control).with_config(bad)
@@ -1438,13 +1437,7 @@ mod tests {
             .is_err()
         );
         // The thesis's steer pair and the body twist give the same translation.
-        let control = ControlStack::with_fixed_gains(
-            vec![Box::new(Seek)],
-            Box::new(Sum),
-            FixedGains::new(vec![1.0]),
-            Steering::ThesisSteerPair,
-        )
-        .unwrap();
+        let control = seek_stack(Steering::ThesisSteerPair);
         let mut pair = Simulation::new(
             SimSetup::thesis(World::new(spec).unwrap(), control)
                 .with_start(Posture::new(2.0, 5.0, 0.0))
@@ -1727,15 +1720,7 @@ head_on_gain_per_s = 1.0
     #[test]
     fn bad_config_and_start_are_refused() {
         let spec = WorldSpec::rectangular_arena(10.0, 10.0, [0.0, 0.0]);
-        let control = || {
-            ControlStack::with_fixed_gains(
-                vec![Box::new(Seek)],
-                Box::new(Sum),
-                FixedGains::new(vec![1.0]),
-                Steering::BodyTwist,
-            )
-            .unwrap()
-        };
+        let control = || seek_stack(Steering::BodyTwist);
         let world = World::new(spec).unwrap();
         let bad_dt = SimSetup::thesis(world.clone(), control()).with_config(SimConfig {
             dt_s: -0.01,

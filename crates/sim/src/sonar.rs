@@ -240,25 +240,26 @@ impl SonarRingSpec {
     /// Together they cover -46..+46 degrees; anything outside is in the blind
     /// spot the thesis describes in section 5.4.2.
     pub fn thesis_front() -> Self {
-        let sonars = [
+        let axes = [
             ("left", 38.0),
             ("mid_left", 23.0),
             ("front_left", 8.0),
             ("front_right", -8.0),
             ("mid_right", -23.0),
             ("right", -38.0),
-        ]
-        .into_iter()
-        .map(|(name, deg): (&str, f64)| {
-            Sonar::new(
-                name,
-                deg.to_radians(),
-                THESIS_BEAM_WIDTH_RAD,
-                THESIS_MAX_RANGE_M,
-                8,
-            )
-        })
-        .collect();
+        ];
+        Self::at_axes(&axes, THESIS_BEAM_WIDTH_RAD, THESIS_MAX_RANGE_M, 8)
+    }
+
+    /// Sonars on the named axes (degrees, counter-clockwise from straight ahead), all with
+    /// the same beam, range and rays; no noise, read every control tick.
+    fn at_axes(axes: &[(&str, f64)], beam_width_rad: f64, max_range_m: f64, rays: u32) -> Self {
+        let sonars = axes
+            .iter()
+            .map(|&(name, deg)| {
+                Sonar::new(name, deg.to_radians(), beam_width_rad, max_range_m, rays)
+            })
+            .collect();
         Self {
             sonars,
             noise_seed: 0,
@@ -309,23 +310,8 @@ impl SonarRingSpec {
     /// The thesis's three wall-following sensors (section 3.4): `front` at 0,
     /// `left` at +90 and `right` at -90 degrees; narrow single-ray beams, 10 m.
     pub fn thesis_wall_following() -> Self {
-        let sonars = [("front", 0.0), ("left", 90.0), ("right", -90.0)]
-            .into_iter()
-            .map(|(name, deg): (&str, f64)| {
-                Sonar::new(
-                    name,
-                    deg.to_radians(),
-                    WALL_BEAM_WIDTH_RAD,
-                    THESIS_MAX_RANGE_M,
-                    1,
-                )
-            })
-            .collect();
-        Self {
-            sonars,
-            noise_seed: 0,
-            update_hz: None,
-        }
+        let axes = [("front", 0.0), ("left", 90.0), ("right", -90.0)];
+        Self::at_axes(&axes, WALL_BEAM_WIDTH_RAD, THESIS_MAX_RANGE_M, 1)
     }
 
     /// Checks every value; the error names the first bad field (`sonars[2].max_range_m`).

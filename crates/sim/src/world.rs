@@ -767,9 +767,7 @@ impl World {
     /// [`SimError::UnknownFormat`], [`SimError::Io`], [`SimError::Parse`] or
     /// [`SimError::InvalidField`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, SimError> {
-        let path = path.as_ref();
-        let format = TextFormat::from_path(path)?;
-        let text = crate::files::read_text(path)?;
+        let (text, format) = crate::files::read_document(path.as_ref())?;
         Self::from_str(&text, format)
     }
 

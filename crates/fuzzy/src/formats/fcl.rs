@@ -1187,41 +1187,15 @@ fn inputs_of<R: Real>(
     names: &[(&str, usize)],
     ranges: &[(&str, (f64, f64, usize))],
 ) -> Result<Vec<InputVariable<'static, R>>, FormatError> {
-    let mut left = fuzz;
-    let mut inputs = Vec::new();
-    for &(name, line) in names {
-        let mut v = var_of(&mut left, name).ok_or_else(|| {
-            FormatError::syntax(
-                F,
-                line,
-                1,
-                format!("input `{name}`"),
-                "a FUZZIFY block for it",
-                "",
-            )
-        })?;
-        if v.range.is_none() {
-            v.range = declared_range(ranges, name);
-        }
-        let universe = universe_of::<R>(&v)?;
-        inputs.push(InputVariable {
+    let input = ["input", "FUZZIFY", "VAR_INPUT"];
+    each_declared(fuzz, names, ranges, input, |name, v| {
+        Ok(InputVariable {
             name: Text::Owned(String::from(name)),
-            universe,
+            universe: universe_of::<R>(&v)?,
             terms: Seq::Owned(terms_of(v.terms)),
             out_of_range: OutOfRange::Allow,
-        });
-    }
-    if let Some(v) = left.first() {
-        return Err(FormatError::syntax(
-            F,
-            v.line,
-            1,
-            format!("FUZZIFY {}", v.name),
-            "a variable declared in VAR_INPUT",
-            v.name,
-        ));
-    }
-    Ok(inputs)
+        })
+    })
 }
 
 /// The output variables, in declaration order, each from its `DEFUZZIFY` block (with the
@@ -1234,36 +1208,53 @@ fn outputs_of<R: Real>(
     rule_block_accu: bool,
     n_inputs: usize,
 ) -> Result<Vec<OutputVariable<'static, R>>, FormatError> {
-    let mut left = defuzz;
-    let mut outputs = Vec::new();
+    let output = ["output", "DEFUZZIFY", "VAR_OUTPUT"];
+    each_declared(defuzz, names, ranges, output, |_, v| {
+        let aggregated = v.accu.is_some() || rule_block_accu;
+        output_of::<R>(v, aggregated, n_inputs)
+    })
+}
+
+/// `build` of each variable declared in `names`, in declaration order, from its block in
+/// `blocks` (with the range declared with the variable if the block gives none). `[kind,
+/// block, section]` name them in the errors: a declared variable without a block, a block
+/// without a declared variable.
+fn each_declared<'s, X>(
+    blocks: Vec<RawVar<'s>>,
+    names: &[(&str, usize)],
+    ranges: &[(&str, (f64, f64, usize))],
+    [kind, block, section]: [&str; 3],
+    mut build: impl FnMut(&str, RawVar<'s>) -> Result<X, FormatError>,
+) -> Result<Vec<X>, FormatError> {
+    let mut left = blocks;
+    let mut built = Vec::new();
     for &(name, line) in names {
         let mut v = var_of(&mut left, name).ok_or_else(|| {
             FormatError::syntax(
                 F,
                 line,
                 1,
-                format!("output `{name}`"),
-                "a DEFUZZIFY block for it",
+                format!("{kind} `{name}`"),
+                format!("a {block} block for it"),
                 "",
             )
         })?;
         if v.range.is_none() {
             v.range = declared_range(ranges, name);
         }
-        let aggregated = v.accu.is_some() || rule_block_accu;
-        outputs.push(output_of::<R>(v, aggregated, n_inputs)?);
+        built.push(build(name, v)?);
     }
     if let Some(v) = left.first() {
         return Err(FormatError::syntax(
             F,
             v.line,
             1,
-            format!("DEFUZZIFY {}", v.name),
-            "a variable declared in VAR_OUTPUT",
+            format!("{block} {}", v.name),
+            format!("a variable declared in {section}"),
             v.name,
         ));
     }
-    Ok(outputs)
+    Ok(built)
 }
 
 /// Sugeno terms of an output defuzzified by `COGS`/`COGSS` without aggregation (fuzzylite's

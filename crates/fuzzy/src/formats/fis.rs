@@ -1057,110 +1057,6 @@ fn mf<T: Real>(
         return Ok(term);
     }
     let membership = match ty {
-        "trimf" => {
-            need(3)?;
-            Mf::Triangle {
-                left: t(p[0]),
-                peak: t(p[1]),
-                right: t(p[2]),
-            }
-        }
-        "trapmf" => {
-            need(4)?;
-            Mf::Trapezoid {
-                a: t(p[0]),
-                b: t(p[1]),
-                c: t(p[2]),
-                d: t(p[3]),
-            }
-        }
-        "gaussmf" => {
-            need(2)?;
-            Mf::Gaussian {
-                sigma: t(p[0]),
-                mean: t(p[1]),
-            }
-        }
-        "gauss2mf" => {
-            need(4)?;
-            Mf::Gaussian2 {
-                sigma1: t(p[0]),
-                mean1: t(p[1]),
-                sigma2: t(p[2]),
-                mean2: t(p[3]),
-            }
-        }
-        "gbellmf" => {
-            need(3)?;
-            Mf::Bell {
-                width: t(p[0]),
-                slope: t(p[1]),
-                center: t(p[2]),
-            }
-        }
-        "sigmf" => {
-            need(2)?;
-            Mf::Sigmoid {
-                slope: t(p[0]),
-                center: t(p[1]),
-            }
-        }
-        "dsigmf" | "psigmf" => {
-            need(4)?;
-            let (slope1, center1, slope2, center2) = (t(p[0]), t(p[1]), t(p[2]), t(p[3]));
-            if ty == "dsigmf" {
-                Mf::SigmoidDifference {
-                    slope1,
-                    center1,
-                    slope2,
-                    center2,
-                }
-            } else {
-                Mf::SigmoidProduct {
-                    slope1,
-                    center1,
-                    slope2,
-                    center2,
-                }
-            }
-        }
-        "smf" => {
-            need(2)?;
-            Mf::SShape {
-                start: t(p[0]),
-                end: t(p[1]),
-            }
-        }
-        "zmf" => {
-            need(2)?;
-            Mf::ZShape {
-                start: t(p[0]),
-                end: t(p[1]),
-            }
-        }
-        "pimf" => {
-            need(4)?;
-            Mf::PiShape {
-                a: t(p[0]),
-                b: t(p[1]),
-                c: t(p[2]),
-                d: t(p[3]),
-            }
-        }
-        "linsmf" => {
-            need(2)?;
-            Mf::Ramp {
-                start: t(p[0]),
-                end: t(p[1]),
-            }
-        }
-        "linzmf" => {
-            need(2)?;
-            Mf::Ramp {
-                start: t(p[1]),
-                end: t(p[0]),
-            }
-        }
         "constant" | "linear" if !(output && sugeno) => {
             return Err(unsup(
                 e.line,
@@ -1177,12 +1073,17 @@ fn mf<T: Real>(
             coefficients: Seq::Owned(p.iter().map(|&x| t(x)).collect()),
         },
         _ => {
-            return Err(unsup(
-                e.line,
-                e.vcol + tstart,
-                &format!("membership function type '{ty}'"),
-                "not one of trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, linsmf, linzmf, constant, linear",
-            ));
+            let Some((class, n, order)) = as_class(ty) else {
+                return Err(unsup(
+                    e.line,
+                    e.vcol + tstart,
+                    &format!("membership function type '{ty}'"),
+                    "not one of trimf, trapmf, gaussmf, gauss2mf, gbellmf, sigmf, dsigmf, psigmf, smf, zmf, pimf, linsmf, linzmf, constant, linear",
+                ));
+            };
+            need(n)?;
+            // MATLAB's meaning: `smf`, `zmf` and `pimf` step at the midpoint, as the engine does.
+            shapes::cast(shapes::shape(class, shapes::in_order(&p, order)))
         }
     };
     let term = Term {
@@ -1198,19 +1099,24 @@ fn mf<T: Real>(
 /// class and the parameters in fuzzylite's order. `None` for the types MATLAB's meaning
 /// covers (constant, linear) and unknown ones.
 fn fuzzylite_term(ty: &str, p: &[f64]) -> Option<Result<Mf<'static, f64>, ShapeError>> {
-    let pick =
-        |idx: &[usize]| -> Vec<f64> { idx.iter().filter_map(|&i| p.get(i).copied()).collect() };
-    let want = |n: usize| {
-        if p.len() == n {
-            Ok(())
-        } else {
-            Err(ShapeError::Syntax(
-                format!("{n} numbers"),
-                format!("{} numbers", p.len()),
-            ))
-        }
-    };
-    let (class, n, order): (&str, usize, &[usize]) = match ty {
+    if ty == "discretemf" {
+        return Some(shapes::fuzzylite("Discrete", p));
+    }
+    let (class, n, order) = as_class(ty)?;
+    if p.len() != n {
+        return Some(Err(ShapeError::Syntax(
+            format!("{n} numbers"),
+            format!("{} numbers", p.len()),
+        )));
+    }
+    Some(shapes::fuzzylite(class, &shapes::in_order(p, order)))
+}
+
+/// A `.fis` term type as the fuzzylite class of the same shape: the class, the number of
+/// parameters and where fuzzylite's order takes each from. `None` for `constant`, `linear`,
+/// `discretemf` and unknown types.
+fn as_class(ty: &str) -> Option<(&'static str, usize, &'static [usize])> {
+    Some(match ty {
         "trimf" => ("Triangle", 3, &[0, 1, 2]),
         "trapmf" => ("Trapezoid", 4, &[0, 1, 2, 3]),
         "gaussmf" => ("Gaussian", 2, &[1, 0]),
@@ -1222,12 +1128,11 @@ fn fuzzylite_term(ty: &str, p: &[f64]) -> Option<Result<Mf<'static, f64>, ShapeE
         "smf" => ("SShape", 2, &[0, 1]),
         "zmf" => ("ZShape", 2, &[0, 1]),
         "pimf" => ("PiShape", 4, &[0, 1, 2, 3]),
-        "rampmf" => ("Ramp", 2, &[0, 1]),
+        "rampmf" | "linsmf" => ("Ramp", 2, &[0, 1]),
+        "linzmf" => ("Ramp", 2, &[1, 0]),
         "rectmf" => ("Rectangle", 2, &[0, 1]),
-        "discretemf" => return Some(shapes::fuzzylite("Discrete", p)),
         _ => return None,
-    };
-    Some(want(n).and_then(|()| shapes::fuzzylite(class, &pick(order))))
+    })
 }
 
 fn rule<T: Real>(

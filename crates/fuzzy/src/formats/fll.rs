@@ -69,6 +69,7 @@ use alloc::vec::Vec;
 use alloc::{format, vec};
 
 use super::rule_text::{self, rule_text};
+use super::shapes;
 use super::{
     FormatError, MAX_ITEMS, check_text, col, excerpt, num, parse_num, validate, without_bom, words,
 };
@@ -275,24 +276,14 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
         return Err(unsup(kv.line, kv.vcol(), &construct, "too many parameters"));
     }
     let pc = kv.at(ws[1].0);
-    let t = |x: f64| T::from_f64(x);
-    // Fixed parameter counts; one more is the height.
-    let fixed = match class {
-        "Triangle" | "Bell" => 3,
-        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
-        "Rectangle" | "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
-        "Constant" => 1,
-        "Discrete" => usize::MAX,
-        "Linear" => usize::MAX - 1,
-        _ => {
-            return Err(unsup(
-                kv.line,
-                pc,
-                &format!("term class `{class}`"),
-                "not one of Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Discrete, Constant, Linear",
-            ));
-        }
-    };
+    if !shapes::is_class(class) {
+        return Err(unsup(
+            kv.line,
+            pc,
+            &format!("term class `{class}`"),
+            shapes::NOT_A_CLASS,
+        ));
+    }
     // After the class, so that a class with non-numeric parameters (`Function`) is named.
     let mut p = Vec::with_capacity(ws.len() - 2);
     for &(o, w) in &ws[2..] {
@@ -313,7 +304,8 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
             ))
         }
     };
-    if fixed < usize::MAX - 1 {
+    // Fixed parameter counts; one more is the height.
+    if let Some(fixed) = shapes::arity(class) {
         if p.len() == fixed + 1 {
             height_ok(p[fixed])?;
             p.pop();
@@ -326,117 +318,30 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
                 &format!("{} parameters", p.len()),
             ));
         }
+    } else if class == "Discrete" && p.len() % 2 == 1 {
+        height_ok(p[p.len() - 1])?;
+        p.pop();
     }
-    let step = |a: f64, b: f64, what: &str| -> Result<(), FormatError> {
-        if a < b {
-            Ok(())
-        } else {
-            Err(unsup(
-                kv.line,
-                pc,
-                &format!("{class} {construct} with {what}"),
-                "fuzzylite steps at the start, MATLAB and the engine at the midpoint",
-            ))
-        }
-    };
-    let membership = match class {
-        "Triangle" => Mf::Triangle {
-            left: t(p[0]),
-            peak: t(p[1]),
-            right: t(p[2]),
-        },
-        "Trapezoid" => Mf::Trapezoid {
-            a: t(p[0]),
-            b: t(p[1]),
-            c: t(p[2]),
-            d: t(p[3]),
-        },
-        "Rectangle" => Mf::Rectangle {
-            start: t(p[0]),
-            end: t(p[1]),
-        },
-        "Ramp" => Mf::Ramp {
-            start: t(p[0]),
-            end: t(p[1]),
-        },
-        "Gaussian" => Mf::Gaussian {
-            mean: t(p[0]),
-            sigma: t(p[1]),
-        },
-        "GaussianProduct" => Mf::Gaussian2 {
-            mean1: t(p[0]),
-            sigma1: t(p[1]),
-            mean2: t(p[2]),
-            sigma2: t(p[3]),
-        },
-        "Bell" => Mf::Bell {
-            center: t(p[0]),
-            width: t(p[1]),
-            slope: t(p[2]),
-        },
-        "Sigmoid" => Mf::Sigmoid {
-            center: t(p[0]),
-            slope: t(p[1]),
-        },
-        "SigmoidDifference" => Mf::SigmoidDifference {
-            center1: t(p[0]),
-            slope1: t(p[1]),
-            slope2: t(p[2]),
-            center2: t(p[3]),
-        },
-        "SigmoidProduct" => Mf::SigmoidProduct {
-            center1: t(p[0]),
-            slope1: t(p[1]),
-            slope2: t(p[2]),
-            center2: t(p[3]),
-        },
-        "SShape" => {
-            step(p[0], p[1], "start >= end")?;
-            Mf::SShape {
-                start: t(p[0]),
-                end: t(p[1]),
-            }
-        }
-        "ZShape" => {
-            step(p[0], p[1], "start >= end")?;
-            Mf::ZShape {
-                start: t(p[0]),
-                end: t(p[1]),
-            }
-        }
-        "PiShape" => {
-            step(p[0], p[1], "bottom-left >= top-left")?;
-            step(p[2], p[3], "top-right >= bottom-right")?;
-            Mf::PiShape {
-                a: t(p[0]),
-                b: t(p[1]),
-                c: t(p[2]),
-                d: t(p[3]),
-            }
-        }
-        "Constant" => Mf::Constant { value: t(p[0]) },
-        "Discrete" => {
-            if p.len() % 2 == 1 {
-                height_ok(p[p.len() - 1])?;
-                p.pop();
-            }
-            let pts: Vec<(T, T)> = p.chunks(2).map(|c| (t(c[0]), t(c[1]))).collect();
-            if pts.windows(2).any(|w| w[0].0 == w[1].0) {
-                return Err(unsup(
-                    kv.line,
-                    pc,
-                    &format!("repeated x in {construct}"),
-                    "fuzzylite takes the last point at a repeated x, the engine the largest degree",
-                ));
-            }
-            Mf::PiecewiseLinear {
-                points: Seq::Owned(pts),
-            }
-        }
-        _ => Mf::Linear {
-            coefficients: Seq::Owned(p.iter().map(|&x| t(x)).collect()),
-        },
-    };
+    if let Some((_, _, what)) = shapes::step(class, &p) {
+        return Err(unsup(
+            kv.line,
+            pc,
+            &format!("{class} {construct} with {what}"),
+            "fuzzylite steps at the start, MATLAB and the engine at the midpoint",
+        ));
+    }
+    // The x values are compared in the definition's number type, where two can round to one.
+    let membership = shapes::cast::<T>(shapes::shape(class, p));
+    if let Mf::PiecewiseLinear { points } = &membership
+        && shapes::repeated_x(points)
+    {
+        return Err(unsup(
+            kv.line,
+            pc,
+            &format!("repeated x in {construct}"),
+            "fuzzylite takes the last point at a repeated x, the engine the largest degree",
+        ));
+    }
     let term = Term {
         name: Text::Owned(String::from(name)),
         membership,

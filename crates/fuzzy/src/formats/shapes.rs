@@ -106,54 +106,56 @@ fn count(name: &str, p: &[f64], n: usize) -> Result<(), ShapeError> {
     }
 }
 
-/// A fuzzylite term class with its parameters (fuzzylite's order; an extra last parameter is
-/// the height, of which only 1 is accepted). `Linear` keeps its coefficients as given (the
-/// caller completes a missing constant term once the inputs are known).
-pub(crate) fn fuzzylite(class: &str, params: &[f64]) -> Result<Mf<'static, f64>, ShapeError> {
-    let Some(canon) = FUZZYLITE.iter().find(|k| k.eq_ignore_ascii_case(class)) else {
-        return Err(ShapeError::Unsupported(
-            format!("term class `{class}`"),
-            String::from(
-                "not one of Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Discrete, Constant, Linear",
-            ),
-        ));
-    };
-    let fixed = match *canon {
-        "Triangle" | "Bell" => 3,
-        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => 4,
-        "Rectangle" | "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => 2,
-        "Constant" => 1,
-        _ => usize::MAX,
-    };
-    let mut p: Vec<f64> = params.to_vec();
-    let height = |h: f64| {
-        if h == 1.0 {
-            Ok(())
-        } else {
-            Err(ShapeError::Unsupported(
-                format!("height {h} of a {canon} term"),
-                String::from("the engine's terms have height 1"),
-            ))
+/// Why a term class is not read: the classes the engine reads.
+pub(crate) const NOT_A_CLASS: &str = "not one of Triangle, Trapezoid, Rectangle, Ramp, Gaussian, GaussianProduct, Bell, Sigmoid, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape, Discrete, Constant, Linear";
+
+/// The fuzzylite term classes the engine reads, as fuzzylite spells them.
+pub(crate) fn is_class(class: &str) -> bool {
+    FUZZYLITE.contains(&class)
+}
+
+/// How many parameters a fuzzylite term class takes before its optional height (`None` for
+/// `Discrete` and `Linear`, which take any number).
+pub(crate) fn arity(class: &str) -> Option<usize> {
+    match class {
+        "Triangle" | "Bell" => Some(3),
+        "Trapezoid" | "GaussianProduct" | "SigmoidDifference" | "SigmoidProduct" | "PiShape" => {
+            Some(4)
         }
-    };
-    if fixed != usize::MAX {
-        if p.len() == fixed + 1 {
-            height(p[fixed])?;
-            p.pop();
-        }
-        count(canon, &p, fixed)?;
+        "Rectangle" | "Ramp" | "Gaussian" | "Sigmoid" | "SShape" | "ZShape" => Some(2),
+        "Constant" => Some(1),
+        _ => None,
     }
-    let step = |a: f64, b: f64| {
-        if a < b {
-            Ok(())
-        } else {
-            Err(ShapeError::Unsupported(
-                format!("{canon} with a step ({a} >= {b})"),
-                String::from("fuzzylite steps at the start, the engine at the midpoint"),
-            ))
-        }
+}
+
+/// The first edge of an `SShape`, `ZShape` or `PiShape` that is a step (where fuzzylite steps at
+/// the start, the engine at the midpoint): its two parameters and what they are.
+pub(crate) fn step(class: &str, p: &[f64]) -> Option<(f64, f64, &'static str)> {
+    let edges: &[(usize, usize, &'static str)] = match class {
+        "SShape" | "ZShape" => &[(0, 1, "start >= end")],
+        "PiShape" => &[
+            (0, 1, "bottom-left >= top-left"),
+            (2, 3, "top-right >= bottom-right"),
+        ],
+        _ => &[],
     };
-    Ok(match *canon {
+    edges
+        .iter()
+        .find(|&&(a, b, _)| p[a].partial_cmp(&p[b]) != Some(core::cmp::Ordering::Less))
+        .map(|&(a, b, what)| (p[a], p[b], what))
+}
+
+/// `true` if a point list has an `x` twice in a row (fuzzylite takes the last point there, the
+/// engine the largest degree).
+pub(crate) fn repeated_x<T: PartialEq>(points: &[(T, T)]) -> bool {
+    points.windows(2).any(|w| w[0].0 == w[1].0)
+}
+
+/// The engine's shape of a fuzzylite term class, with parameters in fuzzylite's order that are
+/// checked already: as many as [`arity`] says (no height), no [`step`], `Discrete`'s as `x y`
+/// pairs. `Linear` keeps its coefficients as given.
+pub(crate) fn shape(class: &str, p: Vec<f64>) -> Mf<'static, f64> {
+    match class {
         "Triangle" => Mf::Triangle {
             left: p[0],
             peak: p[1],
@@ -204,48 +206,71 @@ pub(crate) fn fuzzylite(class: &str, params: &[f64]) -> Result<Mf<'static, f64>,
             slope2: p[2],
             center2: p[3],
         },
-        "SShape" => {
-            step(p[0], p[1])?;
-            Mf::SShape {
-                start: p[0],
-                end: p[1],
-            }
-        }
-        "ZShape" => {
-            step(p[0], p[1])?;
-            Mf::ZShape {
-                start: p[0],
-                end: p[1],
-            }
-        }
-        "PiShape" => {
-            step(p[0], p[1])?;
-            step(p[2], p[3])?;
-            Mf::PiShape {
-                a: p[0],
-                b: p[1],
-                c: p[2],
-                d: p[3],
-            }
-        }
+        "SShape" => Mf::SShape {
+            start: p[0],
+            end: p[1],
+        },
+        "ZShape" => Mf::ZShape {
+            start: p[0],
+            end: p[1],
+        },
+        "PiShape" => Mf::PiShape {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
         "Constant" => Mf::Constant { value: p[0] },
-        "Discrete" => {
-            if p.len() % 2 == 1 {
-                height(p[p.len() - 1])?;
-                p.pop();
-            }
-            discrete(p.chunks(2).map(|c| (c[0], c[1])).collect())?
-        }
+        "Discrete" => Mf::PiecewiseLinear {
+            points: Seq::Owned(p.chunks(2).map(|c| (c[0], c[1])).collect()),
+        },
         _ => Mf::Linear {
             coefficients: Seq::Owned(p),
         },
-    })
+    }
 }
 
-/// fuzzylite's `Discrete` (also its FCL point lists): a repeated `x` is refused, because
-/// fuzzylite takes the last point there and the engine the largest degree.
-pub(crate) fn discrete(points: Vec<(f64, f64)>) -> Result<Mf<'static, f64>, ShapeError> {
-    if points.windows(2).any(|w| w[0].0 == w[1].0) {
+/// A fuzzylite term class with its parameters (fuzzylite's order; an extra last parameter is
+/// the height, of which only 1 is accepted). `Linear` keeps its coefficients as given (the
+/// caller completes a missing constant term once the inputs are known).
+pub(crate) fn fuzzylite(class: &str, params: &[f64]) -> Result<Mf<'static, f64>, ShapeError> {
+    let Some(canon) = FUZZYLITE.iter().find(|k| k.eq_ignore_ascii_case(class)) else {
+        return Err(ShapeError::Unsupported(
+            format!("term class `{class}`"),
+            String::from(NOT_A_CLASS),
+        ));
+    };
+    let mut p: Vec<f64> = params.to_vec();
+    let height = |h: f64| {
+        if h == 1.0 {
+            Ok(())
+        } else {
+            Err(ShapeError::Unsupported(
+                format!("height {h} of a {canon} term"),
+                String::from("the engine's terms have height 1"),
+            ))
+        }
+    };
+    if let Some(fixed) = arity(canon) {
+        if p.len() == fixed + 1 {
+            height(p[fixed])?;
+            p.pop();
+        }
+        count(canon, &p, fixed)?;
+    } else if *canon == "Discrete" && p.len() % 2 == 1 {
+        height(p[p.len() - 1])?;
+        p.pop();
+    }
+    if let Some((a, b, _)) = step(canon, &p) {
+        return Err(ShapeError::Unsupported(
+            format!("{canon} with a step ({a} >= {b})"),
+            String::from("fuzzylite steps at the start, the engine at the midpoint"),
+        ));
+    }
+    let m = shape(canon, p);
+    if let Mf::PiecewiseLinear { points } = &m
+        && repeated_x(points)
+    {
         return Err(ShapeError::Unsupported(
             String::from("a point list with a repeated x"),
             String::from(
@@ -253,9 +278,7 @@ pub(crate) fn discrete(points: Vec<(f64, f64)>) -> Result<Mf<'static, f64>, Shap
             ),
         ));
     }
-    Ok(Mf::PiecewiseLinear {
-        points: Seq::Owned(points),
-    })
+    Ok(m)
 }
 
 /// A jFuzzyLogic FCL function with its parameters (jFuzzyLogic's order). `input` says whether
@@ -268,105 +291,29 @@ pub(crate) fn jfuzzylogic(
 ) -> Result<Mf<'static, f64>, ShapeError> {
     let lower = name.to_ascii_lowercase();
     let p = params;
-    Ok(match lower.as_str() {
-        "trian" => {
-            count("trian", p, 3)?;
-            // jFuzzyLogic: 1 at the peak first, then 0 outside [min, max], then the two
-            // slopes: the engine's triangle, also with a vertical edge.
-            Mf::Triangle {
-                left: p[0],
-                peak: p[1],
-                right: p[2],
-            }
-        }
-        "trape" => {
-            count("trape", p, 4)?;
-            // jFuzzyLogic gives 0 at x <= a and x >= d before it gives 1 on [b, c]: with a
-            // vertical edge (a == b or c == d) the edge point has degree 0, the engine's 1.
-            if input && (p[0] == p[1] || p[2] == p[3]) {
-                return Err(ShapeError::Unsupported(
-                    format!("trape {} {} {} {} of an input", p[0], p[1], p[2], p[3]),
-                    String::from(
-                        "with a vertical edge (a == b or c == d) jFuzzyLogic gives degree 0 at the edge, the engine 1; write the edge as a point list",
-                    ),
-                ));
-            }
-            Mf::Trapezoid {
-                a: p[0],
-                b: p[1],
-                c: p[2],
-                d: p[3],
-            }
-        }
-        "gauss" => {
-            count("gauss", p, 2)?;
-            Mf::Gaussian {
-                mean: p[0],
-                sigma: p[1],
-            }
-        }
-        "gauss2" => {
-            count("gauss2", p, 4)?;
-            if p[0] > p[2] {
-                return Err(ShapeError::Unsupported(
-                    String::from("gauss2 with mean1 > mean2"),
-                    String::from("jFuzzyLogic refuses it"),
-                ));
-            }
-            Mf::Gaussian2 {
-                mean1: p[0],
-                sigma1: p[1],
-                mean2: p[2],
-                sigma2: p[3],
-            }
-        }
-        "gbell" => {
-            count("gbell", p, 3)?;
-            // `gbell a b mean`: 1 / (1 + |(x - mean) / a|^(2b)).
-            Mf::Bell {
-                width: p[0],
-                slope: p[1],
-                center: p[2],
-            }
-        }
-        "sigm" => {
-            count("sigm", p, 2)?;
-            // `sigm gain center`: 1 / (1 + exp(-gain (x - center))).
-            Mf::Sigmoid {
-                slope: p[0],
-                center: p[1],
-            }
-        }
-        "dsigm" => {
-            count("dsigm", p, 4)?;
-            // jFuzzyLogic: max(s1 - s2, 0); the engine: |s1 - s2|. They agree where s1 >= s2
-            // everywhere: equal gains, the second sigmoid shifted the way the gain points.
-            let (a1, c1, a2, c2) = (p[0], p[1], p[2], p[3]);
-            let ordered = a1 == a2 && ((a1 >= 0.0 && c1 <= c2) || (a1 <= 0.0 && c1 >= c2));
-            if !ordered {
-                return Err(ShapeError::Unsupported(
-                    format!("dsigm {a1} {c1} {a2} {c2}"),
-                    String::from(
-                        "jFuzzyLogic clips the difference of the sigmoids at 0, the engine takes its absolute value; they agree only for equal gains with the second sigmoid behind the first",
-                    ),
-                ));
-            }
-            Mf::SigmoidDifference {
-                slope1: a1,
-                center1: c1,
-                slope2: a2,
-                center2: c2,
-            }
-        }
+    // The fuzzylite class of the same shape, and where fuzzylite's order takes each parameter.
+    let (class, order): (&str, &[usize]) = match lower.as_str() {
+        // jFuzzyLogic: 1 at the peak first, then 0 outside [min, max], then the two slopes: the
+        // engine's triangle, also with a vertical edge.
+        "trian" => ("Triangle", &[0, 1, 2]),
+        "trape" => ("Trapezoid", &[0, 1, 2, 3]),
+        "gauss" => ("Gaussian", &[0, 1]),
+        "gauss2" => ("GaussianProduct", &[0, 1, 2, 3]),
+        // `gbell a b mean`: 1 / (1 + |(x - mean) / a|^(2b)).
+        "gbell" => ("Bell", &[2, 0, 1]),
+        // `sigm gain center`: 1 / (1 + exp(-gain (x - center))).
+        "sigm" => ("Sigmoid", &[1, 0]),
+        // `dsigm gain1 center1 gain2 center2`.
+        "dsigm" => ("SigmoidDifference", &[1, 0, 2, 3]),
         "singletons" => {
-            if p.len() == 2 && p[1] == 1.0 {
-                Mf::Singleton { value: p[0] }
+            return if p.len() == 2 && p[1] == 1.0 {
+                Ok(Mf::Singleton { value: p[0] })
             } else {
-                return Err(ShapeError::Unsupported(
+                Err(ShapeError::Unsupported(
                     String::from("`singletons` with several points or a degree other than 1"),
                     String::from("the engine's singleton is one point of degree 1"),
-                ));
-            }
+                ))
+            };
         }
         "cosine" => {
             return Err(ShapeError::Unsupported(
@@ -380,7 +327,47 @@ pub(crate) fn jfuzzylogic(
                 String::from("the engine has no shape defined by a formula"),
             ));
         }
-    })
+    };
+    count(&lower, p, order.len())?;
+    match lower.as_str() {
+        // jFuzzyLogic's trapezoid gives 0 at x <= a and x >= d before it gives 1 on [b, c]:
+        // with a vertical edge (a == b or c == d) the edge point has degree 0, the engine's 1.
+        "trape" if input && (p[0] == p[1] || p[2] == p[3]) => {
+            return Err(ShapeError::Unsupported(
+                format!("trape {} {} {} {} of an input", p[0], p[1], p[2], p[3]),
+                String::from(
+                    "with a vertical edge (a == b or c == d) jFuzzyLogic gives degree 0 at the edge, the engine 1; write the edge as a point list",
+                ),
+            ));
+        }
+        "gauss2" if p[0] > p[2] => {
+            return Err(ShapeError::Unsupported(
+                String::from("gauss2 with mean1 > mean2"),
+                String::from("jFuzzyLogic refuses it"),
+            ));
+        }
+        "dsigm" => {
+            // jFuzzyLogic: max(s1 - s2, 0); the engine: |s1 - s2|. They agree where s1 >= s2
+            // everywhere: equal gains, the second sigmoid shifted the way the gain points.
+            let (a1, c1, a2, c2) = (p[0], p[1], p[2], p[3]);
+            let ordered = a1 == a2 && ((a1 >= 0.0 && c1 <= c2) || (a1 <= 0.0 && c1 >= c2));
+            if !ordered {
+                return Err(ShapeError::Unsupported(
+                    format!("dsigm {a1} {c1} {a2} {c2}"),
+                    String::from(
+                        "jFuzzyLogic clips the difference of the sigmoids at 0, the engine takes its absolute value; they agree only for equal gains with the second sigmoid behind the first",
+                    ),
+                ));
+            }
+        }
+        _ => {}
+    }
+    Ok(shape(class, in_order(p, order)))
+}
+
+/// The parameters at the indices of `order`, in that order.
+pub(crate) fn in_order(p: &[f64], order: &[usize]) -> Vec<f64> {
+    order.iter().map(|&i| p[i]).collect()
 }
 
 /// The error for a shape name the engine has no shape for, whatever its parameters (checked
