@@ -34,7 +34,10 @@ use crate::seq::Seq;
         serialize = "T: serde::Serialize"
     ))
 )]
-#[cfg_attr(feature = "serde", serde(tag = "type", rename_all = "snake_case"))]
+#[cfg_attr(
+    feature = "serde",
+    serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum MembershipFunction<'a, T> {
     /// 0 at `left` and `right`, 1 at `peak` (`left <= peak <= right`). `left == peak` or
     /// `peak == right` gives a vertical edge (MATLAB `trimf`).

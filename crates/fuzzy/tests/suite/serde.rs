@@ -413,6 +413,21 @@ fn unknown_keys_are_refused_with_the_expected_ones() {
         e.contains("unknown field `hedge`") && e.contains("`hedges`"),
         "{e}"
     );
+    // A term's shape fields: a misspelt parameter is refused naming the shape's own fields
+    // (the term's `name` is not among them, it is the term's).
+    let term = v["inputs"][0]["terms"][0].clone();
+    let (shape, field) = (term["type"].as_str().unwrap().to_owned(), {
+        let keys: Vec<&String> = term.as_object().unwrap().keys().collect();
+        keys.iter()
+            .find(|k| !["name", "type"].contains(&k.as_str()))
+            .map(|k| (*k).clone())
+            .unwrap()
+    });
+    let e = refused(&|v| v["inputs"][0]["terms"][0]["peek"] = 0.5.into());
+    assert!(
+        e.contains("unknown field `peek`") && e.contains(&format!("`{field}`")),
+        "{shape}: {e}"
+    );
     let e = refused(&|v| {
         v.as_object_mut().unwrap().remove("rules");
     });
