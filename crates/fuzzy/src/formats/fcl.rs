@@ -2193,12 +2193,7 @@ fn fuzzify_text<R: Real>(
         }
     }
     let _ = writeln!(s, "\nFUZZIFY {}", v.name);
-    for t in v.terms.iter() {
-        ident(&t.name, &|| format!("term `{}`", t.name))?;
-        let construct = || format!("term `{}` of `{}`", t.name, v.name);
-        let shape = shape_text(&t.membership, &construct, dialect, true)?;
-        let _ = writeln!(s, "    TERM {} := {shape};", t.name);
-    }
+    terms_text(s, &v.name, &v.terms, dialect, true)?;
     let _ = writeln!(
         s,
         "    RANGE := ({} .. {});",
@@ -2206,6 +2201,24 @@ fn fuzzify_text<R: Real>(
         n(v.universe.max)
     );
     let _ = writeln!(s, "END_FUZZIFY");
+    Ok(())
+}
+
+/// The `TERM name := shape;` lines of a FUZZIFY (`input`) or DEFUZZIFY block.
+fn terms_text<R: Real>(
+    s: &mut String,
+    variable: &str,
+    terms: &[Term<'_, R>],
+    dialect: Dialect,
+    input: bool,
+) -> Result<(), FormatError> {
+    use core::fmt::Write;
+    for t in terms {
+        ident(&t.name, &|| format!("term `{}`", t.name))?;
+        let construct = || format!("term `{}` of `{variable}`", t.name);
+        let shape = shape_text(&t.membership, &construct, dialect, input)?;
+        let _ = writeln!(s, "    TERM {} := {shape};", t.name);
+    }
     Ok(())
 }
 
@@ -2279,12 +2292,7 @@ fn defuzzify_text<R: Real>(
     // Without fuzzylite's `LOCK : RANGE`, clamping is not written: a Mamdani output (the only
     // kind the other dialects hold) is defuzzified within its range anyway.
     let _ = writeln!(s, "\nDEFUZZIFY {}", v.name);
-    for t in v.terms.iter() {
-        ident(&t.name, &|| format!("term `{}`", t.name))?;
-        let construct = || format!("term `{}` of `{}`", t.name, v.name);
-        let shape = shape_text(&t.membership, &construct, dialect, false)?;
-        let _ = writeln!(s, "    TERM {} := {shape};", t.name);
-    }
+    terms_text(s, &v.name, &v.terms, dialect, false)?;
     let _ = writeln!(s, "    METHOD : {method};");
     if fuzzylite && !v.defuzzifier.is_sugeno() {
         let _ = writeln!(s, "    ACCU : {};", snorm_name(aggregation));
