@@ -8,7 +8,7 @@ use braitenberg_sim::analysis::{self, AnalysisError, Orbit};
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
 
-use crate::errors::sim_argument_err;
+use crate::errors::{sim_argument_err, type_name};
 
 fn analysis_err(py: Python<'_>, e: &AnalysisError) -> PyErr {
     sim_argument_err(py, Some(e.field()), e.to_string())
@@ -20,14 +20,13 @@ fn series<'py>(
     what: &str,
 ) -> PyResult<PyArrayLike1<'py, f64, AllowTypeChange>> {
     obj.extract().map_err(|_| {
-        let found = obj
-            .get_type()
-            .name()
-            .map_or_else(|_| String::from("?"), |n| n.to_string());
         sim_argument_err(
             obj.py(),
             Some(what),
-            format!("{what}: expected a 1-D sequence of numbers, got {found}"),
+            format!(
+                "{what}: expected a 1-D sequence of numbers, got {}",
+                type_name(obj)
+            ),
         )
     })
 }

@@ -20,7 +20,7 @@ use pyo3::types::{
 use pythonize::pythonize;
 use std::path::{Path, PathBuf};
 
-use crate::errors::{Raise, argument_err, description_err, fuzzy_err, os_error};
+use crate::errors::{Raise, argument_err, description_err, fuzzy_err, os_error, type_name};
 
 /// A fuzzy inference system (Mamdani or Sugeno), ready to evaluate.
 ///
@@ -248,12 +248,6 @@ fn array1_to_vec(py: Python<'_>, a: &Bound<'_, PyArray1<f64>>) -> PyResult<Vec<f
         .try_readonly()
         .map_err(|e| argument_err(py, e.to_string()))?;
     Ok(ro.as_array().iter().copied().collect())
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| String::from("?"), |n| n.to_string())
 }
 
 /// Integers of at most this magnitude (2**53) are exactly float64 values.

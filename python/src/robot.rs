@@ -20,16 +20,10 @@ use pythonize::{depythonize, pythonize};
 
 use braitenberg_sim::names;
 
-use crate::errors::{Raise, robot_argument_err, robot_err};
+use crate::errors::{Raise, robot_argument_err, robot_err, type_name};
 
 // ---------------------------------------------------------------------------------------------
 // Argument conversion
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| String::from("?"), |n| n.to_string())
-}
 
 /// `N` numbers from a sequence or 1-D array (any numeric dtype).
 fn numbers<const N: usize>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<[f64; N]> {

@@ -26,7 +26,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyMapping, PyString, PyTuple, PyType};
 use pythonize::{depythonize, pythonize};
 
-use crate::errors::{Raise, sim_argument_err, sim_err};
+use crate::errors::{Raise, sim_argument_err, sim_err, type_name};
 use crate::watch::{run_watched, with_partial};
 
 /// Ticks run between two checks for Ctrl-C (each check takes the GIL back briefly).
@@ -208,12 +208,6 @@ fn scenario_arg<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyScenario>
             type_name(obj)
         ))
     })
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map_or_else(|_| "?".to_string(), |n| n.to_string())
 }
 
 /// A new instance of `cls` (this class or a Python subclass) holding `inner`.
