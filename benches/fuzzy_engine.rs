@@ -3,6 +3,7 @@
 //! logged in benches/README.md.
 #![allow(missing_docs, clippy::unwrap_used)]
 
+use braitenberg_benches::varied_rows;
 use braitenberg_fuzzy::{
     FixedScratch, FuzzySystem, MembershipFunction as Mf, Scratch, SystemBuilder, thesis,
 };
@@ -117,46 +118,6 @@ fn thesis_systems(c: &mut Criterion) {
         &thesis::two_sensor_example::<f64>().unwrap(),
         &[8.0, 20.0],
     );
-}
-
-/// Where input `var`'s terms change: from its smallest finite term vertex to its largest,
-/// widened by a quarter of that span on each side and kept inside the universe. (Uniform over
-/// the whole universe would put most rows where every term is flat: sonar ranges of 6-10 m
-/// with "far" at 1, goal bearings beyond +-0.3 rad.)
-fn active_span(var: &braitenberg_fuzzy::InputVariable<'static, f64>) -> (f64, f64) {
-    let vertices = var.terms.iter().flat_map(|t| match t.membership {
-        Mf::Triangle { left, peak, right } => vec![left, peak, right],
-        Mf::Trapezoid { a, b, c, d } => vec![a, b, c, d],
-        _ => vec![],
-    });
-    let (lo, hi) = vertices
-        .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        });
-    let margin = 0.25 * (hi - lo);
-    (
-        (lo - margin).max(var.universe.min),
-        (hi + margin).min(var.universe.max),
-    )
-}
-
-/// The rows of [`varied_inputs`]: `n` rows drawn uniformly from each input's
-/// [`active_span`] with a fixed LCG (the same table on every run and machine).
-fn varied_rows(system: &FuzzySystem<'static, f64>, n: usize) -> Vec<f64> {
-    let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;
-    let spans: Vec<(f64, f64)> = system.inputs().iter().map(active_span).collect();
-    let mut rows = Vec::with_capacity(n * spans.len());
-    for _ in 0..n {
-        for &(lo, hi) in &spans {
-            lcg = lcg
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            let u = (lcg >> 11) as f64 / (1u64 << 53) as f64;
-            rows.push(lo + u * (hi - lo));
-        }
-    }
-    rows
 }
 
 /// One call per row on inputs that change every call, as a control loop's sonars and goal

@@ -13,7 +13,7 @@ use crate::Real;
 use crate::defuzz::{
     Aggregate, Defuzzifier, Implied, line_area, line_moment_x6, split_line_at_area,
 };
-use crate::membership::{MembershipFunction, Polyline};
+use crate::membership::{MembershipFunction, Polyline, falling, rising, trapezoid, triangle};
 use crate::operators::{Hedge, SNorm, TNorm};
 use crate::rule::Node;
 
@@ -462,6 +462,64 @@ const TABLE_PROPS: usize = 192;
 /// The most consequents of all tabled rules.
 const TABLE_CONS: usize = 96;
 
+/// The most inputs whose terms are tabled.
+const TABLE_INPUTS: usize = 8;
+
+/// The most input terms tabled.
+const TABLE_TERMS: usize = 32;
+
+/// An input term as its degree is computed: the parameters and the widths the ramps divide
+/// by, and the open shoulders (`Trapezoid(-inf, -inf, c, d)`, `Trapezoid(a, b, inf, inf)`) as
+/// their one ramp; the same bits as [`MembershipFunction::degree`].
+#[derive(Clone, Copy, PartialEq)]
+enum Ramps<T> {
+    /// `Triangle { left, peak, right }`, widths `[peak - left, right - peak]`.
+    Triangle([T; 3], [T; 2]),
+    /// `Trapezoid { a, b, c, d }`, widths `[b - a, d - c]`.
+    Trapezoid([T; 4], [T; 2]),
+    /// An open left shoulder: `c`, `d`, `d - c`.
+    Falling(T, T, T),
+    /// An open right shoulder: `a`, `b`, `b - a`.
+    Rising(T, T, T),
+}
+
+impl<T: Real> Ramps<T> {
+    /// The ramps of a triangle or trapezoid, `None` for any other shape.
+    fn of(mf: &MembershipFunction<'_, T>) -> Option<Self> {
+        let inf = T::INFINITY;
+        Some(match *mf {
+            MembershipFunction::Triangle { left, peak, right } => {
+                Self::Triangle([left, peak, right], [peak - left, right - peak])
+            }
+            MembershipFunction::Trapezoid { a, b, c, d }
+                if a == -inf && b == -inf && c.is_finite() && d.is_finite() =>
+            {
+                Self::Falling(c, d, d - c)
+            }
+            MembershipFunction::Trapezoid { a, b, c, d }
+                if c == inf && d == inf && a.is_finite() && b.is_finite() =>
+            {
+                Self::Rising(a, b, b - a)
+            }
+            MembershipFunction::Trapezoid { a, b, c, d } => {
+                Self::Trapezoid([a, b, c, d], [b - a, d - c])
+            }
+            _ => return None,
+        })
+    }
+
+    /// The degree of `x` (finite).
+    #[inline]
+    fn degree(&self, x: T) -> T {
+        match *self {
+            Self::Triangle(p, w) => triangle(x, p, w),
+            Self::Trapezoid(p, w) => trapezoid(x, p, w),
+            Self::Falling(c, d, fall) => falling(x, c, d, fall),
+            Self::Rising(a, b, rise) => rising(x, a, b, rise),
+        }
+    }
+}
+
 /// One output universe cut at every vertex of every term, built once with the system.
 ///
 /// On each cut every term is one straight piece; the table keeps, per cut, the pieces of the
@@ -486,6 +544,9 @@ pub(crate) struct Tables<T> {
     rules: usize,
     /// Whether some tabled proposition is negated.
     negations: bool,
+    /// Whether no input term can give the degree `-0` (triangles, trapezoids, rectangles,
+    /// ramps, singletons, gaussians: every degree is `+0` or more).
+    no_negative_zero: bool,
     /// Per rule: where its propositions and consequents are, and its weight.
     rows: [Row<T>; TABLE_RULES],
     /// Per further proposition: the index of its degree (`input * terms_per_input + term`)
@@ -494,6 +555,11 @@ pub(crate) struct Tables<T> {
     /// Per consequent (maximum aggregation only): its implied slot
     /// (`output * implied_per_output + term`).
     cons: [u16; TABLE_CONS],
+    /// Per input: its terms `ramps[start..end]` (`start == end`: not tabled, some term is
+    /// neither a triangle nor a trapezoid).
+    inputs: [(u8, u8); TABLE_INPUTS],
+    /// The tabled input terms, in order.
+    ramps: [Ramps<T>; TABLE_TERMS],
 }
 
 /// A proposition of a tabled rule: the index of its degree, and whether it is negated.
@@ -578,6 +644,18 @@ impl<T: Real> Tables<T> {
     ) -> Self {
         let mut t = Self::empty();
         t.rules_on = t.add_rules(def, req, per_term).is_some();
+        t.add_inputs(def);
+        t.no_negative_zero = def.inputs.iter().flat_map(|v| v.terms.iter()).all(|term| {
+            matches!(
+                term.membership,
+                MembershipFunction::Triangle { .. }
+                    | MembershipFunction::Trapezoid { .. }
+                    | MembershipFunction::Rectangle { .. }
+                    | MembershipFunction::Ramp { .. }
+                    | MembershipFunction::Singleton { .. }
+                    | MembershipFunction::Gaussian { .. }
+            )
+        });
         t.add_cuts(def, per_term);
         t
     }
@@ -593,6 +671,7 @@ impl<T: Real> Tables<T> {
             rules_on: false,
             rules: 0,
             negations: false,
+            no_negative_zero: false,
             rows: [Row {
                 weight: T::ZERO,
                 first: (0, false),
@@ -604,7 +683,48 @@ impl<T: Real> Tables<T> {
             }; TABLE_RULES],
             props: [(0, false); TABLE_PROPS],
             cons: [0; TABLE_CONS],
+            inputs: [(0, 0); TABLE_INPUTS],
+            ramps: [Ramps::Falling(T::ZERO, T::ZERO, T::ZERO); TABLE_TERMS],
         }
+    }
+
+    /// Tables the terms of every input that has only triangles and trapezoids, while they fit.
+    fn add_inputs(&mut self, def: &crate::system::Definition<'_, T>) {
+        let mut n = 0usize;
+        for (i, var) in def.inputs.iter().enumerate().take(TABLE_INPUTS) {
+            let start = n;
+            for term in var.terms.iter() {
+                if let (Some(r), Some(slot)) = (Ramps::of(&term.membership), self.ramps.get_mut(n))
+                {
+                    *slot = r;
+                    n += 1;
+                } else {
+                    n = start;
+                    break;
+                }
+            }
+            // Both fit in u8: n <= TABLE_TERMS.
+            self.inputs[i] = (start as u8, n as u8);
+        }
+    }
+
+    /// Writes input `i`'s degree in each of its terms at `x` (finite) to `row`; `false` (and
+    /// nothing written) if its terms are not tabled.
+    #[inline]
+    pub(crate) fn fuzzify(&self, i: usize, x: T, row: &mut [T]) -> bool {
+        let Some(&(start, end)) = self.inputs.get(i) else {
+            return false;
+        };
+        let Some(ramps) = self.ramps.get(start as usize..end as usize) else {
+            return false;
+        };
+        if ramps.is_empty() || ramps.len() != row.len() {
+            return false;
+        }
+        for (d, r) in row.iter_mut().zip(ramps) {
+            *d = r.degree(x);
+        }
+        true
     }
 
     /// Tables the rules; `None` if they do not fit or an antecedent is not a conjunction of
@@ -691,24 +811,31 @@ impl<T: Real> Tables<T> {
             return false;
         }
         // One loop per common T-norm, so the inner `and` is a single instruction.
-        match (conjunction, self.negations) {
-            (TNorm::Minimum, false) => {
-                self.fire_with::<false, _>(Real::min, degrees, firing, implied);
+        match (conjunction, self.negations, self.no_negative_zero) {
+            (TNorm::Minimum, false, true) => {
+                self.fire_with::<false, true, _>(Real::min, degrees, firing, implied);
             }
-            (TNorm::Minimum, true) => {
-                self.fire_with::<true, _>(Real::min, degrees, firing, implied);
+            (TNorm::Minimum, true, true) => {
+                self.fire_with::<true, true, _>(Real::min, degrees, firing, implied);
             }
-            (TNorm::AlgebraicProduct, false) => {
-                self.fire_with::<false, _>(|a, b| a * b, degrees, firing, implied);
+            (TNorm::AlgebraicProduct, false, true) => {
+                self.fire_with::<false, true, _>(|a, b| a * b, degrees, firing, implied);
             }
-            (t, _) => self.fire_with::<true, _>(|a, b| t.apply(a, b), degrees, firing, implied),
+            (TNorm::Minimum, false, false) => {
+                self.fire_with::<false, false, _>(Real::min, degrees, firing, implied);
+            }
+            (t, _, _) => {
+                self.fire_with::<true, false, _>(|a, b| t.apply(a, b), degrees, firing, implied);
+            }
         }
         true
     }
 
-    /// The firing loop; `NOT`: some proposition is negated.
+    /// The firing loop; `NOT`: some proposition is negated; `EXACT_ZERO`: `and(a, d)` is
+    /// `+0` whenever `a` or `d` is (minimum and product of degrees that are never `-0`), so
+    /// no zero needs choosing: the same bits as choosing it.
     #[inline]
-    fn fire_with<const NOT: bool, A: Fn(T, T) -> T>(
+    fn fire_with<const NOT: bool, const EXACT_ZERO: bool, A: Fn(T, T) -> T>(
         &self,
         and: A,
         degrees: &[T],
@@ -730,7 +857,11 @@ impl<T: Real> Tables<T> {
                 let r = row.rest as usize;
                 for &q in self.props.get(r..r + row.n_rest as usize).unwrap_or(&[]) {
                     let d = degree(q);
-                    acc = zero_or(acc, zero_or(d, and(acc, d)));
+                    acc = if EXACT_ZERO {
+                        and(acc, d)
+                    } else {
+                        zero_or(acc, zero_or(d, and(acc, d)))
+                    };
                 }
             }
             let w = acc * row.weight;
@@ -1067,7 +1198,7 @@ fn many<T: Real, V: FnMut(T, T, T, T) -> bool>(
 
 #[cfg(all(test, feature = "alloc"))]
 mod tests {
-    use super::{Tables, try_exact};
+    use super::{Ramps, Tables, try_exact};
     use crate::defuzz::{Aggregate, Defuzzifier, Implied};
     use crate::membership::MembershipFunction as Mf;
     use crate::operators::{SNorm, TNorm};
@@ -1251,6 +1382,75 @@ mod tests {
     /// The rule table fires as the stack evaluator does, bit for bit, for every T-norm;
     /// antecedents it cannot hold are refused.
     #[test]
+    fn tabled_input_terms_have_the_degrees_of_their_shapes_to_the_bit() {
+        let inf = f64::INFINITY;
+        let mut r = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut shoulders = 0;
+        for case in 0..4000 {
+            let a = r.range(-3.0, 3.0);
+            let w: Vec<f64> = (0..3)
+                .map(|_| {
+                    if r.below(5) == 0 {
+                        0.0
+                    } else {
+                        r.range(0.0, 2.0)
+                    }
+                })
+                .collect();
+            let (b, c, d) = (a + w[0], a + w[0] + w[1], a + w[0] + w[1] + w[2]);
+            let mf = match case % 5 {
+                0 => Mf::Triangle {
+                    left: a,
+                    peak: b,
+                    right: c,
+                },
+                1 => Mf::Trapezoid { a, b, c, d },
+                2 => Mf::Trapezoid {
+                    a: -inf,
+                    b: -inf,
+                    c,
+                    d,
+                },
+                3 => Mf::Trapezoid {
+                    a,
+                    b,
+                    c: inf,
+                    d: inf,
+                },
+                _ => Mf::Trapezoid {
+                    a: -inf,
+                    b,
+                    c,
+                    d: inf,
+                },
+            };
+            let ramps = Ramps::of(&mf).unwrap();
+            shoulders += usize::from(matches!(ramps, Ramps::Falling(..) | Ramps::Rising(..)));
+            // Every vertex, just beside it, and points all over.
+            let mut xs: Vec<f64> = [a, b, c, d]
+                .iter()
+                .flat_map(|&v| [v, v.next_down(), v.next_up()])
+                .collect();
+            xs.extend((0..20).map(|_| r.range(-6.0, 12.0)));
+            for x in xs {
+                assert_eq!(
+                    ramps.degree(x).to_bits(),
+                    mf.degree(x).to_bits(),
+                    "{mf:?} at {x}"
+                );
+            }
+        }
+        assert_eq!(shoulders, 1600);
+        assert!(
+            Ramps::of(&Mf::Gaussian {
+                mean: 0.0,
+                sigma: 1.0
+            })
+            .is_none()
+        );
+    }
+
+    #[test]
     fn rule_table_fires_like_the_stack_evaluator() {
         use crate::rule::{Consequent, MAX_ANTECEDENT_DEPTH, Node, Rule};
         use crate::scratch::Requirements;
@@ -1330,7 +1530,12 @@ mod tests {
                     operators,
                     &mut stack,
                 ) * rule.weight;
-                assert_eq!(w, expected, "case {case}: {:?}", rule.antecedent);
+                assert_eq!(
+                    w.to_bits(),
+                    expected.to_bits(),
+                    "case {case}: {:?}",
+                    rule.antecedent
+                );
                 for c in rule.consequents.iter() {
                     let s = c.output as usize * slots_per + c.term as usize;
                     if w > 0.0 {
@@ -1338,7 +1543,8 @@ mod tests {
                     }
                 }
             }
-            let got: Vec<f64> = implied.iter().map(|s| s.level).collect();
+            let got: Vec<u64> = implied.iter().map(|s| s.level.to_bits()).collect();
+            let levels: Vec<u64> = levels.iter().map(|l| l.to_bits()).collect();
             assert_eq!(got, levels, "case {case}");
         }
         // `a or b` and `not (a and b)` are not conjunctions of literals.

@@ -222,6 +222,153 @@ fn select<T: Copy>(cond: bool, a: T, b: T) -> T {
     core::hint::select_unpredictable(cond, a, b)
 }
 
+// The ramps of triangles and trapezoids, with their widths (`peak - left`, `right - peak`;
+// `b - a`, `d - c`) given, so a table built once can hold them (`fast.rs`). Both sides are
+// computed and the result chosen without a branch (a control loop's inputs change every call,
+// so a branch on the region would be mispredicted); the same value, to the bit, as choosing
+// first and dividing after.
+
+/// Triangle `[left, peak, right]`, widths `[rise, fall]`.
+#[inline]
+pub(crate) fn triangle<T: Real>(x: T, [left, peak, right]: [T; 3], [rise, fall]: [T; 2]) -> T {
+    // trimf: the centre assignment comes last, so x == peak is 1 even on a vertical edge.
+    let inside = select(x < peak, (x - left) / rise, (right - x) / fall);
+    // `|`, not `||`: no branch on the first comparison either.
+    #[allow(clippy::needless_bitwise_bool)]
+    let outside = (x <= left) | (right <= x);
+    let inside = select(outside, T::ZERO, inside);
+    select(x == peak, T::ONE, inside)
+}
+
+/// Trapezoid `[a, b, c, d]`, widths `[rise, fall]`.
+#[inline]
+pub(crate) fn trapezoid<T: Real>(x: T, [a, b, c, d]: [T; 4], [rise, fall]: [T; 2]) -> T {
+    rising(x, a, b, rise).min(falling(x, c, d, fall))
+}
+
+/// The rising side of a trapezoid, alone the degree of an open right shoulder
+/// (`c = d = inf`): the trapezoid's `min` with 1 leaves it as it is.
+#[inline]
+pub(crate) fn rising<T: Real>(x: T, a: T, b: T, rise: T) -> T {
+    select(x >= b, T::ONE, select(x < a, T::ZERO, (x - a) / rise))
+}
+
+/// The falling side of a trapezoid, alone the degree of an open left shoulder
+/// (`a = b = -inf`): the trapezoid's `min` with 1 leaves it as it is.
+#[inline]
+pub(crate) fn falling<T: Real>(x: T, c: T, d: T, fall: T) -> T {
+    select(x <= c, T::ONE, select(x > d, T::ZERO, (d - x) / fall))
+}
+
+#[cfg(feature = "alloc")]
+impl<T: Copy> MembershipFunction<'_, T> {
+    /// The same shape with every parameter passed through `f`, e.g. to another number type:
+    /// `mf.map(|v| v as f32)`. Point and coefficient lists are copied.
+    ///
+    /// ```
+    /// use braitenberg_fuzzy::MembershipFunction as Mf;
+    /// let near = Mf::Triangle { left: 0.0f64, peak: 1.0, right: 3.0 };
+    /// assert_eq!(near.map(|v| v as f32), Mf::Triangle { left: 0.0f32, peak: 1.0, right: 3.0 });
+    /// ```
+    #[must_use]
+    pub fn map<U>(&self, mut f: impl FnMut(T) -> U) -> MembershipFunction<'static, U> {
+        use MembershipFunction as M;
+        match *self {
+            M::Triangle { left, peak, right } => M::Triangle {
+                left: f(left),
+                peak: f(peak),
+                right: f(right),
+            },
+            M::Trapezoid { a, b, c, d } => M::Trapezoid {
+                a: f(a),
+                b: f(b),
+                c: f(c),
+                d: f(d),
+            },
+            M::Rectangle { start, end } => M::Rectangle {
+                start: f(start),
+                end: f(end),
+            },
+            M::Ramp { start, end } => M::Ramp {
+                start: f(start),
+                end: f(end),
+            },
+            M::Singleton { value } => M::Singleton { value: f(value) },
+            M::Gaussian { mean, sigma } => M::Gaussian {
+                mean: f(mean),
+                sigma: f(sigma),
+            },
+            M::Gaussian2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => M::Gaussian2 {
+                mean1: f(mean1),
+                sigma1: f(sigma1),
+                mean2: f(mean2),
+                sigma2: f(sigma2),
+            },
+            M::Bell {
+                center,
+                width,
+                slope,
+            } => M::Bell {
+                center: f(center),
+                width: f(width),
+                slope: f(slope),
+            },
+            M::Sigmoid { center, slope } => M::Sigmoid {
+                center: f(center),
+                slope: f(slope),
+            },
+            M::SigmoidDifference {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => M::SigmoidDifference {
+                slope1: f(slope1),
+                center1: f(center1),
+                slope2: f(slope2),
+                center2: f(center2),
+            },
+            M::SigmoidProduct {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => M::SigmoidProduct {
+                slope1: f(slope1),
+                center1: f(center1),
+                slope2: f(slope2),
+                center2: f(center2),
+            },
+            M::SShape { start, end } => M::SShape {
+                start: f(start),
+                end: f(end),
+            },
+            M::ZShape { start, end } => M::ZShape {
+                start: f(start),
+                end: f(end),
+            },
+            M::PiShape { a, b, c, d } => M::PiShape {
+                a: f(a),
+                b: f(b),
+                c: f(c),
+                d: f(d),
+            },
+            M::PiecewiseLinear { ref points } => M::PiecewiseLinear {
+                points: Seq::Owned(points.iter().map(|&(x, y)| (f(x), f(y))).collect()),
+            },
+            M::Constant { value } => M::Constant { value: f(value) },
+            M::Linear { ref coefficients } => M::Linear {
+                coefficients: Seq::Owned(coefficients.iter().map(|&c| f(c)).collect()),
+            },
+        }
+    }
+}
+
 impl<T: Real> MembershipFunction<'_, T> {
     /// The degree of membership of `x`, in `[0, 1]`.
     ///
@@ -240,27 +387,10 @@ impl<T: Real> MembershipFunction<'_, T> {
         let zero = T::ZERO;
         let one = T::ONE;
         match *self {
-            // Both sides are computed and the result chosen without a branch (a control loop's
-            // inputs change every call, so a branch on the region would be mispredicted);
-            // the same value, to the bit, as choosing first and dividing after.
             Self::Triangle { left, peak, right } => {
-                // trimf: the centre assignment comes last, so x == peak is 1 even on a vertical edge.
-                let rising = (x - left) / (peak - left);
-                let falling = (right - x) / (right - peak);
-                let inside = select(x < peak, rising, falling);
-                // `|`, not `||`: no branch on the first comparison either.
-                #[allow(clippy::needless_bitwise_bool)]
-                let outside = (x <= left) | (right <= x);
-                let inside = select(outside, zero, inside);
-                select(x == peak, one, inside)
+                triangle(x, [left, peak, right], [peak - left, right - peak])
             }
-            Self::Trapezoid { a, b, c, d } => {
-                let y1 = select(x < a, zero, (x - a) / (b - a));
-                let y1 = select(x >= b, one, y1);
-                let y2 = select(x > d, zero, (d - x) / (d - c));
-                let y2 = select(x <= c, one, y2);
-                y1.min(y2)
-            }
+            Self::Trapezoid { a, b, c, d } => trapezoid(x, [a, b, c, d], [b - a, d - c]),
             Self::Rectangle { start, end } => {
                 if start <= x && x <= end {
                     one

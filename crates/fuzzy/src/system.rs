@@ -329,8 +329,10 @@ impl<'a, T: Real> FuzzySystem<'a, T> {
             };
             effective[i] = x;
             let row = &mut degrees[i * stride..][..var.terms.len()];
-            for (d, term) in row.iter_mut().zip(var.terms.iter()) {
-                *d = term.membership.degree(x);
+            if !self.tables.fuzzify(i, x, row) {
+                for (d, term) in row.iter_mut().zip(var.terms.iter()) {
+                    *d = term.membership.degree(x);
+                }
             }
         }
         Ok(())

@@ -1576,7 +1576,7 @@ fn terms_of<R: Real>(terms: Vec<(String, Mf<'static, f64>)>) -> Vec<Term<'static
         .into_iter()
         .map(|(name, m)| Term {
             name: Text::Owned(name),
-            membership: shapes::cast(m),
+            membership: shapes::cast(&m),
         })
         .collect()
 }

@@ -1049,7 +1049,7 @@ fn mf<T: Real>(
         })?;
         let term = Term {
             name: Text::Owned(String::from(tname)),
-            membership: shapes::cast(membership),
+            membership: shapes::cast(&membership),
         };
         term.check(var).map_err(|err| {
             FormatError::definition(F, e.line, format!("{} of `{var}`", e.key), err)
@@ -1083,7 +1083,7 @@ fn mf<T: Real>(
             };
             need(n)?;
             // MATLAB's meaning: `smf`, `zmf` and `pimf` step at the midpoint, as the engine does.
-            shapes::cast(shapes::shape(class, shapes::in_order(&p, order)))
+            shapes::cast(&shapes::shape(class, shapes::in_order(&p, order)))
         }
     };
     let term = Term {
@@ -1971,7 +1971,7 @@ fn check_fuzzylite<T: Real>(
     var: &str,
     term: &str,
 ) -> Result<(), FormatError> {
-    let back = fuzzylite_term(ty, p).map(|r| r.map(shapes::cast::<T>));
+    let back = fuzzylite_term(ty, p).map(|r| r.map(|m| shapes::cast::<T>(&m)));
     match back {
         Some(Ok(b)) if format!("{b:?}") == format!("{m:?}") => Ok(()),
         _ => Err(wunsup(

@@ -331,7 +331,7 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
         ));
     }
     // The x values are compared in the definition's number type, where two can round to one.
-    let membership = shapes::cast::<T>(shapes::shape(class, p));
+    let membership = shapes::cast::<T>(&shapes::shape(class, p));
     if let Mf::PiecewiseLinear { points } = &membership
         && shapes::repeated_x(points)
     {

@@ -1,7 +1,7 @@
 //! Helpers shared by the test modules.
 
 use braitenberg_fuzzy::{
-    Defuzzifier, FuzzySystem, MembershipFunction as Mf, NoRuleFired, Real, SNorm, Scratch, Seq,
+    Defuzzifier, FuzzySystem, MembershipFunction as Mf, NoRuleFired, Real, SNorm, Scratch,
     SystemBuilder, TNorm, thesis,
 };
 
@@ -27,100 +27,7 @@ pub fn ramp<T: Real>(start: T, end: T) -> Mf<'static, T> {
 
 /// The f32 copy of a shape (every parameter rounded to f32).
 pub fn to_f32(mf: &Mf<'static, f64>) -> Mf<'static, f32> {
-    let c = |v: f64| v as f32;
-    match *mf {
-        Mf::Triangle { left, peak, right } => Mf::Triangle {
-            left: c(left),
-            peak: c(peak),
-            right: c(right),
-        },
-        Mf::Trapezoid { a, b, c: cc, d } => Mf::Trapezoid {
-            a: c(a),
-            b: c(b),
-            c: c(cc),
-            d: c(d),
-        },
-        Mf::Gaussian { mean, sigma } => Mf::Gaussian {
-            mean: c(mean),
-            sigma: c(sigma),
-        },
-        Mf::Gaussian2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => Mf::Gaussian2 {
-            mean1: c(mean1),
-            sigma1: c(sigma1),
-            mean2: c(mean2),
-            sigma2: c(sigma2),
-        },
-        Mf::Bell {
-            center,
-            width,
-            slope,
-        } => Mf::Bell {
-            center: c(center),
-            width: c(width),
-            slope: c(slope),
-        },
-        Mf::Sigmoid { center, slope } => Mf::Sigmoid {
-            center: c(center),
-            slope: c(slope),
-        },
-        Mf::SigmoidDifference {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => Mf::SigmoidDifference {
-            slope1: c(slope1),
-            center1: c(center1),
-            slope2: c(slope2),
-            center2: c(center2),
-        },
-        Mf::SigmoidProduct {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => Mf::SigmoidProduct {
-            slope1: c(slope1),
-            center1: c(center1),
-            slope2: c(slope2),
-            center2: c(center2),
-        },
-        Mf::SShape { start, end } => Mf::SShape {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::ZShape { start, end } => Mf::ZShape {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::PiShape { a, b, c: cc, d } => Mf::PiShape {
-            a: c(a),
-            b: c(b),
-            c: c(cc),
-            d: c(d),
-        },
-        Mf::Rectangle { start, end } => Mf::Rectangle {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::Ramp { start, end } => Mf::Ramp {
-            start: c(start),
-            end: c(end),
-        },
-        Mf::Singleton { value } => Mf::Singleton { value: c(value) },
-        Mf::PiecewiseLinear { ref points } => Mf::PiecewiseLinear {
-            points: Seq::Owned(points.iter().map(|&(x, y)| (c(x), c(y))).collect()),
-        },
-        Mf::Constant { value } => Mf::Constant { value: c(value) },
-        Mf::Linear { ref coefficients } => Mf::Linear {
-            coefficients: Seq::Owned(coefficients.iter().map(|&k| c(k)).collect()),
-        },
-    }
+    mf.map(|v| v as f32)
 }
 
 /// The five thesis systems, in the order of chapter 5.
