@@ -5,8 +5,8 @@
                                [--rounds 2] [--measurement-time 4]
 
 The base commit is checked out in a git worktree (target/compare/base) and gets this tree's
-bench sources (benches/*.rs), so the two binaries run the very same benchmark code against the
-two versions of the crates. The binaries then run in turn, base, new, base, new, ... (the
+bench sources (benches/*.rs, benches/Cargo.toml and benches/examples), so the two binaries run
+the very same benchmark code against the two versions of the crates. The binaries then run in turn, base, new, base, new, ... (the
 machines have 2 cores shared with builds: alternating spreads the load over both), each round
 into its own criterion folder. Printed: per benchmark, the median of each round's median for
 base and new, and new / base.
@@ -67,6 +67,9 @@ def main() -> int:
     for src in (ROOT / "benches").glob("*.rs"):
         shutil.copy(src, base_tree / "benches" / src.name)
     shutil.copy(ROOT / "benches" / "Cargo.toml", base_tree / "benches" / "Cargo.toml")
+    if (ROOT / "benches" / "examples").is_dir():
+        shutil.copytree(ROOT / "benches" / "examples", base_tree / "benches" / "examples",
+                        dirs_exist_ok=True)
     binaries = {
         "base": bench_binary(base_tree, work / "base-target", a.bench),
         "new": bench_binary(ROOT, ROOT / "target", a.bench),
