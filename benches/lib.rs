@@ -25,8 +25,9 @@ fn active_span(var: &InputVariable<'static, f64>) -> (f64, f64) {
     )
 }
 
-/// The rows of the `varied_inputs` bench (`fuzzy_engine.rs`): `n` rows, `inputs` values each, drawn uniformly from each input's
-/// [`active_span`] with a fixed LCG (the same table on every run and machine).
+/// The rows of the `varied_inputs` bench (`fuzzy_engine.rs`): `n` rows of one value per input,
+/// each drawn uniformly from its input's [`active_span`] with a fixed LCG (the same table on
+/// every run and machine).
 #[must_use]
 pub fn varied_rows(system: &FuzzySystem<'static, f64>, n: usize) -> Vec<f64> {
     let mut lcg: u64 = 0x2545_f491_4f6c_dd1d;

@@ -275,8 +275,8 @@ fn fig_3_14_on_the_physical_drive_the_loop_is_gone() {
 /// offsets, goals 0.8..6 m behind, starts, head-on gains 0.3..8 /s, avoid gains 1..3.5 and goal
 /// speed scales: 1950 reach the goal cleanly, 480 touch the obstacle and still reach it, 533
 /// stay stuck against it, 37 time out without touching it, none of them circling it (at most
-/// 0.33 of a lap within 4 m of it; two drift off 11-13 m after 0.4 of a lap), 0 loop; `--example loop_barrier_search -- 1200 6` and `-- 1200 7`:
-/// 2400 runs round circles, bars and cups, 0 loops). With a steering-rate limit of 0.5..8
+/// 0.33 of a lap within 4 m of it; two drift off 11-13 m after 0.4 of a lap), 0 loop;
+/// `--example loop_barrier_search -- 1200 6` and `-- 1200 7`: 2400 runs round circles, bars and cups, 0 loops). With a steering-rate limit of 0.5..8
 /// rad/s and an avoid behaviour that overrides move to goal the loop appears, and persists
 /// as the step shrinks (`--example loop_orbit_search -- placements [dt]`: 80, 80 and 82 of
 /// 160 runs loop at dt = 10, 5 and 2.5 ms), so it belongs to the model, not to the step.

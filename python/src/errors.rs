@@ -177,7 +177,6 @@ fn value_errors(py: Python<'_>) -> PyResult<&ValueErrors> {
     })
 }
 
-/// Adds the exception classes to the module.
 /// The Python type name of `obj` (`"?"` if it has none), for "expected ..., got T" messages.
 pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type()
@@ -185,6 +184,7 @@ pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
         .map_or_else(|_| String::from("?"), |n| n.to_string())
 }
 
+/// Adds the exception classes to the module.
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("BraitenbergError", py.get_type::<BraitenbergError>())?;

@@ -305,22 +305,21 @@ fn term<T: Real>(kv: &Kv<'_>, var: &str) -> Result<RawTerm<T>, FormatError> {
         }
     };
     // Fixed parameter counts; one more is the height.
-    if let Some(fixed) = shapes::arity(class) {
-        if p.len() == fixed + 1 {
-            height_ok(p[fixed])?;
-            p.pop();
-        } else if p.len() != fixed {
-            return Err(syn(
-                kv.line,
-                pc,
-                &construct,
-                &format!("{fixed} parameters for {class}"),
-                &format!("{} parameters", p.len()),
-            ));
-        }
-    } else if class == "Discrete" && p.len() % 2 == 1 {
-        height_ok(p[p.len() - 1])?;
-        p.pop();
+    if shapes::has_height(class, p.len())
+        && let Some(h) = p.pop()
+    {
+        height_ok(h)?;
+    }
+    if let Some(fixed) = shapes::arity(class)
+        && p.len() != fixed
+    {
+        return Err(syn(
+            kv.line,
+            pc,
+            &construct,
+            &format!("{fixed} parameters for {class}"),
+            &format!("{} parameters", p.len()),
+        ));
     }
     if let Some((_, _, what)) = shapes::step(class, &p) {
         return Err(unsup(

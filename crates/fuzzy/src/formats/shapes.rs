@@ -128,6 +128,15 @@ pub(crate) fn arity(class: &str) -> Option<usize> {
     }
 }
 
+/// Whether a term of `class` with `n` parameters ends with fuzzylite's optional height: one
+/// parameter past the class's [`arity`], or the odd last one of a `Discrete` point list.
+pub(crate) fn has_height(class: &str, n: usize) -> bool {
+    match arity(class) {
+        Some(fixed) => n == fixed + 1,
+        None => class == "Discrete" && n % 2 == 1,
+    }
+}
+
 /// The first edge of an `SShape`, `ZShape` or `PiShape` that is a step (where fuzzylite steps at
 /// the start, the engine at the midpoint): its two parameters and what they are.
 pub(crate) fn step(class: &str, p: &[f64]) -> Option<(f64, f64, &'static str)> {
@@ -251,15 +260,13 @@ pub(crate) fn fuzzylite(class: &str, params: &[f64]) -> Result<Mf<'static, f64>,
             ))
         }
     };
+    if has_height(canon, p.len())
+        && let Some(h) = p.pop()
+    {
+        height(h)?;
+    }
     if let Some(fixed) = arity(canon) {
-        if p.len() == fixed + 1 {
-            height(p[fixed])?;
-            p.pop();
-        }
         count(canon, &p, fixed)?;
-    } else if *canon == "Discrete" && p.len() % 2 == 1 {
-        height(p[p.len() - 1])?;
-        p.pop();
     }
     if let Some((a, b, _)) = step(canon, &p) {
         return Err(ShapeError::Unsupported(

@@ -130,39 +130,21 @@ fn universe_shape() -> impl Strategy<Value = Mf<'static, f64>> {
 /// Maps a shape from the `[-1000, 1000]` parameter range into roughly `[-12, 12]`.
 fn scale(mf: &Mf<'static, f64>) -> Mf<'static, f64> {
     let s = |v: f64| v / 80.0;
-    match mf.clone() {
-        Mf::Triangle { left, peak, right } => Mf::Triangle {
-            left: s(left),
-            peak: s(peak),
-            right: s(right),
-        },
-        Mf::Trapezoid { a, b, c, d } => Mf::Trapezoid {
-            a: s(a),
-            b: s(b),
-            c: s(c),
-            d: s(d),
-        },
-        Mf::Rectangle { start, end } => Mf::Rectangle {
-            start: s(start),
-            end: s(end),
-        },
-        Mf::Ramp { start, end } => Mf::Ramp {
-            start: s(start),
-            end: s(end),
-        },
+    match mf {
+        Mf::Triangle { .. }
+        | Mf::Trapezoid { .. }
+        | Mf::Rectangle { .. }
+        | Mf::Ramp { .. }
+        | Mf::Gaussian { .. } => mf.map(s),
         Mf::Singleton { .. } => Mf::Triangle {
             left: -3.0,
             peak: 0.0,
             right: 3.0,
         },
-        Mf::Gaussian { mean, sigma } => Mf::Gaussian {
-            mean: s(mean),
-            sigma: s(sigma),
-        },
         Mf::PiecewiseLinear { points } => Mf::PiecewiseLinear {
             points: Seq::Owned(points.iter().map(|&(x, y)| (s(x), y)).collect()),
         },
-        other => other,
+        other => other.clone(),
     }
 }
 
